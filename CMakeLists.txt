@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(gust VERSION 0.1.0 LANGUAGES C CXX)
+
+option(GUST_BUILD_RENDER "Build gust::render (OpenGL through EGL/OSMesa/SDL2)" ON)
+option(GUST_BUILD_GAME "Build the gust executable" ${PROJECT_IS_TOP_LEVEL})
+option(GUST_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
+option(GUST_BUILD_BENCH "Build the benchmarks (needs Boost.Odeint, Google Benchmark)" OFF)
+option(GUST_VALIDATE "Compile in invariant checks that cost something (the tests turn it on)" OFF)
+option(GUST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+include(cmake/GustWarnings.cmake)
+
+add_subdirectory(engine/core)
+add_subdirectory(engine/physics)
+add_subdirectory(engine/scene)
+if(GUST_BUILD_RENDER)
+  add_subdirectory(engine/render)
+endif()
+if(GUST_BUILD_GAME)
+  add_subdirectory(game)
+endif()
+if(GUST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(cmake/GustInstall.cmake)

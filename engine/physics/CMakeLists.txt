@@ -1,0 +1,13 @@
+# gust::physics links gust::core only: no parser, and never a GL, EGL or SDL header.
+add_library(gust_physics STATIC
+  integrator.cpp
+  step_plan.cpp
+  world.cpp
+  world_generic.cpp
+  world_fused.cpp
+  world_implicit.cpp
+  emitter.cpp
+)
+add_library(gust::physics ALIAS gust_physics)
+set_target_properties(gust_physics PROPERTIES EXPORT_NAME physics)
+target_link_libraries(gust_physics PUBLIC gust::core PRIVATE $<BUILD_INTERFACE:gust_flags>)

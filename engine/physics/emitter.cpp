@@ -1,0 +1,114 @@
+#include "engine/physics/emitter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/core/hash.h"
+
+namespace gust {
+namespace {
+
+// The draws of one particle, by index into its counter stream.
+enum Draw : std::uint64_t {
+    kDirCos,
+    kDirPhi,
+    kPos0,
+    kPos1,
+    kPos2,
+    kSpeed,
+    kLifetime,
+    kMass,
+    kCharge,
+};
+
+struct Basis {
+    Vec3d u, v, w;  // w is the axis
+};
+
+/// An orthonormal basis around a unit axis (Duff et al., "Building an Orthonormal Basis,
+/// Revisited", JCGT 2017): continuous and branch-light.
+Basis basis_around(const Vec3d& w) {
+    const double sign = std::copysign(1.0, w.z);
+    const double a = -1.0 / (sign + w.z);
+    const double b = w.x * w.y * a;
+    return {
+        {1.0 + sign * w.x * w.x * a, sign * b, -sign * w.x}, {b, sign + w.y * w.y * a, -w.y}, w};
+}
+
+double lerp(const Range& r, double u) {
+    return r.min + (r.max - r.min) * u;
+}
+
+}  // namespace
+
+Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint64_t emitter,
+                         std::uint64_t spawn_index) {
+    auto draw = [&](Draw k) { return unit_double(counter_hash(seed, emitter, spawn_index, k)); };
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    const Basis basis = basis_around(desc.direction);
+
+    // Direction: uniform over the spherical cap of half-angle `spread` about the axis.
+    const double cos_theta = 1.0 - draw(kDirCos) * (1.0 - std::cos(desc.spread));
+    const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+    const double phi = kTwoPi * draw(kDirPhi);
+    const Vec3d dir = (sin_theta * std::cos(phi)) * basis.u +
+                      (sin_theta * std::sin(phi)) * basis.v + cos_theta * basis.w;
+
+    Vec3d offset;
+    switch (desc.shape) {
+        case EmitterShape::Point:
+        case EmitterShape::Cone:
+            break;
+        case EmitterShape::Sphere:
+        case EmitterShape::SphereSurface: {
+            const double z = 2.0 * draw(kPos0) - 1.0;
+            const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+            const double angle = kTwoPi * draw(kPos1);
+            const double r = desc.shape == EmitterShape::Sphere
+                                 ? desc.radius * std::cbrt(draw(kPos2))
+                                 : desc.radius;
+            offset = Vec3d{r * ring * std::cos(angle), r * ring * std::sin(angle), r * z};
+            break;
+        }
+        case EmitterShape::Disc: {
+            const double r = desc.radius * std::sqrt(draw(kPos0));
+            const double angle = kTwoPi * draw(kPos1);
+            offset = (r * std::cos(angle)) * basis.u + (r * std::sin(angle)) * basis.v;
+            break;
+        }
+        case EmitterShape::Box: {
+            const Vec3d& e = desc.half_extents;
+            offset = Vec3d{e.x * (2.0 * draw(kPos0) - 1.0), e.y * (2.0 * draw(kPos1) - 1.0),
+                           e.z * (2.0 * draw(kPos2) - 1.0)};
+            break;
+        }
+    }
+
+    Emission out;
+    out.position = desc.position + offset;
+    out.velocity = lerp(desc.speed, draw(kSpeed)) * dir;
+    out.lifetime = lerp(desc.lifetime, draw(kLifetime));
+    if (std::isnan(out.lifetime))
+        out.lifetime = kInfinity;  // inf - inf for an endless range
+    out.mass = lerp(desc.mass, draw(kMass));
+    out.charge = lerp(desc.charge, draw(kCharge));
+    return out;
+}
+
+std::uint64_t emitted_by(const EmitterDesc& desc, double t) {
+    std::uint64_t n = 0;
+    if (desc.rate > 0.0) {
+        const double elapsed = std::clamp(t - desc.start, 0.0, desc.stop - desc.start);
+        // The relative 1e-12 absorbs the rounding of k * dt, so that e.g. 240 steps of 1/240 s
+        // at 100 per second give exactly 100.
+        n = std::uint64_t(std::floor(desc.rate * elapsed * (1.0 + 1e-12)));
+    }
+    for (const Burst& b : desc.bursts) {
+        if (b.time < t)
+            n += b.count;
+    }
+    return n;
+}
+
+}  // namespace gust

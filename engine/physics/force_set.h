@@ -1,0 +1,149 @@
+// The forces of a world after the step plan merged them, in the world's scalar type, and the
+// per-particle force law they make together. Internal to gust::physics.
+//
+// Every per-particle force is split into a part that depends on the position (and time) and a
+// part linear in the velocity:
+//   f(x, v) = f_pos(x) + f_lin(v),
+//   f_pos(x) = m g + sum_fields m c u(x) + sum_attractors m s (c - x) / (|c - x|^2 + e^2)^(3/2)
+//   f_lin(v) = -(k + m sum_fields c) v + q v x B.
+// The split lets Verlet and Boris solve their second half-kick implicitly in the linear part
+// (docs/physics.md, "Velocity-dependent forces"), which keeps them second order with drag.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "engine/core/vec3.h"
+#include "engine/physics/world_desc.h"
+
+namespace gust::detail {
+
+template <typename T>
+struct Field {
+    Vec3<T> center;
+    Vec3<T> axis;     // unit
+    T magnitude = 0;  // rad/s * m^tightness
+    T half_tightness = 0;
+    T core2 = 0;     // core_radius^2, m^2
+    T core = 0;      // m
+    T coupling = 0;  // 1/s
+    T lift = 0;      // m/s
+    T inv_lift_radius2 = 0;
+    T inflow = 0;  // m/s
+};
+
+template <typename T>
+struct Attractor {
+    Vec3<T> center;
+    T strength = 0;
+    T softening2 = 0;
+};
+
+template <typename T>
+struct ForceSet {
+    Vec3<T> gravity;     // m/s^2
+    T drag = 0;          // kg/s
+    Vec3<T> magnetic;    // T
+    T coupling_sum = 0;  // 1/s, sum of the fields' couplings
+    std::vector<Field<T>> fields;
+    std::vector<Attractor<T>> attractors;
+};
+
+/// Which terms a kernel evaluates: template flags, so an absent force costs nothing.
+struct Terms {
+    bool gravity = false;
+    bool drag = false;
+    bool magnetic = false;
+    bool fields = false;  // fields or attractors
+};
+
+/// Air velocity of a field at x.
+template <typename T>
+Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
+    const Vec3<T> d = x - f.center;
+    const Vec3<T> r = d - dot(d, f.axis) * f.axis;  // offset from the axis
+    const T r2 = dot(r, r);
+    const T w = f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
+    Vec3<T> u = w * cross(f.axis, r);
+    if (f.lift != T(0))
+        u += (f.lift / (T(1) + r2 * f.inv_lift_radius2)) * f.axis;
+    if (f.inflow != T(0))
+        u -= (f.inflow / std::sqrt(std::max(r2, f.core2))) * r;
+    return u;
+}
+
+/// f_pos(x): the position-dependent part, N.
+template <bool Gravity, bool Fields, typename T>
+inline Vec3<T> position_force(const ForceSet<T>& fs, const Vec3<T>& x, T m) {
+    Vec3<T> f;
+    if constexpr (Gravity)
+        f += m * fs.gravity;
+    if constexpr (Fields) {
+        for (const Field<T>& field : fs.fields)
+            f += (m * field.coupling) * field_velocity(field, x);
+        for (const Attractor<T>& a : fs.attractors) {
+            const Vec3<T> d = a.center - x;
+            const T s = dot(d, d) + a.softening2;
+            f += (m * a.strength / (s * std::sqrt(s))) * d;
+        }
+    }
+    return f;
+}
+
+/// The velocity-linear damping coefficient k + m sum c, kg/s.
+template <bool Drag, bool Fields, typename T>
+inline T linear_damping(const ForceSet<T>& fs, T m) {
+    T c = 0;
+    if constexpr (Drag)
+        c += fs.drag;
+    if constexpr (Fields)
+        c += m * fs.coupling_sum;
+    return c;
+}
+
+/// The whole per-particle force with the spring force fs already accumulated, N. The generic
+/// derivative and every fused kernel call this one function, so they agree to the bit.
+template <bool Gravity, bool Drag, bool Magnetic, bool Fields, typename T>
+inline Vec3<T> total_force(const ForceSet<T>& fs, const Vec3<T>& x, const Vec3<T>& v, T m, T q,
+                           const Vec3<T>& f_spring) {
+    Vec3<T> f = f_spring + position_force<Gravity, Fields>(fs, x, m);
+    if constexpr (Drag || Fields)
+        f -= linear_damping<Drag, Fields>(fs, m) * v;
+    if constexpr (Magnetic)
+        f += q * cross(v, fs.magnetic);
+    return f;
+}
+
+/// Solves a v + w x v = r for v (a > 0): the implicit half-kick with damping a and rotation w.
+/// v = (a^2 r - a (w x r) + (w . r) w) / (a (a^2 + |w|^2)); with w = 0 it is r / a.
+template <typename T>
+inline Vec3<T> solve_damped_rotation(T a, const Vec3<T>& w, const Vec3<T>& r) {
+    const T ww = dot(w, w);
+    const Vec3<T> num = (a * a) * r - a * cross(w, r) + dot(w, r) * w;
+    return num * (T(1) / (a * (a * a + ww)));
+}
+
+/// Calls fn.template operator()<G, D, M, F>() with the terms as template arguments.
+template <typename Fn>
+decltype(auto) dispatch_terms(const Terms& t, Fn&& fn) {
+    auto d3 = [&]<bool G, bool D, bool M>() -> decltype(auto) {
+        if (t.fields)
+            return fn.template operator()<G, D, M, true>();
+        return fn.template operator()<G, D, M, false>();
+    };
+    auto d2 = [&]<bool G, bool D>() -> decltype(auto) {
+        if (t.magnetic)
+            return d3.template operator()<G, D, true>();
+        return d3.template operator()<G, D, false>();
+    };
+    auto d1 = [&]<bool G>() -> decltype(auto) {
+        if (t.drag)
+            return d2.template operator()<G, true>();
+        return d2.template operator()<G, false>();
+    };
+    if (t.gravity)
+        return d1.template operator()<true>();
+    return d1.template operator()<false>();
+}
+
+}  // namespace gust::detail

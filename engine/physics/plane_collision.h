@@ -1,0 +1,204 @@
+// Walls: swept point-plane collision and resting contact for one particle over one step.
+// Internal to gust::physics; see docs/physics.md, "Walls".
+//
+// The integrator first moves the particle as if no wall existed, from (x0, v0) to (x1, v1).
+// Over the step the motion is taken as the parabola x(s) = x0 + v0 s + a s^2 / 2 with
+// a = (v1 - v0) / h, the step's mean acceleration (exact for velocity Verlet under constant
+// forces). Then, following Witkin and Baraff's notes (section 6, "Collisions"):
+//  * contact: a wall with |(x0 - P).N| < eps and |N.v0| < eps_v holds the particle. The inward
+//    normal part of a is cancelled (the contact force), and Coulomb friction of magnitude
+//    k_f (-N.a) opposes the tangential velocity; when it would reverse it, the particle stops
+//    at the exact stopping point, and a particle at rest stays at rest while |a_T| <= k_f (-N.a)
+//    (static stop, no jitter).
+//  * collision: a wall the parabola crosses is hit at the time of impact s* (the smallest root
+//    of d(s) = 0 in [0, h]); there V' = V_T - k_r V_N, and the rest of the step h - s* is flown
+//    on the same parabola from the bounce. Nothing tunnels at any speed. A bounce slower than
+//    eps_v comes to rest on the wall instead (no endless micro-bounces).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+#include "engine/core/vec3.h"
+
+namespace gust::detail {
+
+template <typename T>
+struct Plane {
+    Vec3<T> point;
+    Vec3<T> normal;  // unit
+    T restitution = 0;
+    T friction = 0;
+};
+
+template <typename T>
+struct ContactTolerances {
+    T distance = T(1e-6);  // m
+    T speed = T(1e-3);     // m/s
+};
+
+template <typename T>
+inline T signed_distance(const Plane<T>& p, const Vec3<T>& x) {
+    return dot(x - p.point, p.normal);
+}
+
+/// Moves x onto the plane along its normal.
+template <typename T>
+inline Vec3<T> project_onto(const Plane<T>& p, const Vec3<T>& x) {
+    return x - signed_distance(p, x) * p.normal;
+}
+
+/// Constrained motion over [0, h] on a wall the particle rests or slides on, from (x0, v0) with
+/// the step's mean acceleration a. Returns false when a pulls away from the wall (no contact).
+template <typename T>
+bool contact_motion(const Plane<T>& p, T h, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a,
+                    Vec3<T>& x1, Vec3<T>& v1) {
+    const T an = dot(a, p.normal);
+    if (an >= T(0))
+        return false;
+    const T pressure = -an;  // normal force per unit mass
+    const Vec3<T> at = a - an * p.normal;
+    const Vec3<T> vt = v0 - dot(v0, p.normal) * p.normal;
+    const Vec3<T> xs = project_onto(p, x0);
+    const T limit = p.friction * pressure;  // friction deceleration bound
+    const T speed = length(vt);
+
+    // Starts from rest over the interval [s, h]: stays if static friction holds, else slides.
+    auto from_rest = [&](const Vec3<T>& start, T remaining) {
+        const T pull = length(at);
+        if (pull <= limit) {
+            x1 = start;
+            v1 = Vec3<T>{};
+            return;
+        }
+        const Vec3<T> acc = at - (limit / pull) * at;
+        x1 = start + (remaining * remaining / T(2)) * acc;
+        v1 = remaining * acc;
+    };
+
+    if (speed == T(0)) {
+        from_rest(xs, h);
+        return true;
+    }
+    const Vec3<T> dir = vt * (T(1) / speed);
+    const Vec3<T> acc = at - limit * dir;  // kinetic friction against the motion
+    const T along = dot(acc, dir);
+    if (along < T(0) && speed + along * h <= T(0)) {
+        const T stop = speed / -along;  // time at which the sliding stops
+        const Vec3<T> at_stop = xs + stop * vt + (stop * stop / T(2)) * acc;
+        from_rest(project_onto(p, at_stop), h - stop);
+        return true;
+    }
+    x1 = xs + h * vt + (h * h / T(2)) * acc;
+    v1 = vt + h * acc;
+    return true;
+}
+
+/// Earliest s in [0, h] with d0 + vn s + an s^2 / 2 = 0 for a path that ends inside (d(h) < 0);
+/// falls back to the chord when rounding hides the root.
+template <typename T>
+T time_of_impact(T d0, T vn, T an, T h, T d_end) {
+    if (d0 <= T(0))
+        return T(0);
+    T s = -T(1);
+    if (an == T(0)) {
+        if (vn < T(0))
+            s = -d0 / vn;
+    } else {
+        const T disc = vn * vn - T(2) * an * d0;
+        if (disc >= T(0)) {
+            // Stable quadratic roots (Numerical Recipes 5.6): q = -(b + sign(b) sqrt(disc)).
+            const T root = std::sqrt(disc);
+            const T q = vn < T(0) ? -vn + root : -vn - root;  // = -(vn + sign(vn) root)
+            const T s1 = q / an;
+            const T s2 = q != T(0) ? T(2) * d0 / q : s1;  // = 2 d0 / q (c / q)
+            const T lo = std::min(s1, s2);
+            const T hi = std::max(s1, s2);
+            s = lo >= T(0) ? lo : hi;
+        }
+    }
+    if (!(s >= T(0) && s <= h))
+        s = h * d0 / (d0 - d_end);  // chord
+    return std::clamp(s, T(0), h);
+}
+
+/// Applies every wall to one particle's step. (x0, v0) is the state at the start of the step,
+/// (x1, v1) the integrator's unconstrained result, replaced by the constrained one.
+/// Returns true when a wall changed the motion.
+template <typename T>
+bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h, Vec3<T> x0,
+             Vec3<T> v0, Vec3<T>& x1, Vec3<T>& v1) {
+    constexpr int kMaxEvents = 8;
+    Vec3<T> a = (v1 - v0) * (T(1) / h);
+    bool changed = false;
+
+    // Resting and sliding contacts first, each wall in turn (a corner holds on two).
+    for (const Plane<T>& p : planes) {
+        const T d0 = signed_distance(p, x0);
+        if (std::abs(d0) < tol.distance && std::abs(dot(p.normal, v0)) < tol.speed) {
+            if (contact_motion(p, h, x0, v0, a, x1, v1)) {
+                a -= dot(a, p.normal) * p.normal;
+                changed = true;
+            }
+        }
+    }
+
+    // Then impacts, earliest first, flying the rest of the step after each bounce.
+    T start = T(0);
+    for (int event = 0; event < kMaxEvents; ++event) {
+        const Plane<T>* hit = nullptr;
+        T hit_time = h;
+        for (const Plane<T>& p : planes) {
+            const T d_end = signed_distance(p, x1);
+            if (d_end >= T(0))
+                continue;
+            // Lying on the wall within the contact tolerances is contact, not an impact.
+            if (d_end > -tol.distance && dot(p.normal, v1) > -tol.speed)
+                continue;
+            const T d0 = signed_distance(p, x0);
+            const T vn = dot(p.normal, v0);
+            const T s = time_of_impact(d0, vn, dot(p.normal, a), h - start, d_end);
+            if (hit == nullptr || s < hit_time) {
+                hit = &p;
+                hit_time = s;
+            }
+        }
+        if (hit == nullptr)
+            return changed;
+        changed = true;
+        const Plane<T>& p = *hit;
+        const Vec3<T> xc = project_onto(p, x0 + hit_time * v0 + (hit_time * hit_time / T(2)) * a);
+        const Vec3<T> vc = v0 + hit_time * a;
+        const T vn = dot(vc, p.normal);
+        const Vec3<T> vt = vc - vn * p.normal;
+        Vec3<T> bounced = vn < T(0) ? vt - p.restitution * vn * p.normal : vc;
+        const T remaining = (h - start) - hit_time;
+        if (std::abs(dot(bounced, p.normal)) < tol.speed) {
+            bounced = vt;
+            if (!contact_motion(p, remaining, xc, bounced, a, x1, v1)) {
+                x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
+                v1 = bounced + remaining * a;
+            }
+        } else {
+            x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
+            v1 = bounced + remaining * a;
+        }
+        x0 = xc;
+        v0 = bounced;
+        start += hit_time;
+    }
+    // Out of events (a particle pinned into a corner at huge speed): keep it outside every wall.
+    for (const Plane<T>& p : planes) {
+        const T d = signed_distance(p, x1);
+        if (d < T(0)) {
+            x1 = project_onto(p, x1);
+            const T vn = dot(v1, p.normal);
+            if (vn < T(0))
+                v1 -= vn * p.normal;
+        }
+    }
+    return changed;
+}
+
+}  // namespace gust::detail

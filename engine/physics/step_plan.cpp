@@ -1,0 +1,267 @@
+#include "engine/physics/step_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace gust {
+namespace {
+
+bool is_zero(const Vec3d& v) {
+    return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
+}
+
+/// How many particles the emitters can keep alive at once, at most.
+double emitter_population_bound(const EmitterDesc& e) {
+    double bursts = 0.0;
+    for (const Burst& b : e.bursts)
+        bursts += b.count;
+    const double window = e.stop - e.start;
+    const double life = e.lifetime.max;
+    const double span = std::min(window, life);
+    if (e.rate == 0.0)
+        return bursts;
+    return e.rate * span + bursts + 1.0;
+}
+
+// The scheme's largest stable w*h on x'' + 2 z w x' + w^2 x = 0, found from the amplification
+// matrix of one step on the test system (x, v)' = A (x, v), A = [[0, 1], [-w^2, -2 z w]]:
+// the step is stable while its spectral radius is <= 1. Bisection on that radius; the closed
+// forms quoted in docs/physics.md (symplectic Euler 2(sqrt(1+z^2)-z), Verlet 2, RK4 2 sqrt 2,
+// explicit Euler 2z) are what it returns.
+struct Mat2 {
+    double a, b, c, d;
+};
+Mat2 mul(const Mat2& p, const Mat2& q) {
+    return {p.a * q.a + p.b * q.c, p.a * q.b + p.b * q.d, p.c * q.a + p.d * q.c,
+            p.c * q.b + p.d * q.d};
+}
+Mat2 add(const Mat2& p, const Mat2& q, double s) {
+    return {p.a + s * q.a, p.b + s * q.b, p.c + s * q.c, p.d + s * q.d};
+}
+double spectral_radius(const Mat2& m) {
+    const double tr = m.a + m.d;
+    const double det = m.a * m.d - m.b * m.c;
+    const double disc = tr * tr / 4.0 - det;
+    if (disc >= 0.0) {
+        const double r = std::sqrt(disc);
+        return std::max(std::abs(tr / 2.0 + r), std::abs(tr / 2.0 - r));
+    }
+    return std::sqrt(det);  // complex pair: |lambda|^2 = det
+}
+
+/// One step of the scheme on the oscillator with w = 1 and step h, as a matrix.
+Mat2 step_matrix(Integrator integrator, double zeta, double h) {
+    const Mat2 id{1, 0, 0, 1};
+    const Mat2 a{0, 1, -1, -2 * zeta};
+    switch (integrator) {
+        case Integrator::Euler:
+            return add(id, a, h);
+        case Integrator::Midpoint:
+            return add(id, mul(a, add(id, a, h / 2)), h);
+        case Integrator::Rk4: {
+            const Mat2 a2 = mul(a, a);
+            const Mat2 a3 = mul(a2, a);
+            const Mat2 a4 = mul(a3, a);
+            Mat2 m = add(id, a, h);
+            m = add(m, a2, h * h / 2);
+            m = add(m, a3, h * h * h / 6);
+            return add(m, a4, h * h * h * h / 24);
+        }
+        case Integrator::SymplecticEuler: {
+            // v1 = v0 + h (-x0 - 2 z v0); x1 = x0 + h v1
+            const Mat2 kick{1, 0, -h, 1 - 2 * zeta * h};
+            const Mat2 drift{1, h, 0, 1};
+            return mul(drift, kick);
+        }
+        case Integrator::Verlet:
+        case Integrator::Boris: {
+            // Velocity Verlet with the second half-kick implicit in the velocity terms
+            // (docs/physics.md): v* = v0 + h/2 (-x0 - 2 z v0); x1 = x0 + h v*;
+            // v1 = (v* - h/2 x1) / (1 + z h). Boris reduces to the same map with no magnetic
+            // field, except that it drifts, kicks, drifts; its limit is computed below.
+            if (integrator == Integrator::Boris) {
+                const Mat2 half_drift{1, h / 2, 0, 1};
+                // kick: v1 = ((1 - z h) v0 - h x) / (1 + z h)
+                const Mat2 kick{1, 0, -h / (1 + zeta * h), (1 - zeta * h) / (1 + zeta * h)};
+                return mul(half_drift, mul(kick, half_drift));
+            }
+            const Mat2 half_kick{1, 0, -h / 2, 1 - zeta * h};
+            const Mat2 drift{1, h, 0, 1};
+            const Mat2 second{1, 0, -h / 2 / (1 + zeta * h), 1 / (1 + zeta * h)};
+            return mul(second, mul(drift, half_kick));
+        }
+        case Integrator::ImplicitEuler:
+        case Integrator::Auto:
+            break;
+    }
+    return id;
+}
+
+}  // namespace
+
+double stability_limit(Integrator integrator, double zeta) {
+    if (integrator == Integrator::ImplicitEuler || integrator == Integrator::Auto) {
+        return kInfinity;
+    }
+    // Explicit Euler is unstable for every h when undamped.
+    if (integrator == Integrator::Euler && zeta == 0.0)
+        return 0.0;
+    const double tol = 1e-12;
+    auto stable = [&](double h) {
+        return spectral_radius(step_matrix(integrator, zeta, h)) <= 1.0 + tol;
+    };
+    // Walk up from a small step to the first unstable one, then bisect the boundary.
+    double lo = 1e-6;
+    double hi = lo;
+    while (stable(hi) && hi < 1e6) {
+        lo = hi;
+        hi *= 1.25;
+    }
+    if (hi >= 1e6)
+        return kInfinity;
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (stable(mid) ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+double spring_frequency_bound(const WorldDesc& desc) {
+    const std::size_t n = desc.particles.size();
+    std::vector<double> row(n, 0.0);
+    auto inv_mass = [&](std::uint32_t i) {
+        const ParticleDesc& p = desc.particles[i];
+        return p.pinned ? 0.0 : 1.0 / p.mass;
+    };
+    for (const SpringDesc& s : desc.springs) {
+        if (s.a >= n || s.b >= n)
+            continue;
+        const double ia = inv_mass(s.a);
+        const double ib = inv_mass(s.b);
+        const double cross = std::sqrt(ia * ib);
+        row[s.a] += s.stiffness * (ia + cross);
+        row[s.b] += s.stiffness * (ib + cross);
+    }
+    double worst = 0.0;
+    for (double r : row)
+        worst = std::max(worst, r);
+    return std::sqrt(worst);
+}
+
+StepPlan make_step_plan(const WorldDesc& desc) {
+    StepPlan plan;
+    plan.requested = desc.settings.integrator;
+
+    Vec3d gravity;
+    double drag = 0.0;
+    Vec3d field;
+    for (const ForceDesc& force : desc.forces) {
+        if (const auto* g = std::get_if<GravityDesc>(&force))
+            gravity += g->acceleration;
+        if (const auto* d = std::get_if<DragDesc>(&force))
+            drag += d->coefficient;
+        if (const auto* m = std::get_if<MagneticDesc>(&force))
+            field += m->field;
+        if (const auto* v = std::get_if<VortexDesc>(&force)) {
+            if (v->magnitude != 0.0 && v->coupling != 0.0)
+                plan.fields = true;
+        }
+        if (const auto* t = std::get_if<TornadoDesc>(&force)) {
+            const bool moves = t->vortex.magnitude != 0.0 || t->lift != 0.0 || t->inflow != 0.0;
+            if (moves && t->vortex.coupling != 0.0)
+                plan.fields = true;
+        }
+        if (const auto* a = std::get_if<AttractorDesc>(&force)) {
+            if (a->strength != 0.0)
+                plan.attractors = true;
+        }
+    }
+    bool any_charge = false;
+    for (const ParticleDesc& p : desc.particles)
+        any_charge |= p.charge != 0.0;
+    for (const EmitterDesc& e : desc.emitters)
+        any_charge |= e.charge.min != 0.0 || e.charge.max != 0.0;
+
+    plan.gravity = !is_zero(gravity);
+    plan.drag = drag != 0.0;
+    plan.magnetic = !is_zero(field) && any_charge;
+    plan.springs = !desc.springs.empty();
+    plan.planes = !desc.planes.empty();
+    plan.emitters = !desc.emitters.empty();
+    plan.needs_charge = plan.magnetic;
+    for (const EmitterDesc& e : desc.emitters) {
+        plan.needs_age |= std::isfinite(e.lifetime.min) || std::isfinite(e.lifetime.max);
+    }
+    bool spring_damping = false;
+    for (const SpringDesc& s : desc.springs)
+        spring_damping |= s.damping != 0.0;
+    plan.velocity_dependent = plan.drag || plan.magnetic || plan.fields || spring_damping;
+    plan.constant_acceleration =
+        !plan.drag && !plan.magnetic && !plan.fields && !plan.attractors && !plan.springs;
+    plan.spring_omega_bound = spring_frequency_bound(desc);
+
+    double capacity = double(desc.particles.size());
+    for (const EmitterDesc& e : desc.emitters)
+        capacity += emitter_population_bound(e);
+    if (desc.settings.max_particles != 0) {
+        plan.capacity = desc.settings.max_particles;
+    } else {
+        constexpr double kDefaultCap = 1 << 20;
+        plan.capacity = std::size_t(std::min(std::ceil(capacity), kDefaultCap));
+    }
+    plan.capacity = std::max(plan.capacity, desc.particles.size());
+
+    // Auto: chosen once, by these rules in this order.
+    const double h = desc.settings.dt;
+    if (plan.requested != Integrator::Auto) {
+        plan.integrator = plan.requested;
+        plan.reason = "requested";
+    } else if (plan.constant_acceleration) {
+        plan.integrator = Integrator::Verlet;
+        plan.reason = "only constant forces: the Verlet update is the exact solution";
+    } else if (plan.magnetic) {
+        plan.integrator = Integrator::Boris;
+        plan.reason = "magnetic field: Boris rotates velocities exactly, |v| is kept";
+    } else if (plan.springs &&
+               plan.spring_omega_bound * h > 0.5 * stability_limit(Integrator::Verlet, 0.0)) {
+        plan.integrator = Integrator::ImplicitEuler;
+        plan.reason = "a spring is too stiff for Verlet at this dt (w_max dt > 1)";
+    } else {
+        plan.integrator = Integrator::Verlet;
+        plan.reason = "second order, symplectic for conservative forces";
+    }
+    return plan;
+}
+
+std::string StepPlan::describe() const {
+    std::string out;
+    char line[256];
+    std::snprintf(line, sizeof line, "integrator: %s (%s)\n",
+                  std::string(integrator_name(integrator)).c_str(), reason.c_str());
+    out += line;
+    auto flag = [&](const char* name, bool on) {
+        std::snprintf(line, sizeof line, "%-22s %s\n", name, on ? "yes" : "no");
+        out += line;
+    };
+    flag("gravity:", gravity);
+    flag("drag:", drag);
+    flag("magnetic:", magnetic);
+    flag("vortex/tornado fields:", fields);
+    flag("attractors:", attractors);
+    flag("springs:", springs);
+    flag("planes:", planes);
+    flag("emitters:", emitters);
+    flag("charge array:", needs_charge);
+    flag("age arrays:", needs_age);
+    flag("exact constant accel:", constant_acceleration);
+    std::snprintf(line, sizeof line, "capacity:              %zu particles\n", capacity);
+    out += line;
+    if (springs) {
+        std::snprintf(line, sizeof line, "spring w_max bound:    %.6g rad/s\n", spring_omega_bound);
+        out += line;
+    }
+    return out;
+}
+
+}  // namespace gust

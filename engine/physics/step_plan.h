@@ -1,0 +1,56 @@
+// The step plan: a scene compiled once into the work its step needs and nothing else.
+#pragma once
+
+#include <string>
+
+#include "engine/physics/integrator.h"
+#include "engine/physics/world_desc.h"
+
+namespace gust {
+
+struct StepPlan {
+    Integrator requested = Integrator::Auto;
+    Integrator integrator = Integrator::Verlet;  // resolved: never Auto
+    std::string reason;                          // why this integrator (for auto: the rule)
+
+    // Forces after merging and dropping the ones that cost nothing: all gravity terms are one
+    // acceleration, all drag one coefficient, all magnetic fields one field.
+    bool gravity = false;
+    bool drag = false;
+    bool magnetic = false;
+    bool fields = false;      // vortex and tornado fields of non-zero magnitude, lift or inflow
+    bool attractors = false;  // attractors of non-zero strength
+    bool springs = false;
+    bool planes = false;
+    bool emitters = false;
+
+    bool needs_charge = false;  // a charge array is allocated
+    bool needs_age = false;     // age and lifetime arrays are allocated
+    /// Only constant forces (gravity, or nothing): the update x += v h + a h^2/2, v += a h is
+    /// the exact solution, whatever the integrator.
+    bool constant_acceleration = false;
+    /// Some force depends on the velocity (drag, magnetic, fields, spring damping).
+    bool velocity_dependent = false;
+
+    double spring_omega_bound = 0.0;  // rad/s, Gershgorin bound on the largest spring frequency
+    std::size_t capacity = 0;         // particles
+
+    /// One line a field, for `gust simulate --verbose` and the docs.
+    std::string describe() const;
+};
+
+/// Builds the plan for a description (World does this; exposed for the loader and tests).
+StepPlan make_step_plan(const WorldDesc& desc);
+
+/// Upper bound on the largest angular frequency of the spring network, rad/s: Gershgorin's
+/// theorem on M^-1/2 K M^-1/2 with K the stiffness matrix at rest, so
+///   w_max^2 <= max_i sum_{springs s at i} k_s (1/m_i + 1/sqrt(m_i m_j)).
+/// Pinned particles count as infinitely heavy.
+double spring_frequency_bound(const WorldDesc& desc);
+
+/// The largest stable w*h of an integrator on the damped oscillator x'' + 2 zeta w x' + w^2 x = 0
+/// (from each scheme's amplification factor; docs/physics.md derives them). Infinite for
+/// implicit Euler, which is A-stable.
+double stability_limit(Integrator integrator, double zeta);
+
+}  // namespace gust

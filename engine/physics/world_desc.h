@@ -1,0 +1,155 @@
+// Plain descriptions of everything a World simulates. A scene file is parsed into these (by
+// gust::scene), a game fills them in code, and World<T> compiles them once into a StepPlan.
+// Every quantity is SI; every field's comment gives its unit. Descriptions are always double:
+// World<float> rounds them once, when it is built.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <variant>
+#include <vector>
+
+#include "engine/core/vec3.h"
+#include "engine/physics/integrator.h"
+
+namespace gust {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+struct ParticleDesc {
+    Vec3d position;       // m
+    Vec3d velocity;       // m/s
+    double mass = 1.0;    // kg, > 0
+    double charge = 0.0;  // C
+    bool pinned = false;  // fixed in space: infinite mass, never moves
+};
+
+/// Damped spring between two particles (Witkin-Baraff course notes, "Damped springs"):
+///   f_a = -[k_s (|dx| - r) + k_d (dv . dx) / |dx|] dx / |dx|,  f_b = -f_a,  dx = x_a - x_b.
+struct SpringDesc {
+    std::uint32_t a = 0;        // index into the explicit particles
+    std::uint32_t b = 1;        // index into the explicit particles
+    double stiffness = 100.0;   // k_s, N/m
+    double damping = 0.0;       // k_d, N s/m
+    double rest_length = -1.0;  // r, m; negative: the initial distance
+};
+
+/// f = m a, for every particle.
+struct GravityDesc {
+    Vec3d acceleration{0.0, -9.81, 0.0};  // m/s^2
+};
+
+/// Linear (Stokes) drag f = -k v.
+struct DragDesc {
+    double coefficient = 0.1;  // k, kg/s
+};
+
+/// Lorentz force of a uniform magnetic field f = q v x B.
+struct MagneticDesc {
+    Vec3d field{0.0, 0.0, 1.0};  // B, tesla
+};
+
+/// A swirl of air about an axis; particles are entrained by it (see docs/physics.md, "Vortex").
+/// The air moves with u(x) = w(R) (axis x r), r the offset of x from the axis, R = |r| and
+///   w(R) = magnitude / (R^2 + core_radius^2)^(tightness / 2)
+/// (the seed lecture's angular speed magnitude / R^tightness, softened inside the core so that
+/// R -> 0 stays finite). The force is a relaxation towards the air's velocity:
+///   f = m coupling (u(x) - v).
+struct VortexDesc {
+    Vec3d center{0.0, 0.0, 0.0};  // m, a point on the axis
+    Vec3d axis{0.0, 1.0, 0.0};    // direction, normalised when built; non-zero
+    double magnitude = 1.0;       // rad/s * m^tightness
+    double tightness = 1.0;       // dimensionless exponent
+    double core_radius = 0.05;    // m, > 0: softening radius
+    double coupling = 1.0;        // 1/s: inverse response time of a particle to the air
+};
+
+/// A vortex whose air also rises along the axis, fastest at the centre:
+///   u(x) = w(R) (axis x r) + lift / (1 + (R / lift_radius)^2) axis - inflow r / max(R, core)
+/// and f = m coupling (u(x) - v) as for the vortex.
+struct TornadoDesc {
+    VortexDesc vortex;
+    double lift = 2.0;         // m/s, axial air speed on the axis
+    double lift_radius = 1.0;  // m, radius at which the axial speed has halved
+    double inflow = 0.0;       // m/s, radial air speed towards the axis
+};
+
+/// A softened point attractor: f = m strength (c - x) / (|c - x|^2 + softening^2)^(3/2).
+struct AttractorDesc {
+    Vec3d center{0.0, 0.0, 0.0};  // m
+    double strength = 1.0;        // m^3/s^2 (G M); negative repels
+    double softening = 0.1;       // m, > 0
+};
+
+using ForceDesc =
+    std::variant<GravityDesc, DragDesc, MagneticDesc, VortexDesc, TornadoDesc, AttractorDesc>;
+
+/// A wall: the half space (x - point) . normal >= 0 is free, the other side is solid.
+struct PlaneDesc {
+    Vec3d point{0.0, 0.0, 0.0};
+    Vec3d normal{0.0, 1.0, 0.0};  // normalised when built; non-zero
+    double restitution = 0.5;     // k_r in [0, 1]: V' = V_T - k_r V_N
+    double friction = 0.0;        // k_f >= 0, Coulomb coefficient
+};
+
+enum class EmitterShape {
+    Point,          // at position
+    Sphere,         // uniformly inside a ball of radius about position
+    SphereSurface,  // uniformly on a sphere of radius about position
+    Disc,           // uniformly on a disc of radius about position, normal to direction
+    Cone,           // at position (the apex); velocities within spread of direction
+    Box,            // uniformly inside position +- half_extents
+};
+
+struct Range {
+    double min = 0.0;
+    double max = 0.0;
+};
+
+struct Burst {
+    double time = 0.0;        // s, simulated time at which the burst fires
+    std::uint32_t count = 0;  // particles
+};
+
+/// Spawns particles. Every random choice is counter_hash(seed, emitter index, spawn index, draw),
+/// so the k-th particle of an emitter is the same whatever the step size or frame rate.
+/// Velocities point within `spread` of `direction` (uniform over the spherical cap), for every
+/// shape; speed, lifetime, mass and charge are uniform in their ranges.
+struct EmitterDesc {
+    EmitterShape shape = EmitterShape::Point;
+    Vec3d position{0.0, 0.0, 0.0};         // m, centre (apex for a cone)
+    Vec3d direction{0.0, 1.0, 0.0};        // normalised when built; non-zero
+    double radius = 0.0;                   // m, for sphere, sphere surface and disc
+    Vec3d half_extents{0.5, 0.5, 0.5};     // m, for box
+    double spread = 0.0;                   // rad in [0, pi], half-angle of the velocity cone
+    double rate = 0.0;                     // particles/s, >= 0; the fraction carries between steps
+    std::vector<Burst> bursts;             // extra particles at given times
+    double start = 0.0;                    // s, emission begins
+    double stop = kInfinity;               // s, emission ends
+    Range speed{1.0, 1.0};                 // m/s
+    Range lifetime{kInfinity, kInfinity};  // s; infinite: the particle never dies
+    Range mass{1.0, 1.0};                  // kg, > 0
+    Range charge{0.0, 0.0};                // C
+};
+
+struct WorldSettings {
+    double dt = 1.0 / 240.0;  // s, fixed step, > 0
+    Integrator integrator = Integrator::Auto;
+    std::uint64_t seed = 1;           // emitter randomness
+    std::uint32_t max_particles = 0;  // capacity; 0: explicit + what the emitters can keep alive
+    double contact_distance = 1e-6;   // m: |(x - p) . n| below this counts as touching a wall
+    double contact_speed = 1e-3;      // m/s: |n . v| below this counts as resting on a wall
+    int cg_max_iterations = 500;      // implicit Euler: conjugate-gradient iteration cap
+    double cg_tolerance = 1e-12;      // implicit Euler: relative residual at which CG stops
+};
+
+struct WorldDesc {
+    WorldSettings settings;
+    std::vector<ParticleDesc> particles;
+    std::vector<SpringDesc> springs;
+    std::vector<ForceDesc> forces;
+    std::vector<PlaneDesc> planes;
+    std::vector<EmitterDesc> emitters;
+};
+
+}  // namespace gust

@@ -1,0 +1,24 @@
+// gust: the command-line front end (DESIGN.md, "The command-line contract").
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <functional>
+
+#include "game/commands.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"gust: a particle-dynamics engine and headless game-loop demo"};
+    app.require_subcommand(1);
+    std::function<int()> run;
+    gust::game::register_simulate(app, run);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return gust::game::kExitBadInput;
+    }
+    return run ? run() : gust::game::kExitBadInput;
+}
