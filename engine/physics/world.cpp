@@ -417,18 +417,19 @@ public:
     explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
     template <typename V>
     void put(const V& v) {
-        const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-        out_.insert(out_.end(), p, p + sizeof(V));
+        append(&v, sizeof(V));
     }
     template <typename V>
     void put_array(const std::vector<V>& a, std::size_t n) {
-        if (a.empty())
-            return;
-        const auto* p = reinterpret_cast<const std::uint8_t*>(a.data());
-        out_.insert(out_.end(), p, p + n * sizeof(V));
+        if (!a.empty()) append(a.data(), n * sizeof(V));
     }
 
 private:
+    void append(const void* data, std::size_t size) {
+        const std::size_t at = out_.size();
+        out_.resize(at + size);
+        std::memcpy(out_.data() + at, data, size);
+    }
     std::vector<std::uint8_t>& out_;
 };
 
