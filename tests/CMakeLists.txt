@@ -10,3 +10,4 @@ function(gust_add_test_executable name label)
 endfunction()
 
 add_subdirectory(physics)
+add_subdirectory(install)

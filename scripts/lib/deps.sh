@@ -1,0 +1,37 @@
+# Installs the Debian packages gust needs, only those missing (a second run installs nothing).
+# Sourced by scripts/test and scripts/demo. GUST_DEPS selects the set: "physics" (no GL at all)
+# or "all" (the default).
+
+gust_packages_physics=(
+  cmake ninja-build g++ pkg-config
+  libtomlplusplus-dev libcli11-dev catch2
+)
+gust_packages_render=(
+  libglm-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+  libosmesa6 libsdl2-dev libdeflate-dev
+)
+gust_packages_bench=(
+  libbenchmark-dev libboost-dev gnuplot-nox
+)
+
+gust_install_deps() {
+  local want=("${gust_packages_physics[@]}")
+  if [ "${GUST_DEPS:-all}" = all ]; then
+    want+=("${gust_packages_render[@]}" "${gust_packages_bench[@]}")
+  fi
+  local missing=()
+  local p
+  for p in "${want[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+      missing+=("$p")
+    fi
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    return 0
+  fi
+  echo "scripts: installing missing Debian packages: ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -ne 0 ] && sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
