@@ -1,0 +1,114 @@
+// SceneDesc: a scene file as plain data. The physics part is a gust::WorldDesc that World<T>
+// is built from; the camera and the look are for the renderer; `source` remembers where in the
+// file every table and key was, so later checks (and the programs that use a scene) can point
+// at the line that caused them. docs/scene-format.md documents every key.
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/core/vec3.h"
+#include "engine/physics/world_desc.h"
+#include "engine/scene/diagnostic.h"
+
+namespace gust::scene {
+
+/// The [camera] table. Angles are in degrees, as in the file.
+struct CameraDesc {
+    Vec3d position{0.0, 2.0, 8.0};  // m, the eye
+    Vec3d target{0.0, 1.0, 0.0};    // m, the point looked at; != position
+    Vec3d up{0.0, 1.0, 0.0};        // direction, not parallel to target - position
+    double fov = 45.0;              // degrees in (0, 180), vertical field of view
+    /// deg/s: the eye turns about the vertical line (parallel to +Y) through the target, by
+    /// orbit * t at simulated time t, counter-clockwise seen from above (right-handed about +Y).
+    double orbit = 0.0;
+    double near = 0.05;  // m, > 0: near clipping distance
+    double far = 500.0;  // m, > near: far clipping distance
+};
+
+/// A colour with straight (not premultiplied) alpha, each channel in [0, 1].
+struct Rgba {
+    double r = 1.0;
+    double g = 1.0;
+    double b = 1.0;
+    double a = 1.0;
+    friend bool operator==(const Rgba&, const Rgba&) = default;
+};
+
+/// One stop of a colour gradient: the colour at parameter t (see RenderDesc::color_by).
+struct ColorStop {
+    double t = 0.0;
+    Rgba color;
+    friend bool operator==(const ColorStop&, const ColorStop&) = default;
+};
+
+enum class BlendMode {
+    Additive,  // sparks, water, plasma: colours add up, order does not matter
+    Alpha,     // smoke, dust: "over" blending, drawn back to front
+};
+
+enum class ColorBy {
+    Age,    // t = age / lifetime in [0, 1] (0 for particles that never die)
+    Speed,  // t = |v| in m/s
+};
+
+/// The [render] table: how the particles, walls and springs look.
+struct RenderDesc {
+    Rgba background{0.02, 0.02, 0.03, 1.0};
+    BlendMode blend = BlendMode::Additive;
+    double size_start = 0.05;  // m, > 0: particle diameter at birth
+    double size_end = 0.05;    // m, > 0: at the end of its life (linear in age / lifetime)
+    ColorBy color_by = ColorBy::Age;
+    /// At least one stop, t non-decreasing; the colour is linear between stops and clamped to
+    /// the first and last outside them.
+    std::vector<ColorStop> gradient{ColorStop{0.0, Rgba{1.0, 1.0, 1.0, 1.0}}};
+    Rgba plane_color{0.35, 0.37, 0.40, 1.0};
+    double plane_size = 10.0;   // m, >= 0: half-width of the square drawn for each plane; 0 hides
+    double grid_spacing = 1.0;  // m, >= 0: grid lines on the planes; 0: no grid
+    Rgba spring_color{0.85, 0.85, 0.85, 1.0};
+};
+
+/// Where one table of the file and each of its keys are.
+struct TableSource {
+    struct Key {
+        Location key;    // the key's first character
+        Location value;  // the value's first character
+    };
+    Location table;  // the [header] or [[header]] line, or the { of an inline table
+    std::map<std::string, Key, std::less<>> keys;
+
+    /// Where `name` was written, or the table's location when the file leaves it out.
+    Location key(std::string_view name) const;
+    /// Where the value of `name` starts, or the table's location when the file leaves it out.
+    Location value(std::string_view name) const;
+    bool has(std::string_view name) const { return keys.find(name) != keys.end(); }
+};
+
+/// The side table of locations, parallel to the descriptions: particles[i] is where
+/// world.particles[i] came from, and so on.
+struct SceneSource {
+    std::string path;  // as given to load_scene / parse_scene
+    TableSource simulation;
+    TableSource camera;
+    TableSource render;
+    std::vector<TableSource> particles;
+    std::vector<TableSource> springs;
+    std::vector<TableSource> forces;
+    std::vector<TableSource> planes;
+    std::vector<TableSource> emitters;
+};
+
+struct SceneDesc {
+    WorldDesc world;
+    CameraDesc camera;
+    RenderDesc look;
+    /// s, > 0: how long the scene is meant to run ([simulation] duration); `gust simulate`
+    /// runs this long when given neither --steps nor --duration.
+    double duration = 10.0;
+    SceneSource source;
+    std::vector<Diagnostic> warnings;  // in file order
+};
+
+}  // namespace gust::scene

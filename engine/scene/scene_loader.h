@@ -1,0 +1,49 @@
+// Loading scene files: TOML text -> SceneDesc, or the located errors that say why not.
+//
+//   auto result = gust::scene::load_scene("assets/scenes/fountain.toml");
+//   if (!result) {
+//       for (const auto& e : result.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
+//       return 2;
+//   }
+//   gust::World<double> world(result.scene->world);
+//
+// Every check that can be made without running the simulation is made here, so a World built
+// from a loaded scene never trips an assertion. The keys are documented in docs/scene-format.md.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/physics/integrator.h"
+#include "engine/scene/diagnostic.h"
+#include "engine/scene/scene_desc.h"
+
+namespace gust::scene {
+
+/// Values that replace the file's (command-line overrides). They are applied before the checks
+/// that depend on them, so the stiff-spring warning is about the settings that will be used.
+/// The caller validates them (dt > 0 and finite).
+struct LoadOptions {
+    std::optional<double> dt;              // s, replaces [simulation] dt
+    std::optional<Integrator> integrator;  // replaces [simulation] integrator
+    std::optional<std::uint64_t> seed;     // replaces [simulation] seed
+};
+
+struct LoadResult {
+    std::optional<SceneDesc> scene;  // set when there are no errors
+    std::vector<Diagnostic> errors;  // in file order; empty when scene is set
+
+    explicit operator bool() const { return scene.has_value(); }
+};
+
+/// Reads and parses the file at `path`. A file that cannot be read is one error at 1:1.
+LoadResult load_scene(const std::string& path, const LoadOptions& options = {});
+
+/// Parses scene text; `path` is only used in the diagnostics and in SceneSource::path.
+LoadResult parse_scene(std::string_view text, const std::string& path,
+                       const LoadOptions& options = {});
+
+}  // namespace gust::scene

@@ -1,0 +1,216 @@
+#include "engine/scene/scene_writer.h"
+
+#include <initializer_list>
+#include <numbers>
+#include <variant>
+
+#include "engine/scene/toml_reader.h"
+
+namespace gust::scene {
+namespace {
+
+constexpr const char* kShapeNames[] = {"point", "sphere", "sphere_surface", "disc", "cone", "box"};
+
+/// A TOML float: the shortest round-trip text, with ".0" where it would read as an integer.
+std::string number(double value) {
+    std::string text = format_number(value);
+    if (text.find_first_of(".eEn") == std::string::npos)
+        text += ".0";
+    return text;
+}
+
+/// "[a, b, ...]". Built by appending: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+std::string list(std::initializer_list<std::string> items) {
+    std::string text(1, '[');
+    for (const std::string& item : items) {
+        if (text.size() > 1)
+            text.append(", ");
+        text.append(item);
+    }
+    text.push_back(']');
+    return text;
+}
+
+std::string vec(const Vec3d& v) {
+    return list({number(v.x), number(v.y), number(v.z)});
+}
+
+std::string color(const Rgba& c) {
+    return list({number(c.r), number(c.g), number(c.b), number(c.a)});
+}
+
+std::string range(const Range& r) {
+    return list({number(r.min), number(r.max)});
+}
+
+std::string quoted(std::string_view text) {
+    std::string out(1, '"');
+    out.append(text);
+    out.push_back('"');
+    return out;
+}
+
+class Writer {
+public:
+    void table(const char* header) {
+        if (!out_.empty())
+            out_.push_back('\n');
+        out_.append(header);
+        out_.push_back('\n');
+    }
+    void key(const char* name, const std::string& value) {
+        out_ += name;
+        out_ += " = ";
+        out_ += value;
+        out_ += '\n';
+    }
+    std::string take() { return std::move(out_); }
+
+private:
+    std::string out_;
+};
+
+void write_vortex(Writer& w, const VortexDesc& v) {
+    w.key("center", vec(v.center));
+    w.key("axis", vec(v.axis));
+    w.key("magnitude", number(v.magnitude));
+    w.key("tightness", number(v.tightness));
+    w.key("core_radius", number(v.core_radius));
+    w.key("coupling", number(v.coupling));
+}
+
+}  // namespace
+
+std::string format_scene(const SceneDesc& scene) {
+    Writer w;
+    const WorldDesc& world = scene.world;
+    const WorldSettings& s = world.settings;
+    w.table("[simulation]");
+    w.key("dt", number(s.dt));
+    w.key("integrator", quoted(integrator_name(s.integrator)));
+    w.key("seed", std::to_string(s.seed));
+    w.key("max_particles", std::to_string(s.max_particles));
+    w.key("duration", number(scene.duration));
+    w.key("contact_distance", number(s.contact_distance));
+    w.key("contact_speed", number(s.contact_speed));
+    w.key("cg_max_iterations", std::to_string(s.cg_max_iterations));
+    w.key("cg_tolerance", number(s.cg_tolerance));
+
+    for (const ParticleDesc& p : world.particles) {
+        w.table("[[particles]]");
+        w.key("position", vec(p.position));
+        w.key("velocity", vec(p.velocity));
+        w.key("mass", number(p.mass));
+        w.key("charge", number(p.charge));
+        w.key("pinned", p.pinned ? "true" : "false");
+    }
+    for (const SpringDesc& sp : world.springs) {
+        w.table("[[springs]]");
+        w.key("a", std::to_string(sp.a));
+        w.key("b", std::to_string(sp.b));
+        w.key("stiffness", number(sp.stiffness));
+        w.key("damping", number(sp.damping));
+        if (sp.rest_length >= 0.0)
+            w.key("rest_length", number(sp.rest_length));
+    }
+    for (const ForceDesc& force : world.forces) {
+        w.table("[[forces]]");
+        std::visit(
+            [&w](const auto& f) {
+                using F = std::decay_t<decltype(f)>;
+                if constexpr (std::is_same_v<F, GravityDesc>) {
+                    w.key("type", quoted("gravity"));
+                    w.key("acceleration", vec(f.acceleration));
+                } else if constexpr (std::is_same_v<F, DragDesc>) {
+                    w.key("type", quoted("drag"));
+                    w.key("coefficient", number(f.coefficient));
+                } else if constexpr (std::is_same_v<F, MagneticDesc>) {
+                    w.key("type", quoted("magnetic"));
+                    w.key("field", vec(f.field));
+                } else if constexpr (std::is_same_v<F, VortexDesc>) {
+                    w.key("type", quoted("vortex"));
+                    write_vortex(w, f);
+                } else if constexpr (std::is_same_v<F, TornadoDesc>) {
+                    w.key("type", quoted("tornado"));
+                    write_vortex(w, f.vortex);
+                    w.key("lift", number(f.lift));
+                    w.key("lift_radius", number(f.lift_radius));
+                    w.key("inflow", number(f.inflow));
+                } else if constexpr (std::is_same_v<F, AttractorDesc>) {
+                    w.key("type", quoted("attractor"));
+                    w.key("center", vec(f.center));
+                    w.key("strength", number(f.strength));
+                    w.key("softening", number(f.softening));
+                }
+            },
+            force);
+    }
+    for (const PlaneDesc& p : world.planes) {
+        w.table("[[planes]]");
+        w.key("point", vec(p.point));
+        w.key("normal", vec(p.normal));
+        w.key("restitution", number(p.restitution));
+        w.key("friction", number(p.friction));
+    }
+    for (const EmitterDesc& e : world.emitters) {
+        w.table("[[emitters]]");
+        w.key("shape", quoted(kShapeNames[static_cast<int>(e.shape)]));
+        w.key("position", vec(e.position));
+        w.key("direction", vec(e.direction));
+        w.key("radius", number(e.radius));
+        w.key("half_extents", vec(e.half_extents));
+        w.key("spread", number(e.spread * (180.0 / std::numbers::pi)));
+        w.key("rate", number(e.rate));
+        std::string bursts(1, '[');
+        for (std::size_t i = 0; i < e.bursts.size(); ++i) {
+            if (i > 0)
+                bursts.append(", ");
+            bursts.append("{ time = ").append(number(e.bursts[i].time));
+            bursts.append(", count = ").append(std::to_string(e.bursts[i].count)).append(" }");
+        }
+        bursts.push_back(']');
+        w.key("bursts", bursts);
+        w.key("start", number(e.start));
+        if (e.stop != kInfinity)
+            w.key("stop", number(e.stop));
+        w.key("speed", range(e.speed));
+        if (e.lifetime.max != kInfinity)
+            w.key("lifetime", range(e.lifetime));
+        w.key("mass", range(e.mass));
+        w.key("charge", range(e.charge));
+    }
+
+    const CameraDesc& c = scene.camera;
+    w.table("[camera]");
+    w.key("position", vec(c.position));
+    w.key("target", vec(c.target));
+    w.key("up", vec(c.up));
+    w.key("fov", number(c.fov));
+    w.key("orbit", number(c.orbit));
+    w.key("near", number(c.near));
+    w.key("far", number(c.far));
+
+    const RenderDesc& r = scene.look;
+    w.table("[render]");
+    w.key("background", color(r.background));
+    w.key("blend", quoted(r.blend == BlendMode::Additive ? "additive" : "alpha"));
+    w.key("particle_size", list({number(r.size_start), number(r.size_end)}));
+    w.key("color_by", quoted(r.color_by == ColorBy::Age ? "age" : "speed"));
+    std::string gradient(1, '[');
+    for (std::size_t i = 0; i < r.gradient.size(); ++i) {
+        const ColorStop& stop = r.gradient[i];
+        if (i > 0)
+            gradient.append(", ");
+        gradient.append(list({number(stop.t), number(stop.color.r), number(stop.color.g),
+                              number(stop.color.b), number(stop.color.a)}));
+    }
+    gradient.push_back(']');
+    w.key("gradient", gradient);
+    w.key("plane_color", color(r.plane_color));
+    w.key("plane_size", number(r.plane_size));
+    w.key("grid_spacing", number(r.grid_spacing));
+    w.key("spring_color", color(r.spring_color));
+    return w.take();
+}
+
+}  // namespace gust::scene

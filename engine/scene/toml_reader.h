@@ -1,0 +1,126 @@
+// Internal to gust::scene: typed, located, checked reads of TOML values into descriptions.
+//
+// A TableReader wraps one table of the file. When made, it records where every key is (into a
+// TableSource) and reports the keys it does not know, with a "did you mean" hint. Each read
+// checks the type, finiteness and bounds of one value and reports what is wrong at the value's
+// own line and column; it returns false (and leaves the output as it was) when the key is
+// absent or wrong, so parsing goes on and the file's other errors are reported too.
+#pragma once
+
+#include <toml++/toml.h>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/core/vec3.h"
+#include "engine/physics/world_desc.h"
+#include "engine/scene/diagnostic.h"
+#include "engine/scene/scene_desc.h"
+
+namespace gust::scene {
+
+/// Collects the diagnostics of one parse.
+class DiagnosticSink {
+public:
+    explicit DiagnosticSink(std::string path) : path_(std::move(path)) {}
+
+    void error(Location where, std::string message);
+    void warning(Location where, std::string message);
+
+    const std::string& path() const { return path_; }
+    bool has_errors() const { return !errors_.empty(); }
+    /// Both lists sorted into file order (stable: equal locations keep the order reported).
+    std::vector<Diagnostic> take_errors();
+    std::vector<Diagnostic> take_warnings();
+
+private:
+    std::string path_;
+    std::vector<Diagnostic> errors_;
+    std::vector<Diagnostic> warnings_;
+};
+
+/// An interval a number must lie in; prints as "> 0", ">= 0", "in [0, 1]", ...
+struct Bound {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    bool lo_open = false;
+    bool hi_open = false;
+
+    bool contains(double v) const;
+    std::string describe() const;
+};
+
+inline constexpr Bound kAnyNumber{};
+inline constexpr Bound kPositive{0.0, std::numeric_limits<double>::infinity(), true, false};
+inline constexpr Bound kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
+inline constexpr Bound kUnitInterval{0.0, 1.0, false, false};
+
+Location location_of(const toml::source_region& region);
+/// "a string", "an integer", "a floating-point number", ...
+std::string describe_type(const toml::node& node);
+/// The shortest decimal text that reads back as `value`.
+std::string format_number(double value);
+/// 'a', 'b' or 'c' (for "valid ones are" lists).
+std::string quoted_list(std::span<const std::string_view> names);
+
+class TableReader {
+public:
+    /// `name` is how messages call the table ("[simulation]", "[[particles]]").
+    /// `keys` lists the keys it may hold. `source` may be null (tables that are not recorded).
+    TableReader(DiagnosticSink& sink, const toml::table& table, std::string name,
+                std::span<const std::string_view> keys, TableSource* source);
+
+    const toml::table& table() const { return table_; }
+    Location table_location() const { return location_of(table_.source()); }
+    /// nullptr when the key is absent.
+    const toml::node* get(std::string_view key) const { return table_.get(key); }
+    bool has(std::string_view key) const { return get(key) != nullptr; }
+    Location key_location(std::string_view key) const;
+    Location value_location(std::string_view key) const;
+
+    /// Reports a missing required key at the table's location; true when present.
+    bool require(std::string_view key);
+
+    bool number(std::string_view key, double& out, const Bound& bound = kAnyNumber);
+    /// An integer (not a float) in [lo, hi].
+    bool integer(std::string_view key, std::uint64_t& out, std::uint64_t lo, std::uint64_t hi);
+    bool boolean(std::string_view key, bool& out);
+    bool string(std::string_view key, std::string& out);
+    /// One of `choices`; an unknown one is reported with the valid ones and a hint. `noun` names
+    /// the thing in the message ("unknown force type 'x'"); empty: the key.
+    bool choice(std::string_view key, std::span<const std::string_view> choices, std::size_t& out,
+                std::string_view noun = {});
+    /// [x, y, z]; with `nonzero`, the zero vector is an error too.
+    bool vec3(std::string_view key, Vec3d& out, bool nonzero = false,
+              const Bound& component_bound = kAnyNumber);
+    /// A number (both the same) or an array of two, both in `bound`; `form` shows the array in
+    /// messages ("[start, end]").
+    bool pair(std::string_view key, double& first, double& second, const Bound& bound,
+              std::string_view form);
+    /// A number (min = max) or [min, max] with min <= max, both in `bound`.
+    bool range(std::string_view key, Range& out, const Bound& bound);
+    /// [r, g, b] or [r, g, b, a], each in [0, 1]; a defaults to 1.
+    bool color(std::string_view key, Rgba& out);
+    /// An array whose elements are all tables (also written as [[name.key]]).
+    const toml::array* table_array(std::string_view key);
+    /// A non-empty array of arrays of `columns.size()` numbers each, column i in columns[i];
+    /// `row_form` shows a row in messages ("[t, r, g, b, a]").
+    bool number_rows(std::string_view key, std::span<const Bound> columns,
+                     std::string_view row_form, std::vector<std::vector<double>>& out);
+
+    DiagnosticSink& sink() { return sink_; }
+    const std::string& name() const { return name_; }
+
+private:
+    bool read_number_node(const toml::node& node, const std::string& what, double& out);
+    bool check_bound(Location where, const std::string& what, double value, const Bound& bound);
+
+    DiagnosticSink& sink_;
+    const toml::table& table_;
+    std::string name_;
+};
+
+}  // namespace gust::scene

@@ -1,0 +1,324 @@
+// `gust simulate`: physics only, no GL context (DESIGN.md, "The command-line contract").
+//
+//   gust simulate SCENE.toml [--steps N | --duration T] [--dt H] [--integrator NAME]
+//                [--precision double|float] [--dump FILE.csv] [--energy FILE.csv] [--verbose]
+//
+// Exit codes: 0 done; 1 an output file could not be written; 2 bad scene or usage (located
+// errors on stderr, nothing written); 3 the state became non-finite (step, particle and
+// quantity named; nothing written). Output files are written under a temporary name next to
+// the final one and renamed when the run has succeeded, so a file that exists is whole.
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/fp_env.h"
+#include "engine/physics/world.h"
+#include "engine/scene/scene_loader.h"
+#include "game/commands.h"
+
+namespace gust::game {
+namespace {
+
+struct SimulateOptions {
+    std::string scene;
+    std::string steps;  // parsed here: CLI11 2.1 reads "-4" as 2^64 - 4 and "010" as octal
+    double duration = 0.0;
+    double dt = 0.0;
+    std::string integrator;
+    std::string precision = "double";
+    std::string dump;
+    std::string energy;
+    bool verbose = false;
+    // Which of the optional ones were given.
+    bool has_steps = false;
+    bool has_duration = false;
+    bool has_dt = false;
+    bool has_integrator = false;
+};
+
+void error(const std::string& message) {
+    std::fprintf(stderr, "gust simulate: error: %s\n", message.c_str());
+}
+
+std::string shortest(double value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", value);
+    return buffer;
+}
+
+/// A file written under a temporary name in the same directory and renamed into place by
+/// commit(); removed when dropped uncommitted. Nothing half-written is ever seen at `path`.
+class AtomicFile {
+public:
+    /// Empty path: no file (every call is a no-op).
+    explicit AtomicFile(std::string path) : path_(std::move(path)) {}
+    ~AtomicFile() {
+        if (file_ != nullptr)
+            std::fclose(file_);
+        if (!temp_.empty())
+            std::remove(temp_.c_str());
+    }
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    bool wanted() const { return !path_.empty(); }
+    std::FILE* get() const { return file_; }
+
+    /// Opens the temporary file; on failure prints the reason and returns false.
+    bool open() {
+        if (!wanted())
+            return true;
+        temp_ = path_ + ".tmp-" + std::to_string(::getpid());
+        file_ = std::fopen(temp_.c_str(), "wb");
+        if (file_ == nullptr) {
+            error("cannot write '" + path_ + "': " + std::strerror(errno));
+            temp_.clear();
+            return false;
+        }
+        return true;
+    }
+
+    /// Flushes, closes and renames into place; on failure prints the reason and returns false.
+    bool commit() {
+        if (!wanted())
+            return true;
+        const bool written = std::fflush(file_) == 0 && !std::ferror(file_);
+        const int write_errno = errno;
+        const bool closed = std::fclose(file_) == 0;
+        file_ = nullptr;
+        if (!written || !closed) {
+            error("cannot write '" + path_ + "': " + std::strerror(write_errno));
+            return false;
+        }
+        if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+            error("cannot rename '" + temp_ + "' to '" + path_ + "': " + std::strerror(errno));
+            return false;
+        }
+        temp_.clear();
+        return true;
+    }
+
+private:
+    std::string path_;
+    std::string temp_;
+    std::FILE* file_ = nullptr;
+};
+
+/// The number of steps that covers `duration`: the smallest N with N dt >= T, where an N dt
+/// within 1e-9 relative of T counts as reaching it (so 1 s at dt = 0.01 s is 100 steps, not
+/// 101 because 0.01 is not exact in binary).
+std::uint64_t steps_for(double duration, double dt) {
+    const double n = duration / dt;
+    const double nearest = std::round(n);
+    if (std::abs(n - nearest) <= 1e-9 * std::max(1.0, nearest)) {
+        return static_cast<std::uint64_t>(nearest);
+    }
+    return static_cast<std::uint64_t>(std::ceil(n));
+}
+
+void write_energy_row(std::FILE* file, std::uint64_t step, double t, const Energy& e) {
+    std::fprintf(file, "%llu,%.17g,%.17g,%.17g,%.17g\n", static_cast<unsigned long long>(step), t,
+                 e.kinetic, e.potential, e.total());
+}
+
+/// The final state, one row a live particle in id order, with round-trip precision for T.
+template <typename T>
+void write_dump(std::FILE* file, const World<T>& world) {
+    const ParticleStore<T>& p = world.particles();
+    std::vector<std::size_t> order(p.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    const char* row = sizeof(T) == sizeof(float) ? "%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n"
+                                                 : "%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n";
+    std::fputs("id,x,y,z,vx,vy,vz\n", file);
+    for (std::size_t i : order) {
+        std::fprintf(file, row, static_cast<unsigned>(p.id[i]), double(p.x[i]), double(p.y[i]),
+                     double(p.z[i]), double(p.vx[i]), double(p.vy[i]), double(p.vz[i]));
+    }
+}
+
+template <typename T>
+int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const SimulateOptions& o) {
+    World<T> world(scene.world);
+    if (o.verbose)
+        std::fputs(world.plan().describe().c_str(), stderr);
+
+    AtomicFile dump(o.dump);
+    AtomicFile energy(o.energy);
+    if (!dump.open() || !energy.open())
+        return kExitFailure;
+    if (energy.wanted()) {
+        std::fputs("step,t,kinetic,potential,total\n", energy.get());
+        write_energy_row(energy.get(), 0, world.time(), world.energy());
+    }
+
+    const auto start = std::chrono::steady_clock::now();
+    bool capacity_warned = false;
+    {
+        DenormalFlushGuard flush;
+        for (std::uint64_t i = 0; i < steps; ++i) {
+            const StepStatus status = world.step();
+            if (status == StepStatus::NonFinite) {
+                const Failure& f = world.failure();
+                char where[64];
+                std::snprintf(where, sizeof where, "%.9g", double(f.step) * world.settings().dt);
+                error("the simulation became unstable at step " + std::to_string(f.step) +
+                      " (t = " + where + " s): particle " + std::to_string(f.particle_id) +
+                      " has a non-finite " + f.quantity +
+                      "; try a smaller --dt or --integrator implicit_euler (nothing written)");
+                return kExitUnstable;
+            }
+            if (status == StepStatus::CapacityReached && !capacity_warned) {
+                capacity_warned = true;
+                std::fprintf(stderr,
+                             "gust simulate: warning: the particle capacity (%zu) is full at "
+                             "step %llu: spawns are dropped from now on (raise [simulation] "
+                             "max_particles)\n",
+                             world.particles().capacity(),
+                             static_cast<unsigned long long>(world.steps()));
+            }
+            if (energy.wanted()) {
+                write_energy_row(energy.get(), world.steps(), world.time(), world.energy());
+            }
+        }
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    if (dump.wanted())
+        write_dump(dump.get(), world);
+    if (!dump.commit() || !energy.commit())
+        return kExitFailure;
+
+    std::string dropped;
+    if (world.dropped_spawns() > 0) {
+        dropped = ", " + std::to_string(world.dropped_spawns()) + " spawns dropped";
+    }
+    std::fprintf(stderr,
+                 "gust simulate: %llu steps (t = %.6g s, dt = %.6g s, %s, %s), %zu particles%s, "
+                 "%.3f s wall (%.0f steps/s)\n",
+                 static_cast<unsigned long long>(world.steps()), world.time(), world.settings().dt,
+                 std::string(integrator_name(world.plan().integrator)).c_str(),
+                 sizeof(T) == sizeof(float) ? "float" : "double", world.size(), dropped.c_str(),
+                 wall, wall > 0.0 ? double(world.steps()) / wall : 0.0);
+    return kExitOk;
+}
+
+/// A decimal whole number, digits only.
+std::optional<std::uint64_t> parse_count(const std::string& text) {
+    std::uint64_t value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc() || ptr != end)
+        return std::nullopt;
+    return value;
+}
+
+int simulate(const SimulateOptions& o) {
+    std::uint64_t steps_given = 0;
+    if (o.has_steps) {
+        const auto count = parse_count(o.steps);
+        if (!count) {
+            error("--steps must be a whole number >= 0, got '" + o.steps + "'");
+            return kExitBadInput;
+        }
+        steps_given = *count;
+    }
+    scene::LoadOptions load;
+    if (o.has_dt) {
+        if (!(o.dt > 0.0) || !std::isfinite(o.dt)) {
+            error("--dt must be a positive, finite number of seconds, got " + shortest(o.dt));
+            return kExitBadInput;
+        }
+        load.dt = o.dt;
+    }
+    if (o.has_integrator) {
+        load.integrator = parse_integrator(o.integrator);
+        if (!load.integrator) {
+            std::string valid;
+            for (std::string_view name : integrator_names()) {
+                valid += valid.empty() ? "" : ", ";
+                valid += name;
+            }
+            error("unknown integrator '" + o.integrator + "' (valid: " + valid + ")");
+            return kExitBadInput;
+        }
+    }
+    if (o.has_duration && !(o.duration >= 0.0 && std::isfinite(o.duration))) {
+        error("--duration must be a finite number of seconds >= 0, got " + shortest(o.duration));
+        return kExitBadInput;
+    }
+
+    scene::LoadResult loaded = scene::load_scene(o.scene, load);
+    if (!loaded) {
+        for (const scene::Diagnostic& d : loaded.errors) {
+            std::fprintf(stderr, "%s\n", d.to_string().c_str());
+        }
+        return kExitBadInput;
+    }
+    const scene::SceneDesc& scene = *loaded.scene;
+    for (const scene::Diagnostic& d : scene.warnings) {
+        std::fprintf(stderr, "%s\n", d.to_string().c_str());
+    }
+    const double dt = scene.world.settings.dt;
+    const std::uint64_t steps = o.has_steps      ? steps_given
+                                : o.has_duration ? steps_for(o.duration, dt)
+                                                 : steps_for(scene.duration, dt);
+    try {
+        return o.precision == "float" ? run_world<float>(scene, steps, o)
+                                      : run_world<double>(scene, steps, o);
+    } catch (const std::bad_alloc&) {
+        error("out of memory building the world (lower [simulation] max_particles)");
+        return kExitFailure;
+    }
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app, std::function<int()>& run) {
+    auto options = std::make_shared<SimulateOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "simulate", "Run the physics of a scene with no GL context; write its state and energy");
+    sub->add_option("scene", options->scene, "Scene file (TOML, docs/scene-format.md)")->required();
+    CLI::Option* steps =
+        sub->add_option("--steps", options->steps, "Number of fixed steps to run (N >= 0)");
+    CLI::Option* duration =
+        sub->add_option("--duration", options->duration,
+                        "Simulated seconds to run (default: the scene's [simulation] duration)");
+    steps->excludes(duration);
+    CLI::Option* dt =
+        sub->add_option("--dt", options->dt, "Fixed step in seconds (overrides the scene)");
+    CLI::Option* integrator = sub->add_option(
+        "--integrator", options->integrator,
+        "euler, symplectic_euler, midpoint, rk4, verlet, boris, implicit_euler or auto "
+        "(overrides the scene)");
+    sub->add_option("--precision", options->precision, "Scalar type of the simulation")
+        ->check(CLI::IsMember({"double", "float"}));
+    sub->add_option("--dump", options->dump,
+                    "Write the final state: id,x,y,z,vx,vy,vz, one row a particle in id order");
+    sub->add_option("--energy", options->energy,
+                    "Write step,t,kinetic,potential,total for step 0 and every step after");
+    sub->add_flag("--verbose", options->verbose, "Print the step plan to stderr");
+    sub->callback([options, steps, duration, dt, integrator, &run] {
+        options->has_steps = steps->count() > 0;
+        options->has_duration = duration->count() > 0;
+        options->has_dt = dt->count() > 0;
+        options->has_integrator = integrator->count() > 0;
+        run = [options] { return simulate(*options); };
+    });
+}
+
+}  // namespace gust::game
