@@ -1,0 +1,146 @@
+#include "engine/render/png_io.h"
+
+#include <libdeflate.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <system_error>
+
+namespace {
+
+// libdeflate level 1: the fastest; see png_io.h for the measurement.
+constexpr int kDeflateLevel = 1;
+
+// stb_image_write's zlib hook: zlib-format (RFC 1950) data in a malloc'ed buffer that stb
+// frees. `quality` is stb's global compression level, which this hook does not use. A
+// compressor is a few hundred kB of tables; allocating one per frame costs about 4 us, and keeps
+// the hook free of shared state, so that writer threads need no locks.
+unsigned char* gust_deflate_compress(unsigned char* data, int data_len, int* out_len,
+                                     int /*quality*/) {
+    libdeflate_compressor* compressor = libdeflate_alloc_compressor(kDeflateLevel);
+    if (compressor == nullptr) {
+        return nullptr;
+    }
+    const std::size_t bound = libdeflate_zlib_compress_bound(compressor, std::size_t(data_len));
+    auto* out = static_cast<unsigned char*>(std::malloc(bound));
+    std::size_t size = 0;
+    if (out != nullptr) {
+        size = libdeflate_zlib_compress(compressor, data, std::size_t(data_len), out, bound);
+    }
+    libdeflate_free_compressor(compressor);
+    if (size == 0) {
+        std::free(out);
+        return nullptr;
+    }
+    *out_len = int(size);
+    return out;
+}
+
+}  // namespace
+
+#define STBIW_ZLIB_COMPRESS gust_deflate_compress
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image_write.h>
+
+#define STBI_ONLY_PNG
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+
+namespace gust::render {
+
+void PngBytes::Free::operator()(std::uint8_t* p) const {
+    STBIW_FREE(p);
+}
+
+Result<PngBytes> encode_png(const Image& image) {
+    if (image.width <= 0 || image.height <= 0 || image.rgba.size() != image.byte_size()) {
+        return Result<PngBytes>::failure("cannot encode a " + std::to_string(image.width) + "x" +
+                                         std::to_string(image.height) + " image from " +
+                                         std::to_string(image.rgba.size()) + " bytes");
+    }
+    int size = 0;
+    unsigned char* png = stbi_write_png_to_mem(image.rgba.data(), image.width * 4, image.width,
+                                               image.height, 4, &size);
+    if (png == nullptr) {
+        return Result<PngBytes>::failure("PNG encoding failed (out of memory)");
+    }
+    PngBytes out;
+    out.data_.reset(png);
+    out.size_ = std::size_t(size);
+    return out;
+}
+
+Status write_file_atomically(const std::filesystem::path& path,
+                             std::span<const std::uint8_t> bytes) {
+    // Appended piecewise: "." + name + ".tmp" trips GCC 12's false -Wrestrict (bug 105329).
+    std::string temp_name = ".";
+    temp_name += path.filename().string();
+    temp_name += ".tmp";
+    const std::filesystem::path temp = path.parent_path() / temp_name;
+    auto fail = [&](const std::filesystem::path& where, const std::string& what, int err) {
+        std::error_code ignored;
+        std::filesystem::remove(temp, ignored);
+        return Status::failure(where.string() + ": error: " + what + ": " + std::strerror(err));
+    };
+    std::FILE* file = std::fopen(temp.c_str(), "wb");
+    if (file == nullptr) {
+        return fail(temp, "cannot create", errno);
+    }
+    const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), file);
+    const int write_errno = errno;
+    if (written != bytes.size()) {
+        std::fclose(file);
+        return fail(temp,
+                    "short write (" + std::to_string(written) + " of " +
+                        std::to_string(bytes.size()) + " bytes)",
+                    write_errno);
+    }
+    if (std::fflush(file) != 0) {
+        const int err = errno;
+        std::fclose(file);
+        return fail(temp, "flush failed", err);
+    }
+    if (std::fclose(file) != 0) {
+        return fail(temp, "close failed", errno);
+    }
+    if (std::rename(temp.c_str(), path.c_str()) != 0) {
+        return fail(path, "cannot rename " + temp.filename().string() + " to it", errno);
+    }
+    return {};
+}
+
+Status write_png(const std::filesystem::path& path, const Image& image) {
+    Result<PngBytes> png = encode_png(image);
+    if (!png) {
+        return Status::failure(path.string() + ": error: " + png.error());
+    }
+    return write_file_atomically(path, png->bytes());
+}
+
+Result<Image> read_png(const std::filesystem::path& path) {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) {
+        return Result<Image>::failure(path.string() +
+                                      ": error: cannot open: " + std::strerror(errno));
+    }
+    int width = 0, height = 0, channels = 0;
+    stbi_uc* pixels = stbi_load_from_file(file, &width, &height, &channels, 4);
+    std::fclose(file);
+    if (pixels == nullptr) {
+        return Result<Image>::failure(path.string() + ": error: not a readable PNG (" +
+                                      stbi_failure_reason() + ")");
+    }
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.rgba.assign(pixels, pixels + image.byte_size());
+    stbi_image_free(pixels);
+    return image;
+}
+
+}  // namespace gust::render

@@ -1,0 +1,154 @@
+#include "engine/render/png_io.h"
+
+#include <libdeflate.h>
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include <cstdio>
+#include <fstream>
+
+#include "engine/core/hash.h"
+#include "render_fixture.h"
+
+using namespace gust;
+using namespace gust::render;
+using gust::render::test::TempDir;
+
+namespace {
+
+Image noise_image(int width, int height, std::uint64_t seed) {
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.rgba.resize(image.byte_size());
+    for (std::size_t i = 0; i < image.rgba.size(); ++i) {
+        image.rgba[i] = std::uint8_t(counter_hash(seed, 0, i, 0));
+    }
+    return image;
+}
+
+std::size_t files_in(const std::filesystem::path& dir) {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) {
+        ++n;
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("a PNG written and read back equals the image, alpha included", "[png]") {
+    TempDir dir("png_round_trip");
+    for (auto [w, h] : {std::pair{1, 1}, std::pair{37, 23}, std::pair{256, 3}}) {
+        const Image image = noise_image(w, h, std::uint64_t(w * 1000 + h));
+        const auto path = dir.path() / "image.png";
+        const Status written = write_png(path, image);
+        INFO(written.error());
+        REQUIRE(written);
+        auto read = read_png(path);
+        INFO(read.error());
+        REQUIRE(read);
+        CHECK(read.value() == image);
+    }
+    CHECK(files_in(dir.path()) == 1);  // no temporary left beside it
+}
+
+TEST_CASE("encoded PNGs are strictly valid: chunk CRCs, zlib checksum, sizes", "[png]") {
+    // stb_image checks neither chunk CRCs nor the zlib Adler-32, so the round trip alone would
+    // not catch a broken stream; stricter readers would reject it.
+    const Image image = noise_image(21, 13, 3);
+    auto png = encode_png(image);
+    REQUIRE(png);
+    const auto bytes = png->bytes();
+    const unsigned char signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    REQUIRE(bytes.size() > 8);
+    CHECK(std::equal(signature, signature + 8, bytes.begin()));
+    auto be32 = [&](std::size_t at) {
+        return std::uint32_t(bytes[at]) << 24 | std::uint32_t(bytes[at + 1]) << 16 |
+               std::uint32_t(bytes[at + 2]) << 8 | std::uint32_t(bytes[at + 3]);
+    };
+    std::vector<std::uint8_t> idat;
+    std::vector<std::string> chunks;
+    std::size_t at = 8;
+    while (at + 12 <= bytes.size()) {
+        const std::uint32_t length = be32(at);
+        REQUIRE(at + 12 + length <= bytes.size());
+        const std::string type(reinterpret_cast<const char*>(&bytes[at + 4]), 4);
+        chunks.push_back(type);
+        const std::uint32_t crc = be32(at + 8 + length);
+        INFO("chunk " << type);
+        CHECK(libdeflate_crc32(0, &bytes[at + 4], length + 4) == crc);
+        if (type == "IHDR") {
+            CHECK(be32(at + 8) == 21u);
+            CHECK(be32(at + 12) == 13u);
+            CHECK(bytes[at + 16] == 8);  // bit depth
+            CHECK(bytes[at + 17] == 6);  // RGBA
+        } else if (type == "IDAT") {
+            idat.insert(idat.end(), &bytes[at + 8], &bytes[at + 8 + length]);
+        }
+        at += 12 + length;
+    }
+    CHECK(at == bytes.size());
+    REQUIRE(chunks.size() >= 3);
+    CHECK(chunks.front() == "IHDR");
+    CHECK(chunks.back() == "IEND");
+    // One filter byte and 4 bytes per pixel on every row; libdeflate checks the Adler-32.
+    std::vector<std::uint8_t> raw(13 * (1 + 21 * 4));
+    libdeflate_decompressor* d = libdeflate_alloc_decompressor();
+    std::size_t raw_size = 0;
+    const libdeflate_result result =
+        libdeflate_zlib_decompress(d, idat.data(), idat.size(), raw.data(), raw.size(), &raw_size);
+    libdeflate_free_decompressor(d);
+    CHECK(result == LIBDEFLATE_SUCCESS);
+    CHECK(raw_size == raw.size());
+}
+
+TEST_CASE("a rendered frame survives the PNG round trip", "[png]") {
+    test::RenderFixture f;
+    FrameSettings s;
+    s.width = 120;
+    s.height = 80;
+    const float positions[] = {0.0f, 1.0f, 0.0f, 0.5f, 1.5f, 0.0f};
+    const Rgba8 colour = rgba8(255, 160, 40);
+    const float size = 0.6f;
+    const Image frame = f.render(s, [&](Renderer& r) {
+        r.draw_plane({});
+        r.draw_particles({.positions = positions, .colours = {&colour, 1}, .sizes = {&size, 1}});
+    });
+    TempDir dir("png_frame");
+    REQUIRE(write_png(dir.path() / "frame.png", frame));
+    auto read = read_png(dir.path() / "frame.png");
+    REQUIRE(read);
+    CHECK(read.value() == frame);
+}
+
+TEST_CASE("reading a missing or corrupt PNG gives an error naming the file", "[png]") {
+    auto missing = read_png("/nonexistent/gust/frame.png");
+    REQUIRE_FALSE(missing);
+    CHECK_THAT(missing.error(), Catch::StartsWith("/nonexistent/gust/frame.png: error: "));
+    TempDir dir("png_corrupt");
+    const auto path = dir.path() / "bad.png";
+    std::ofstream(path) << "not a png at all";
+    auto corrupt = read_png(path);
+    REQUIRE_FALSE(corrupt);
+    CHECK_THAT(corrupt.error(), Catch::StartsWith(path.string() + ": error: not a readable PNG"));
+}
+
+TEST_CASE("writing where no file can be made fails with the path, and leaves nothing", "[png]") {
+    TempDir dir("png_unwritable");
+    const Image image = noise_image(4, 4, 1);
+    const Status no_dir = write_png(dir.path() / "missing" / "a.png", image);
+    REQUIRE_FALSE(no_dir);
+    CHECK_THAT(no_dir.error(), Catch::Contains("missing/.a.png.tmp: error: cannot create"));
+    // A directory where the file should go: the temporary is written, the rename fails.
+    std::filesystem::create_directory(dir.path() / "taken.png");
+    const Status taken = write_png(dir.path() / "taken.png", image);
+    REQUIRE_FALSE(taken);
+    CHECK_THAT(taken.error(), Catch::Contains("taken.png: error: cannot rename"));
+    CHECK(files_in(dir.path()) == 1);
+    const Status empty = write_png(dir.path() / "empty.png", Image{});
+    REQUIRE_FALSE(empty);
+    CHECK_THAT(empty.error(), Catch::Contains("cannot encode a 0x0 image"));
+}

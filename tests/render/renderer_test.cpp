@@ -1,0 +1,453 @@
+#include "engine/render/renderer.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "engine/core/hash.h"
+#include "render_fixture.h"
+
+using namespace gust;
+using namespace gust::render;
+using gust::render::test::covered_count;
+using gust::render::test::covered_fraction;
+using gust::render::test::RenderFixture;
+
+namespace {
+
+constexpr Rgba8 kBlack = rgba8(0, 0, 0);
+
+/// Looking down -z at the origin from 5 m, 45 degrees vertical field of view.
+FrameSettings front_view(int width, int height, Rgba8 clear = kBlack) {
+    FrameSettings s;
+    s.width = width;
+    s.height = height;
+    s.clear_colour = clear;
+    s.camera.position = {0.0f, 0.0f, 5.0f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.camera.fov_y_deg = 45.0f;
+    return s;
+}
+
+/// Expected sprite diameter in px for a particle of `size` m at `distance` m in front_view.
+double expected_diameter_px(int height, double size, double distance) {
+    const double focal = 1.0 / std::tan(22.5 * 3.14159265358979 / 180.0);
+    return size * 0.5 * height * focal / distance;
+}
+
+struct Centroid {
+    double x = 0.0;
+    double y = 0.0;
+};
+
+Centroid covered_centroid(const Image& image, Rgba8 background) {
+    Centroid c;
+    double n = 0.0;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            if (image.pixel(x, y) != background) {
+                c.x += x + 0.5;
+                c.y += y + 0.5;
+                n += 1.0;
+            }
+        }
+    }
+    REQUIRE(n > 0.0);
+    return {c.x / n, c.y / n};
+}
+
+bool all_opaque(const Image& image) {
+    for (std::size_t i = 3; i < image.rgba.size(); i += 4) {
+        if (image.rgba[i] != 255) {
+            return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("a cleared frame is the clear colour everywhere", "[renderer]") {
+    RenderFixture f;
+    const Rgba8 clear = rgba8(32, 64, 96);
+    const Image image = f.render(front_view(64, 48, clear), [](Renderer&) {});
+    REQUIRE(image.width == 64);
+    REQUIRE(image.height == 48);
+    REQUIRE(image.rgba.size() == 64u * 48u * 4u);
+    CHECK(covered_fraction(image, clear) == 0.0);
+}
+
+TEST_CASE("a particle is a round sprite of its perspective size in its colour", "[renderer]") {
+    RenderFixture f;
+    const float position[] = {0.0f, 0.0f, 0.0f};
+    const Rgba8 colour = rgba8(200, 100, 50);
+    const float size = 1.0f;
+    const Image image = f.render(front_view(200, 200), [&](Renderer& r) {
+        r.draw_particles({.positions = position,
+                          .colours = {&colour, 1},
+                          .sizes = {&size, 1},
+                          .softness = 0.0f});
+    });
+    const double d = expected_diameter_px(200, 1.0, 5.0);  // 48.3 px
+    const double disc_area = 3.14159265358979 * d * d / 4.0;
+    const double covered = double(covered_count(image, kBlack));
+    INFO("covered " << covered << " px, disc " << disc_area << " px");
+    CHECK(covered > 0.9 * disc_area);
+    CHECK(covered < 1.1 * disc_area);
+    // Round: the corners of its bounding square are empty, its centre is its colour.
+    const int half = int(d / 2.0);
+    CHECK(image.pixel(100 - half + 2, 100 - half + 2) == kBlack);
+    CHECK(image.pixel(100 + half - 3, 100 + half - 3) == kBlack);
+    CHECK(image.pixel(100, 100) == colour);
+    CHECK(all_opaque(image));
+}
+
+TEST_CASE("a particle twice as far away covers a quarter of the pixels", "[renderer]") {
+    RenderFixture f;
+    const Rgba8 colour = rgba8(255, 255, 255);
+    const float size = 1.0f;
+    auto covered_at = [&](float z) {
+        const float position[] = {0.0f, 0.0f, z};
+        return double(covered_count(f.render(front_view(200, 200),
+                                             [&](Renderer& r) {
+                                                 r.draw_particles({.positions = position,
+                                                                   .colours = {&colour, 1},
+                                                                   .sizes = {&size, 1},
+                                                                   .softness = 0.0f});
+                                             }),
+                                    kBlack));
+    };
+    const double near_px = covered_at(0.0f);  // 5 m away
+    const double far_px = covered_at(-5.0f);  // 10 m away
+    CHECK(near_px / far_px == Approx(4.0).epsilon(0.12));
+}
+
+TEST_CASE("frames come back top row first, x to the right", "[renderer]") {
+    RenderFixture f;
+    const Rgba8 colour = rgba8(255, 255, 255);
+    const float size = 0.2f;
+    auto centroid_of = [&](float x, float y) {
+        const float position[] = {x, y, 0.0f};
+        return covered_centroid(
+            f.render(front_view(200, 200),
+                     [&](Renderer& r) {
+                         r.draw_particles(
+                             {.positions = position, .colours = {&colour, 1}, .sizes = {&size, 1}});
+                     }),
+            kBlack);
+    };
+    // 1 m up at 5 m: y_ndc = focal / 5 = 0.483, i.e. row (1 - 0.483) / 2 * 200 = 51.7.
+    const Centroid up = centroid_of(0.0f, 1.0f);
+    CHECK(up.x == Approx(100.0).margin(1.0));
+    CHECK(up.y == Approx(51.7).margin(1.5));
+    const Centroid right = centroid_of(1.0f, 0.0f);
+    CHECK(right.x == Approx(148.3).margin(1.5));
+    CHECK(right.y == Approx(100.0).margin(1.0));
+}
+
+TEST_CASE("additive particles brighten where they overlap", "[renderer]") {
+    RenderFixture f;
+    const float size = 1.0f;
+    const Rgba8 colour = rgba8(100, 40, 20);
+    auto centre_with = [&](int count) {
+        const std::vector<float> positions(std::size_t(3 * count), 0.0f);
+        return f
+            .render(front_view(100, 100),
+                    [&](Renderer& r) {
+                        r.draw_particles({.positions = positions,
+                                          .colours = {&colour, 1},
+                                          .sizes = {&size, 1},
+                                          .blend = BlendMode::Additive});
+                    })
+            .pixel(50, 50);
+    };
+    CHECK(centre_with(1) == rgba8(100, 40, 20));
+    CHECK(centre_with(2) == rgba8(200, 80, 40));
+    CHECK(centre_with(3) == rgba8(255, 120, 60));  // saturates, never wraps
+}
+
+TEST_CASE("alpha particles are drawn back to front whatever the submission order", "[renderer]") {
+    RenderFixture f;
+    const float size = 1.0f;
+    const Rgba8 near_red = rgba8(255, 0, 0, 255);
+    const Rgba8 far_blue = rgba8(0, 0, 255, 255);
+    const float near_position[] = {0.0f, 0.0f, 1.0f};
+    const float far_position[] = {0.0f, 0.0f, -1.0f};
+
+    SECTION("within one batch") {
+        auto centre = [&](bool near_first) {
+            std::vector<float> positions;
+            std::vector<Rgba8> colours;
+            for (int i = 0; i < 2; ++i) {
+                const bool near = (i == 0) == near_first;
+                const float* p = near ? near_position : far_position;
+                positions.insert(positions.end(), p, p + 3);
+                colours.push_back(near ? near_red : far_blue);
+            }
+            return f.render(front_view(100, 100), [&](Renderer& r) {
+                r.draw_particles({.positions = positions,
+                                  .colours = colours,
+                                  .sizes = {&size, 1},
+                                  .blend = BlendMode::Alpha,
+                                  .softness = 0.0f});
+            });
+        };
+        const Image a = centre(true);
+        const Image b = centre(false);
+        CHECK(a.pixel(50, 50) == near_red);
+        CHECK(b.pixel(50, 50) == near_red);
+        CHECK(a == b);
+    }
+    SECTION("across batches") {
+        const Image image = f.render(front_view(100, 100), [&](Renderer& r) {
+            r.draw_particles({.positions = near_position,
+                              .colours = {&near_red, 1},
+                              .sizes = {&size, 1},
+                              .blend = BlendMode::Alpha});
+            r.draw_particles({.positions = far_position,
+                              .colours = {&far_blue, 1},
+                              .sizes = {&size, 1},
+                              .blend = BlendMode::Alpha});
+        });
+        CHECK(image.pixel(50, 50) == near_red);
+    }
+    SECTION("half-transparent particles composite over what is behind them") {
+        const Rgba8 half_red = rgba8(255, 0, 0, 128);
+        const Image image = f.render(front_view(100, 100), [&](Renderer& r) {
+            r.draw_particles({.positions = near_position,
+                              .colours = {&half_red, 1},
+                              .sizes = {&size, 1},
+                              .blend = BlendMode::Alpha,
+                              .softness = 0.0f});
+            r.draw_particles({.positions = far_position,
+                              .colours = {&far_blue, 1},
+                              .sizes = {&size, 1},
+                              .blend = BlendMode::Alpha,
+                              .softness = 0.0f});
+        });
+        const Rgba8 c = image.pixel(50, 50);
+        INFO(test::to_string(c));
+        CHECK(int(red(c)) == Approx(128).margin(2));
+        CHECK(int(blue(c)) == Approx(127).margin(2));
+        CHECK(alpha(c) == 255);
+    }
+}
+
+TEST_CASE("a floor seen from above fills the frame below the horizon, shaded with a grid",
+          "[renderer]") {
+    RenderFixture f;
+    FrameSettings s;
+    s.width = 160;
+    s.height = 120;
+    s.clear_colour = rgba8(10, 20, 40);
+    s.camera.position = {0.0f, 2.0f, 6.0f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    const Plane floor{.point = {0.0f, 0.0f, 0.0f},
+                      .normal = {0.0f, 1.0f, 0.0f},
+                      .half_size = 100.0f,
+                      .colour = rgba8(90, 96, 110),
+                      .grid_spacing = 1.0f,
+                      .grid_colour = rgba8(40, 44, 52)};
+    const Image image = f.render(s, [&](Renderer& r) { r.draw_plane(floor); });
+    // The horizon of an infinite floor is 18.4 degrees above the view centre, 11.7 rows below
+    // the top; the square ends 100 m out, a little lower.
+    const double covered = covered_fraction(image, s.clear_colour);
+    CHECK(covered > 0.80);
+    CHECK(covered < 0.92);
+    for (int x = 0; x < s.width; ++x) {
+        REQUIRE(image.pixel(x, 0) == s.clear_colour);
+        REQUIRE(image.pixel(x, s.height - 1) != s.clear_colour);
+    }
+    // Lambert with the default light: 0.4 + 0.6 * n.l = 0.893 of the base colour, (80, 86, 98);
+    // it is the most common colour, and grid lines darken part of the rest.
+    std::map<Rgba8, int> histogram;
+    int dark = 0;
+    for (int y = 0; y < s.height; ++y) {
+        for (int x = 0; x < s.width; ++x) {
+            const Rgba8 c = image.pixel(x, y);
+            if (c != s.clear_colour) {
+                ++histogram[c];
+                dark += red(c) < 70;
+            }
+        }
+    }
+    auto most = histogram.begin();
+    for (auto it = histogram.begin(); it != histogram.end(); ++it) {
+        most = it->second > most->second ? it : most;
+    }
+    INFO("most common " << test::to_string(most->first));
+    CHECK(int(red(most->first)) == Approx(80).margin(2));
+    CHECK(int(green(most->first)) == Approx(86).margin(2));
+    CHECK(int(blue(most->first)) == Approx(98).margin(2));
+    CHECK(dark > s.width * 2);  // at least a couple of grid lines' worth
+    CHECK(all_opaque(image));
+}
+
+TEST_CASE("a one-sided plane seen from behind is not drawn, a two-sided one is", "[renderer]") {
+    RenderFixture f;
+    FrameSettings s = front_view(80, 60, rgba8(0, 0, 0));
+    Plane wall{.point = {0.0f, 0.0f, 0.0f}, .normal = {0.0f, 0.0f, -1.0f}, .half_size = 10.0f};
+    CHECK(covered_fraction(f.render(s, [&](Renderer& r) { r.draw_plane(wall); }), kBlack) == 0.0);
+    wall.two_sided = true;
+    CHECK(covered_fraction(f.render(s, [&](Renderer& r) { r.draw_plane(wall); }), kBlack) == 1.0);
+}
+
+TEST_CASE("particles behind a wall are hidden, particles in front are not", "[renderer]") {
+    RenderFixture f;
+    const Plane wall{.point = {0.0f, 0.0f, 0.0f},
+                     .normal = {0.0f, 0.0f, 1.0f},
+                     .half_size = 3.0f,
+                     .colour = rgba8(100, 100, 100),
+                     .grid_spacing = 0.0f};
+    const Rgba8 white = rgba8(255, 255, 255);
+    const float size = 0.5f;
+    auto centre_with_particle_at = [&](float z) {
+        const float position[] = {0.0f, 0.0f, z};
+        return f
+            .render(front_view(100, 100),
+                    [&](Renderer& r) {
+                        r.draw_plane(wall);
+                        r.draw_particles({.positions = position,
+                                          .colours = {&white, 1},
+                                          .sizes = {&size, 1},
+                                          .blend = BlendMode::Alpha});
+                    })
+            .pixel(50, 50);
+    };
+    const Rgba8 behind = centre_with_particle_at(-1.0f);
+    const Rgba8 in_front = centre_with_particle_at(1.0f);
+    INFO("behind " << test::to_string(behind) << ", in front " << test::to_string(in_front));
+    CHECK(red(behind) < 110);
+    CHECK(in_front == white);
+}
+
+TEST_CASE("a particle resting on a floor is not cut in half by it", "[renderer]") {
+    // The sprite's depth is that of the sphere's nearest point. For a sphere centred on the
+    // floor, seen from 31 degrees above, the floor then hides only the part of the lower half
+    // more than 0.6 r below the centre: 86 % of the disc shows. At the centre's depth it would
+    // hide the whole lower half (50 %).
+    RenderFixture f;
+    FrameSettings s;
+    s.width = 100;
+    s.height = 100;
+    s.camera.position = {0.0f, 3.0f, 5.0f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    const Plane floor{.half_size = 20.0f, .colour = rgba8(60, 60, 60), .grid_spacing = 0.0f};
+    const float position[] = {0.0f, 0.0f, 0.0f};
+    const Rgba8 white = rgba8(255, 255, 255);
+    const float size = 1.0f;
+    const Image image = f.render(s, [&](Renderer& r) {
+        r.draw_plane(floor);
+        r.draw_particles({.positions = position,
+                          .colours = {&white, 1},
+                          .sizes = {&size, 1},
+                          .blend = BlendMode::Alpha,
+                          .softness = 0.0f});
+    });
+    std::size_t white_px = 0;
+    for (int y = 0; y < s.height; ++y) {
+        for (int x = 0; x < s.width; ++x) {
+            white_px += image.pixel(x, y) == white;
+        }
+    }
+    const double d = expected_diameter_px(100, size, std::sqrt(34.0));
+    const double disc = 3.14159265358979 * d * d / 4.0;
+    INFO("white " << white_px << " px of a " << disc << " px disc");
+    CHECK(double(white_px) > 0.75 * disc);
+    CHECK(double(white_px) < 0.95 * disc);
+}
+
+TEST_CASE("line segments are drawn one pixel wide in their colour", "[renderer]") {
+    RenderFixture f;
+    const float ends[] = {-1.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f};
+    const Rgba8 green_c = rgba8(0, 255, 0);
+    const Image image = f.render(front_view(100, 100), [&](Renderer& r) {
+        r.draw_lines({.endpoints = ends, .colours = {&green_c, 1}});
+    });
+    // 2 m at 5 m: 2 * 50 * focal / 5 = 48.3 px long.
+    const double covered = double(covered_count(image, kBlack));
+    CHECK(covered == Approx(48.3).margin(3.0));
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const Rgba8 c = image.pixel(x, y);
+            if (c != kBlack) {
+                REQUIRE(c == green_c);
+                REQUIRE((y == 49 || y == 50));
+            }
+        }
+    }
+    CHECK(f.renderer->stats().segments == 1);
+}
+
+TEST_CASE("spans of mismatched lengths are reported and their batch skipped", "[renderer]") {
+    RenderFixture f;
+    const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const Rgba8 colours[] = {rgba8(255, 0, 0), rgba8(0, 255, 0)};
+    const float size = 1.0f;
+    f.renderer->begin_frame(front_view(50, 50));
+    f.renderer->draw_particles({.positions = positions, .colours = colours, .sizes = {&size, 1}});
+    f.renderer->draw_particles(
+        {.positions = {positions, 4}, .colours = {colours, 1}, .sizes = {&size, 1}});
+    const Status status = f.renderer->end_frame();
+    REQUIRE_FALSE(status);
+    CHECK_THAT(status.error(), Catch::Contains("draw_particles: 2 colours for 3 particles"));
+    CHECK_THAT(status.error(), Catch::Contains("4 position floats, not a multiple of 3"));
+    CHECK(covered_fraction(f.renderer->read_pixels(), kBlack) == 0.0);
+    CHECK(f.renderer->stats().additive_particles == 0);
+}
+
+TEST_CASE("a bad camera or frame size fails the frame with a message", "[renderer]") {
+    RenderFixture f;
+    FrameSettings s = front_view(50, 50);
+    s.camera.target = s.camera.position;
+    f.renderer->begin_frame(s);
+    Status status = f.renderer->end_frame();
+    REQUIRE_FALSE(status);
+    CHECK_THAT(status.error(), Catch::Contains("camera position and target"));
+    s = front_view(0, 50);
+    f.renderer->begin_frame(s);
+    status = f.renderer->end_frame();
+    REQUIRE_FALSE(status);
+    CHECK_THAT(status.error(), Catch::Contains("frame size 0x50"));
+}
+
+TEST_CASE("the same calls give the same pixels, frame after frame and size after size",
+          "[renderer]") {
+    RenderFixture f;
+    std::vector<float> positions;
+    std::vector<Rgba8> colours;
+    std::vector<float> sizes;
+    for (std::uint64_t i = 0; i < 2000; ++i) {
+        for (std::uint64_t k = 0; k < 3; ++k) {
+            positions.push_back(float(unit_double(counter_hash(1, 0, i, k)) * 4.0 - 2.0));
+        }
+        colours.push_back(Rgba8(counter_hash(1, 1, i, 0)) | 0x40u);
+        sizes.push_back(float(0.02 + 0.2 * unit_double(counter_hash(1, 2, i, 0))));
+    }
+    const float springs[] = {-2, -1, 0, 2, 1, 0, 0, -2, 1, 0, 2, -1};
+    const Rgba8 spring_colour = rgba8(250, 250, 250, 200);
+    auto draw = [&](Renderer& r) {
+        r.draw_plane({.point = {0, -2, 0}, .half_size = 5});
+        r.draw_lines({.endpoints = springs, .colours = {&spring_colour, 1}});
+        r.draw_particles({.positions = {positions.data(), 3000},
+                          .colours = {colours.data(), 1000},
+                          .sizes = {sizes.data(), 1000},
+                          .blend = BlendMode::Additive});
+        r.draw_particles({.positions = {positions.data() + 3000, 3000},
+                          .colours = {colours.data() + 1000, 1000},
+                          .sizes = {sizes.data() + 1000, 1000},
+                          .blend = BlendMode::Alpha});
+    };
+    const Image first = f.render(front_view(320, 180), draw);
+    const Image other_size = f.render(front_view(64, 64), draw);
+    const Image second = f.render(front_view(320, 180), draw);
+    CHECK(other_size.width == 64);
+    CHECK(first == second);
+    CHECK(covered_fraction(first, kBlack) > 0.3);
+    CHECK(f.renderer->stats().additive_particles == 1000);
+    CHECK(f.renderer->stats().alpha_particles == 1000);
+    CHECK(f.renderer->stats().planes == 1);
+    CHECK(all_opaque(first));
+}
