@@ -1,4 +1,28 @@
 find_package(CLI11 REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/GustEmbed.cmake)
+
+# The demo scenes, in name order (the order `gust run --help` lists them).
+set(gust_demo_scenes
+  ${PROJECT_SOURCE_DIR}/assets/scenes/aurora.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/box.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/cloth.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/fountain.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/tornado.toml)
+
+# The game glue: demo scenes and, with the renderer, the World -> draw-call adapter.
+add_library(gust_game STATIC demo_scenes.cpp)
+gust_embed_text(gust_game gust_demo_scenes.h gust::game::embedded FILES ${gust_demo_scenes})
+target_link_libraries(gust_game PUBLIC gust::scene gust::physics PRIVATE $<BUILD_INTERFACE:gust_flags>)
+
 add_executable(gust main.cpp cmd_simulate.cpp)
-target_link_libraries(gust PRIVATE gust::scene gust::physics CLI11::CLI11 $<BUILD_INTERFACE:gust_flags>)
+target_sources(gust PRIVATE cmd_bench.cpp)
+target_link_libraries(gust PRIVATE gust::bench)
+target_link_libraries(gust PRIVATE gust_game gust::scene gust::physics CLI11::CLI11
+  $<BUILD_INTERFACE:gust_flags>)
+if(GUST_BUILD_RENDER)
+  target_sources(gust_game PRIVATE particle_view.cpp)
+  target_link_libraries(gust_game PUBLIC gust::render)
+  target_sources(gust PRIVATE cmd_run.cpp)
+  target_compile_definitions(gust PRIVATE GUST_WITH_RENDER=1)
+endif()
 install(TARGETS gust RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

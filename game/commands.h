@@ -21,5 +21,8 @@ enum ExitCode : int {
 /// Each adds its subcommand to `app`; when that subcommand is chosen, `run` is set to the
 /// function that carries it out and returns the exit code.
 void register_simulate(CLI::App& app, std::function<int()>& run);
+void register_bench(CLI::App& app, std::function<int()>& run);
+/// Only in builds with the renderer (GUST_WITH_RENDER).
+void register_run(CLI::App& app, std::function<int()>& run);
 
 }  // namespace gust::game

@@ -10,6 +10,10 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     std::function<int()> run;
     gust::game::register_simulate(app, run);
+    gust::game::register_bench(app, run);
+#ifdef GUST_WITH_RENDER
+    gust::game::register_run(app, run);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

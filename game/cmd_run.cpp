@@ -1,0 +1,424 @@
+// `gust run`: a scene through the fixed-timestep loop into PNG frames, headless.
+//
+//   gust run SCENE.toml|--demo NAME [--frames N] [--fps F] [--out DIR] [--size WxH]
+//            [--backend egl|osmesa|sdl] [--realtime] [--seed S] [--precision double|float]
+//            [--stats FILE] [--quiet]
+//
+// Offline (the default) every frame advances simulated time by exactly 1/fps, as fast as the
+// machine allows; --realtime paces frames to the wall clock and renders them when due. Frames
+// are written by a pool of threads, each to a temporary name and then renamed, so a killed run
+// leaves only whole frames. Exit codes: 0 done; 1 no GL context, or an I/O failure; 2 bad scene
+// or usage (nothing written); 3 the simulation became unstable.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "engine/core/fixed_step_loop.h"
+#include "engine/physics/world.h"
+#include "engine/render/frame_writer.h"
+#include "engine/render/gl_context.h"
+#include "engine/render/renderer.h"
+#include "engine/scene/scene_loader.h"
+#include "game/commands.h"
+#include "game/demo_scenes.h"
+#include "game/particle_view.h"
+
+namespace gust::game {
+namespace {
+
+struct RunOptions {
+    std::string scene;
+    std::string demo;
+    std::string frames;  // parsed here, as in simulate: CLI11 2.1 reads "-4" as 2^64 - 4
+    double fps = 30.0;
+    std::string out;
+    std::string size = "1280x720";
+    std::string backend = "auto";
+    bool realtime = false;
+    std::optional<std::uint64_t> seed;
+    std::string precision = "double";
+    std::string stats;
+    bool quiet = false;
+};
+
+void error(const std::string& message) {
+    std::fprintf(stderr, "gust run: error: %s\n", message.c_str());
+}
+
+std::optional<std::uint64_t> parse_count(const std::string& text) {
+    std::uint64_t value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc() || ptr != end)
+        return std::nullopt;
+    return value;
+}
+
+std::optional<std::pair<int, int>> parse_size(const std::string& text) {
+    const auto x = text.find('x');
+    if (x == std::string::npos)
+        return std::nullopt;
+    const auto w = parse_count(text.substr(0, x));
+    const auto h = parse_count(text.substr(x + 1));
+    constexpr std::uint64_t kMax = 16384;
+    if (!w || !h || *w == 0 || *h == 0 || *w > kMax || *h > kMax)
+        return std::nullopt;
+    return std::pair{int(*w), int(*h)};
+}
+
+Vec3f to_f(const Vec3d& v) {
+    return Vec3f(v);
+}
+
+/// Milliseconds spent in each stage of the loop, summed over frames.
+struct StageClock {
+    double simulate = 0, draw = 0, read_back = 0;
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+class Progress {
+public:
+    Progress(std::uint64_t total, bool enabled) : total_(total), enabled_(enabled && isatty(2)) {}
+    void update(std::uint64_t done, double elapsed_s) {
+        if (!enabled_)
+            return;
+        const double fps = elapsed_s > 0 ? double(done) / elapsed_s : 0.0;
+        const double left = fps > 0 ? double(total_ - done) / fps : 0.0;
+        constexpr int kWidth = 30;
+        const int filled = total_ ? int(kWidth * done / total_) : kWidth;
+        std::string bar(std::size_t(filled), '#');
+        bar.resize(kWidth, '-');
+        std::fprintf(stderr, "\r[%s] %llu/%llu frames  %5.1f fps  %5.1f s left ", bar.c_str(),
+                     (unsigned long long)done, (unsigned long long)total_, fps, left);
+        if (done == total_)
+            std::fputc('\n', stderr);
+    }
+
+private:
+    std::uint64_t total_;
+    bool enabled_;
+};
+
+/// Writes --stats as JSON; false on an I/O error.
+bool write_stats(const std::string& path, const std::string& json) {
+    const std::filesystem::path final_path(path);
+    std::filesystem::path tmp = final_path;
+    tmp += ".tmp";
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f << json;
+        f.flush();
+        if (!f)
+            return false;
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, final_path, ec);
+    return !ec;
+}
+
+template <typename T>
+int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string& name, int width,
+              int height, std::uint64_t frames, const std::vector<render::Backend>& backends) {
+    const auto step = Rational::from_double(sc.world.settings.dt, 1e-9);
+    const auto fps = Rational::from_double(o.fps, 1e-9);
+    if (!step || !fps) {
+        error("dt and --fps must be representable as fractions with denominators below 2^31");
+        return kExitBadInput;
+    }
+    FixedStepSettings loop_settings;
+    loop_settings.step = *step;
+    loop_settings.frame_period = Rational::make(fps->den, fps->num);
+    FixedStepLoop loop(loop_settings);
+
+    render::ContextOptions context_options;
+    context_options.backends = backends;
+    auto context = render::create_context(context_options);
+    if (!context) {
+        error(context.error());
+        return kExitFailure;
+    }
+    render::GlContext& gl = *context.value();
+    auto renderer_result = render::Renderer::create(gl);
+    if (!renderer_result) {
+        error(renderer_result.error());
+        return kExitFailure;
+    }
+    render::Renderer& renderer = renderer_result.value();
+    const std::string out_dir = o.out.empty() ? "out/" + name : o.out;
+    render::FrameWriterSettings writer_settings;
+    writer_settings.directory = out_dir;
+    auto writer_result = render::FrameWriter::create(writer_settings);
+    if (!writer_result) {
+        error(writer_result.error());
+        return kExitFailure;
+    }
+    render::FrameWriter& writer = *writer_result.value();
+    if (!o.quiet)
+        std::fprintf(stderr, "gust run: %s\n", gl.description().c_str());
+
+    World<T> world(sc.world);
+    ParticleView<T> view(sc.look);
+    ParticleDraw draw;
+    std::vector<float> spring_ends(6 * sc.world.springs.size());
+    const render::Rgba8 spring_colour = to_rgba8(sc.look.spring_color);
+    const render::Rgba8 plane_colour = to_rgba8(sc.look.plane_color);
+    const render::Rgba8 grid_colour =
+        to_rgba8({sc.look.plane_color.r * 0.6, sc.look.plane_color.g * 0.6,
+                  sc.look.plane_color.b * 0.6, 1.0});
+    const render::BlendMode blend = sc.look.blend == scene::BlendMode::Alpha
+                                        ? render::BlendMode::Alpha
+                                        : render::BlendMode::Additive;
+
+    SteadyClock wall_clock;
+    StageClock stage;
+    Progress progress(frames, !o.quiet);
+    const auto start = std::chrono::steady_clock::now();
+    int status = kExitOk;
+    bool capacity_warned = false;
+    for (std::uint64_t frame = 0; frame < frames; ++frame) {
+        // Simulate: frame 0 shows the initial state; every later frame one frame period on.
+        int steps = 0;
+        if (o.realtime) {
+            if (frame > 0)
+                wall_clock.sleep_until_ns(loop.next_frame_due_ns());
+            steps = loop.advance(wall_clock);
+        } else if (frame > 0) {
+            steps = loop.advance_frame();
+        }
+        auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < steps; ++k) {
+            if (k == steps - 1)
+                view.remember(world);
+            const StepStatus s = world.step();
+            if (s == StepStatus::NonFinite) {
+                const Failure& f = world.failure();
+                std::fprintf(stderr,
+                             "gust run: error: the simulation became unstable at step %llu: "
+                             "particle %u has a non-finite %s\n",
+                             (unsigned long long)f.step, f.particle_id, f.quantity.c_str());
+                status = kExitUnstable;
+                break;
+            }
+            if (s == StepStatus::CapacityReached && !capacity_warned) {
+                std::fprintf(stderr,
+                             "gust run: warning: particle capacity full at t = %g s; spawns are "
+                             "dropped (raise [simulation] max_particles)\n",
+                             world.time());
+                capacity_warned = true;
+            }
+        }
+        if (status != kExitOk)
+            break;
+        if (steps == 0)
+            view.remember(world);
+        stage.simulate += ms_since(t0);
+
+        // Draw.
+        t0 = std::chrono::steady_clock::now();
+        view.build(world, loop.alpha(), draw);
+        render::FrameSettings fs;
+        fs.width = width;
+        fs.height = height;
+        fs.clear_colour = to_rgba8(sc.look.background);
+        fs.camera.position = to_f(camera_eye(sc.camera, loop.simulated_seconds()));
+        fs.camera.target = to_f(sc.camera.target);
+        fs.camera.up = to_f(sc.camera.up);
+        fs.camera.fov_y_deg = float(sc.camera.fov);
+        fs.camera.near_m = float(sc.camera.near);
+        fs.camera.far_m = float(sc.camera.far);
+        renderer.begin_frame(fs);
+        if (sc.look.plane_size > 0) {
+            for (const PlaneDesc& p : sc.world.planes) {
+                render::Plane plane;
+                plane.point = to_f(p.point);
+                plane.normal = to_f(normalized(p.normal));
+                plane.half_size = float(sc.look.plane_size);
+                plane.colour = plane_colour;
+                plane.grid_spacing = float(sc.look.grid_spacing);
+                plane.grid_colour = grid_colour;
+                renderer.draw_plane(plane);
+            }
+        }
+        if (!sc.world.springs.empty()) {
+            const ParticleStore<T>& ps = world.particles();
+            for (std::size_t k = 0; k < sc.world.springs.size(); ++k) {
+                const std::uint32_t ends[2] = {sc.world.springs[k].a, sc.world.springs[k].b};
+                for (int e = 0; e < 2; ++e) {
+                    // Explicit particles never change slot, so a spring's ends are its slots.
+                    spring_ends[6 * k + 3 * e] = float(ps.x[ends[e]]);
+                    spring_ends[6 * k + 3 * e + 1] = float(ps.y[ends[e]]);
+                    spring_ends[6 * k + 3 * e + 2] = float(ps.z[ends[e]]);
+                }
+            }
+            renderer.draw_lines({.endpoints = spring_ends, .colours = {&spring_colour, 1}});
+        }
+        if (!draw.sizes.empty()) {
+            renderer.draw_particles({.positions = draw.positions,
+                                     .colours = draw.colors,
+                                     .sizes = draw.sizes,
+                                     .blend = blend});
+        }
+        if (render::Status s = renderer.end_frame(); !s) {
+            error(s.error());
+            status = kExitFailure;
+            break;
+        }
+        stage.draw += ms_since(t0);
+
+        // Read back, then hand the frame to the writers.
+        t0 = std::chrono::steady_clock::now();
+        render::Image image = writer.recycled_image();
+        renderer.read_pixels(image);
+        stage.read_back += ms_since(t0);
+        writer.submit(frame, std::move(image));
+        if (writer.has_errors())
+            break;
+        progress.update(frame + 1, ms_since(start) / 1000.0);
+    }
+    const render::FrameWriterStats ws = writer.finish();
+    const double wall = ms_since(start) / 1000.0;
+    for (const std::string& e : ws.errors)
+        std::fprintf(stderr, "%s\n", e.c_str());
+    if (!ws.errors.empty() && status == kExitOk)
+        status = kExitFailure;
+
+    const LoopTelemetry& tel = loop.telemetry();
+    const double n = double(std::max<std::uint64_t>(ws.frames_written, 1));
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "gust run: %llu frames %dx%d into %s in %.2f s (%.1f frames/s); %lld steps "
+                  "(%d-%d a frame, %.3f s dropped); ms a frame: simulate %.2f, draw %.2f, read "
+                  "back %.2f, encode %.2f, write %.2f, queue wait %.2f",
+                  (unsigned long long)ws.frames_written, width, height, out_dir.c_str(), wall,
+                  double(ws.frames_written) / std::max(wall, 1e-9), (long long)tel.steps,
+                  tel.min_substeps, tel.max_substeps, tel.dropped_seconds, stage.simulate / n,
+                  stage.draw / n, stage.read_back / n, ws.encode.mean_ms(), ws.write.mean_ms(),
+                  ws.wait.total_ms / n);
+    if (!o.quiet || status != kExitOk)
+        std::fprintf(stderr, "%s\n", line);
+
+    if (!o.stats.empty()) {
+        char json[2048];
+        std::snprintf(
+            json, sizeof json,
+            "{\n  \"scene\": \"%s\",\n  \"frames\": %llu,\n  \"width\": %d,\n  \"height\": %d,\n"
+            "  \"backend\": \"%s\",\n  \"wall_seconds\": %.6f,\n  \"steps\": %lld,\n"
+            "  \"substeps_min\": %d,\n  \"substeps_max\": %d,\n  \"capped_frames\": %lld,\n"
+            "  \"dropped_seconds\": %.9f,\n  \"particles_final\": %zu,\n"
+            "  \"ms_per_frame\": {\"simulate\": %.4f, \"draw\": %.4f, \"read_back\": %.4f, "
+            "\"encode\": %.4f, \"write\": %.4f, \"queue_wait\": %.4f},\n"
+            "  \"bytes_written\": %llu\n}\n",
+            name.c_str(), (unsigned long long)ws.frames_written, width, height,
+            std::string(gl.name()).c_str(), wall, (long long)tel.steps, tel.min_substeps,
+            tel.max_substeps, (long long)tel.capped_frames, tel.dropped_seconds, world.size(),
+            stage.simulate / n, stage.draw / n, stage.read_back / n, ws.encode.mean_ms(),
+            ws.write.mean_ms(), ws.wait.total_ms / n, (unsigned long long)ws.bytes_written);
+        if (!write_stats(o.stats, json)) {
+            error("cannot write --stats file " + o.stats);
+            if (status == kExitOk)
+                status = kExitFailure;
+        }
+    }
+    return status;
+}
+
+int run(const RunOptions& o) {
+    if (o.scene.empty() == o.demo.empty()) {
+        error("give exactly one of SCENE.toml and --demo NAME");
+        return kExitBadInput;
+    }
+    const auto size = parse_size(o.size);
+    if (!size) {
+        error("--size must be WxH with 1 <= W, H <= 16384, e.g. 1280x720 (got '" + o.size + "')");
+        return kExitBadInput;
+    }
+    if (!(o.fps > 0.0) || !std::isfinite(o.fps) || o.fps > 10000.0) {
+        error("--fps must be in (0, 10000]");
+        return kExitBadInput;
+    }
+    std::optional<std::uint64_t> frames;
+    if (!o.frames.empty()) {
+        frames = parse_count(o.frames);
+        if (!frames) {
+            error("--frames must be a whole number >= 0 (got '" + o.frames + "')");
+            return kExitBadInput;
+        }
+    }
+    auto backends = render::parse_backends(o.backend);
+    if (!backends) {
+        error(backends.error());
+        return kExitBadInput;
+    }
+    if (o.precision != "double" && o.precision != "float") {
+        error("--precision must be double or float (got '" + o.precision + "')");
+        return kExitBadInput;
+    }
+
+    scene::LoadOptions load_options;
+    load_options.seed = o.seed;
+    scene::LoadResult loaded;
+    std::string name;
+    if (!o.demo.empty()) {
+        const EmbeddedScene* demo = find_demo_scene(o.demo);
+        if (demo == nullptr) {
+            error("no demo named '" + o.demo + "'; the demos are: " + demo_scene_names());
+            return kExitBadInput;
+        }
+        name = o.demo;
+        loaded = scene::parse_scene(demo->text, "demo:" + o.demo, load_options);
+    } else {
+        name = std::filesystem::path(o.scene).stem().string();
+        loaded = scene::load_scene(o.scene, load_options);
+    }
+    if (!loaded) {
+        for (const auto& e : loaded.errors)
+            std::fprintf(stderr, "%s\n", e.to_string().c_str());
+        return kExitBadInput;
+    }
+    const scene::SceneDesc& sc = *loaded.scene;
+    for (const auto& w : sc.warnings)
+        std::fprintf(stderr, "%s\n", w.to_string().c_str());
+    const std::uint64_t frame_count =
+        frames ? *frames : std::uint64_t(std::llround(sc.duration * o.fps));
+    if (o.precision == "float") {
+        return run_scene<float>(o, sc, name, size->first, size->second, frame_count,
+                                backends.value());
+    }
+    return run_scene<double>(o, sc, name, size->first, size->second, frame_count, backends.value());
+}
+
+}  // namespace
+
+void register_run(CLI::App& app, std::function<int()>& run_command) {
+    auto options = std::make_shared<RunOptions>();
+    CLI::App* sub = app.add_subcommand("run", "Render a scene into PNG frames, headless");
+    sub->add_option("scene", options->scene, "Scene file (TOML)");
+    sub->add_option("--demo", options->demo, "A built-in demo: " + demo_scene_names());
+    sub->add_option("--frames", options->frames,
+                    "Frames to render (default: the scene's duration)");
+    sub->add_option("--fps", options->fps, "Frames per second of simulated time (default 30)");
+    sub->add_option("--out", options->out, "Output directory (default out/NAME)");
+    sub->add_option("--size", options->size, "Frame size WxH (default 1280x720)");
+    sub->add_option("--backend", options->backend,
+                    "GL backend: auto, egl, egl-surfaceless, egl-device, osmesa, sdl");
+    sub->add_flag("--realtime", options->realtime, "Pace frames to the wall clock");
+    sub->add_option("--seed", options->seed, "Replaces the scene's [simulation] seed");
+    sub->add_option("--precision", options->precision, "double (default) or float");
+    sub->add_option("--stats", options->stats, "Write the run's telemetry as JSON");
+    sub->add_flag("--quiet", options->quiet, "No progress bar or summary");
+    sub->callback([options, &run_command] { run_command = [options] { return run(*options); }; });
+}
+
+}  // namespace gust::game
