@@ -1,0 +1,69 @@
+// The references of `gust bench throughput`: for each scene a hand-written fused loop for the
+// same physics, as a game programmer who knows the scene would write it, and a bandwidth probe
+// with the particle access pattern. Float, structure of arrays, one thread, compiled with the
+// same flags as gust (-O2/-O3 of the build type, -ffp-contract=off, no -march).
+//
+// What each hand-written loop knows that gust does not: every particle has the same mass (no
+// mass or inverse-mass arrays are read), which forces exist (nothing is dispatched), and for
+// the cloth that the springs form a grid (no spring index arrays). Walls are a plain reflection
+// (y < 0: y = -e y, v_y = -e v_y, tangential velocity scaled by 1 - friction): no swept time of
+// impact and no resting contact, so they are a lower bound of the work gust does there.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "engine/core/vec3.h"
+
+namespace gust::bench {
+
+/// Six float arrays: positions and velocities.
+struct SoaState {
+    std::vector<float> x, y, z, vx, vy, vz;
+    std::size_t size() const { return x.size(); }
+    void resize(std::size_t n);
+};
+
+/// The bandwidth probe: x += h v for each axis and v *= s, six arrays updated in place
+/// (24 bytes read and 24 written a particle).
+void probe_pass(SoaState& s, float h, float s_scale);
+
+/// gravity_only: the exact constant-acceleration update x += h v + (h^2/2) g, v += h g.
+void gravity_step(SoaState& s, float h, Vec3<float> g);
+
+/// fountain: velocity Verlet with linear drag c = k/m solved implicitly in the second
+/// half-kick (the scheme gust's Verlet uses), then the floor y = 0.
+///   a0 = g - c v0;  v* = v0 + (h/2) a0;  x1 = x0 + h v*;  v1 = (v* + (h/2) g) / (1 + h c / 2)
+void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restitution, float friction);
+
+/// The tornado field of force_set.h (vortex, lift and inflow about a vertical axis through the
+/// origin) with the same constants, for tornado_step.
+struct TornadoField {
+    float magnitude = 0, half_tightness = 0, core2 = 0, core = 0;
+    float coupling = 0, lift = 0, inv_lift_radius2 = 0, inflow = 0;
+};
+
+/// tornado: velocity Verlet under gravity and f = m c (u(x) - v), with the acceleration cached
+/// in (ax, ay, az) between steps as gust caches it (the field costs a pow a particle), and the
+/// floor. The cache must hold a(x0, v0) on the first call (tornado_acceleration).
+void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                  std::vector<float>& az, float h, Vec3<float> g, const TornadoField& field,
+                  float restitution, float friction);
+void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                          std::vector<float>& az, Vec3<float> g, const TornadoField& field);
+
+/// A side x side cloth of structural springs (right and down neighbours, stiffness k, rest
+/// length rest), uniform mass m, drag c = k_drag/m, gravity, the two corners of the first row
+/// pinned; velocity Verlet in three passes (kick and drift, spring forces at x1, second
+/// half-kick with the drag implicit), the acceleration cached in (ax, ay, az).
+struct ClothGrid {
+    std::size_t side = 0;
+    float stiffness = 0, rest = 0, inv_mass = 0, drag_rate = 0;
+    std::vector<float> fx, fy, fz;  // scratch, side^2
+};
+void cloth_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
+                ClothGrid& cloth, float h, Vec3<float> g);
+void cloth_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                        std::vector<float>& az, ClothGrid& cloth, Vec3<float> g);
+
+}  // namespace gust::bench

@@ -1,0 +1,36 @@
+// `gust bench throughput --out DIR`: nanoseconds per particle-step of World<float> on the
+// scenes below, against a hand-written fused loop for the same physics and a bandwidth probe
+// (handwritten_kernels.h), measured interleaved in the same process.
+//
+//   gravity_only         gravity alone (auto: the exact Verlet update)
+//   gravity_zero_forces  the same with five declared zero-strength forces: drag 0, magnetic
+//                        field 0, vortex magnitude 0, tornado with no swirl, lift or inflow,
+//                        attractor strength 0 (measured interleaved with gravity_only)
+//   fountain             gravity, drag 0.0004 kg/s on 1 g droplets, a floor with restitution
+//                        0.25 and friction 0.4 (assets/scenes/fountain.toml's forces and wall)
+//   tornado              gravity, assets/scenes/tornado.toml's tornado and floor
+//   cloth                a square cloth of structural springs (w_max dt = 0.83 at 1/240 s, so
+//                        auto picks Verlet), drag, gravity, two pinned corners
+// The particles of the first four are a burst of a box emitter (so N = 10M needs no 10M
+// descriptions); every scene steps at dt = 1/240 s. Each repeat restores the state saved
+// after two warm-up steps, so every repeat times the same steps.
+//
+//   DIR/throughput.csv            scene,n,threads,ns_per_particle_step,ratio_vs_handwritten,
+//                                 ratio_vs_probe
+//       ns: the median over the repeats; the ratios: the median of the per-repeat ratios
+//       (each repeat times gust, the hand-written loop and the probe back to back).
+//   DIR/throughput_reference.csv  scene,n,handwritten_ns_per_particle_step,
+//                                 probe_ns_per_particle_step,probe_gb_per_s
+//   DIR/zero_forces.csv           n,ns_without,ns_with,ratio
+//   DIR/throughput_summary.md
+// World<T> has no threading: there are no rows for 2 threads, and the summary says so.
+#pragma once
+
+#include "bench/bench_options.h"
+
+namespace gust::bench {
+
+/// Runs the benchmark; returns a BenchStatus (1 when a file could not be written).
+int run_throughput(const BenchOptions& options);
+
+}  // namespace gust::bench
