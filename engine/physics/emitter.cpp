@@ -36,7 +36,11 @@ Basis basis_around(const Vec3d& w) {
         {1.0 + sign * w.x * w.x * a, sign * b, -sign * w.x}, {b, sign + w.y * w.y * a, -w.y}, w};
 }
 
+/// min + (max - min) u for u in [0, 1). A range that ends at infinity (an endless lifetime) is
+/// infinite: evaluating the formula would compute inf - inf, an invalid operation.
 double lerp(const Range& r, double u) {
+    if (r.min == r.max || std::isinf(r.max))
+        return r.max;
     return r.min + (r.max - r.min) * u;
 }
 
@@ -89,8 +93,6 @@ Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint6
     out.position = desc.position + offset;
     out.velocity = lerp(desc.speed, draw(kSpeed)) * dir;
     out.lifetime = lerp(desc.lifetime, draw(kLifetime));
-    if (std::isnan(out.lifetime))
-        out.lifetime = kInfinity;  // inf - inf for an endless range
     out.mass = lerp(desc.mass, draw(kMass));
     out.charge = lerp(desc.charge, draw(kCharge));
     return out;
@@ -99,7 +101,8 @@ Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint6
 std::uint64_t emitted_by(const EmitterDesc& desc, double t) {
     std::uint64_t n = 0;
     if (desc.rate > 0.0) {
-        const double elapsed = std::clamp(t - desc.start, 0.0, desc.stop - desc.start);
+        const double window = std::max(0.0, desc.stop - desc.start);
+        const double elapsed = std::clamp(t - desc.start, 0.0, window);
         // The relative 1e-12 absorbs the rounding of k * dt, so that e.g. 240 steps of 1/240 s
         // at 100 per second give exactly 100.
         n = std::uint64_t(std::floor(desc.rate * elapsed * (1.0 + 1e-12)));

@@ -127,7 +127,7 @@ struct EmitterDesc {
     double start = 0.0;                    // s, emission begins
     double stop = kInfinity;               // s, emission ends
     Range speed{1.0, 1.0};                 // m/s
-    Range lifetime{kInfinity, kInfinity};  // s; infinite: the particle never dies
+    Range lifetime{kInfinity, kInfinity};  // s; an infinite max: the particle never dies
     Range mass{1.0, 1.0};                  // kg, > 0
     Range charge{0.0, 0.0};                // C
 };
