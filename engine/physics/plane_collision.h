@@ -9,7 +9,8 @@
 //    normal part of a is cancelled (the contact force), and Coulomb friction of magnitude
 //    k_f (-N.a) opposes the tangential velocity; when it would reverse it, the particle stops
 //    at the exact stopping point, and a particle at rest stays at rest while |a_T| <= k_f (-N.a)
-//    (static stop, no jitter).
+//    (static stop, no jitter). Up to three walls hold a particle at once (a corner, an edge):
+//    each cancels its own inward part and adds its own friction bound.
 //  * collision: a wall the parabola crosses is hit at the time of impact s* (the smallest root
 //    of d(s) = 0 in [0, h]); there V' = V_T - k_r V_N, and the rest of the step h - s* is flown
 //    on the same parabola from the bounce. Nothing tunnels at any speed. A bounce slower than
@@ -49,49 +50,55 @@ inline Vec3<T> project_onto(const Plane<T>& p, const Vec3<T>& x) {
     return x - signed_distance(p, x) * p.normal;
 }
 
-/// Constrained motion over [0, h] on a wall the particle rests or slides on, from (x0, v0) with
-/// the step's mean acceleration a. Returns false when a pulls away from the wall (no contact).
+/// Motion over [0, h] constrained to the walls a particle rests or slides on, from `start` (on
+/// the walls) with tangential velocity vt and tangential acceleration at, under Coulomb
+/// friction whose deceleration is bounded by `limit` (m/s^2, sum of k_f times the normal force
+/// per unit mass of each wall). Kinetic friction opposes the velocity, its direction taken
+/// fixed over the step; when it would reverse the velocity the particle stops at the exact
+/// stopping point, and from rest it stays while |at| <= limit (static stop, no jitter), else
+/// it slides along at with the friction against it.
 template <typename T>
-bool contact_motion(const Plane<T>& p, T h, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a,
-                    Vec3<T>& x1, Vec3<T>& v1) {
-    const T an = dot(a, p.normal);
-    if (an >= T(0))
-        return false;
-    const T pressure = -an;  // normal force per unit mass
-    const Vec3<T> at = a - an * p.normal;
-    const Vec3<T> vt = v0 - dot(v0, p.normal) * p.normal;
-    const Vec3<T> xs = project_onto(p, x0);
-    const T limit = p.friction * pressure;  // friction deceleration bound
-    const T speed = length(vt);
-
-    // Starts from rest over the interval [s, h]: stays if static friction holds, else slides.
-    auto from_rest = [&](const Vec3<T>& start, T remaining) {
+void slide(T h, const Vec3<T>& start, const Vec3<T>& vt, const Vec3<T>& at, T limit, Vec3<T>& x1,
+           Vec3<T>& v1) {
+    auto from_rest = [&](const Vec3<T>& p, T remaining) {
         const T pull = length(at);
         if (pull <= limit) {
-            x1 = start;
+            x1 = p;
             v1 = Vec3<T>{};
             return;
         }
         const Vec3<T> acc = at - (limit / pull) * at;
-        x1 = start + (remaining * remaining / T(2)) * acc;
+        x1 = p + (remaining * remaining / T(2)) * acc;
         v1 = remaining * acc;
     };
-
+    const T speed = length(vt);
     if (speed == T(0)) {
-        from_rest(xs, h);
-        return true;
+        from_rest(start, h);
+        return;
     }
     const Vec3<T> dir = vt * (T(1) / speed);
     const Vec3<T> acc = at - limit * dir;  // kinetic friction against the motion
     const T along = dot(acc, dir);
     if (along < T(0) && speed + along * h <= T(0)) {
         const T stop = speed / -along;  // time at which the sliding stops
-        const Vec3<T> at_stop = xs + stop * vt + (stop * stop / T(2)) * acc;
-        from_rest(project_onto(p, at_stop), h - stop);
-        return true;
+        from_rest(start + stop * vt + (stop * stop / T(2)) * acc, h - stop);
+        return;
     }
-    x1 = xs + h * vt + (h * h / T(2)) * acc;
+    x1 = start + h * vt + (h * h / T(2)) * acc;
     v1 = vt + h * acc;
+}
+
+/// Contact with one wall over [0, h] from (x0, v0) under the mean acceleration a. Returns false
+/// when a pulls away from the wall (no contact).
+template <typename T>
+bool contact_motion(const Plane<T>& p, T h, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a,
+                    Vec3<T>& x1, Vec3<T>& v1) {
+    const T an = dot(a, p.normal);
+    if (an >= T(0))
+        return false;
+    const Vec3<T> vt = v0 - dot(v0, p.normal) * p.normal;
+    slide(h, project_onto(p, x0), vt, a - an * p.normal, p.friction * -an, x1, v1);
+    x1 = project_onto(p, x1);
     return true;
 }
 
@@ -126,25 +133,68 @@ T time_of_impact(T d0, T vn, T an, T h, T d_end) {
 /// Applies every wall to one particle's step. (x0, v0) is the state at the start of the step,
 /// (x1, v1) the integrator's unconstrained result, replaced by the constrained one.
 /// Returns true when a wall changed the motion.
+///
+/// Stage 1, contacts: every wall the particle touches (|d0| < eps, |N.v0| < eps_v) and the
+/// step's acceleration presses it into (N.a < 0), up to three, together: the normal parts of
+/// x0, v0 and a are removed for each (with two walls the motion left is along their common
+/// line, with three there is none), the friction bounds add up, and the particle slides or
+/// stays (slide()). Stage 2, impacts: the remaining path is swept against every wall, earliest
+/// impact first, bouncing and flying on as often as it takes (kMaxEvents).
 template <typename T>
 bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h, Vec3<T> x0,
              Vec3<T> v0, Vec3<T>& x1, Vec3<T>& v1) {
-    constexpr int kMaxEvents = 8;
+    constexpr int kMaxContacts = 3;
+    // A particle at 1000 m/s in a 2 m box at 60 Hz meets about 25 walls a step.
+    constexpr int kMaxEvents = 64;
     Vec3<T> a = (v1 - v0) * (T(1) / h);
     bool changed = false;
 
-    // Resting and sliding contacts first, each wall in turn (a corner holds on two).
+    // Stage 1: resting and sliding contacts.
+    const Plane<T>* touching[kMaxContacts] = {};
+    int contacts = 0;
+    T limit = T(0);
     for (const Plane<T>& p : planes) {
+        if (contacts == kMaxContacts)
+            break;
         const T d0 = signed_distance(p, x0);
-        if (std::abs(d0) < tol.distance && std::abs(dot(p.normal, v0)) < tol.speed) {
-            if (contact_motion(p, h, x0, v0, a, x1, v1)) {
-                a -= dot(a, p.normal) * p.normal;
-                changed = true;
-            }
+        const T an = dot(a, p.normal);
+        if (std::abs(d0) < tol.distance && std::abs(dot(p.normal, v0)) < tol.speed && an < T(0)) {
+            touching[contacts++] = &p;
+            limit += p.friction * -an;  // the contact force cancels -an: Coulomb bound k_f |f_N|
+            a -= an * p.normal;
+            v0 -= dot(v0, p.normal) * p.normal;
+            x0 -= d0 * p.normal;
         }
     }
+    if (contacts > 0) {
+        if (contacts == 2) {
+            // Removing one normal part can bring back some of the other when the walls are not
+            // perpendicular: keep the component along their common line.
+            Vec3<T> line = cross(touching[0]->normal, touching[1]->normal);
+            const T len = length(line);
+            if (len > T(1e-6)) {
+                line = line * (T(1) / len);
+                a = dot(a, line) * line;
+                v0 = dot(v0, line) * line;
+            }
+        } else if (contacts == 3) {
+            a = Vec3<T>{};
+            v0 = Vec3<T>{};
+        }
+        for (int pass = 0; pass < (contacts > 1 ? 4 : 1); ++pass) {
+            for (int k = 0; k < contacts; ++k)
+                x0 = project_onto(*touching[k], x0);
+        }
+        slide(h, x0, v0, a, limit, x1, v1);
+        for (int pass = 0; pass < (contacts > 1 ? 4 : 1); ++pass) {
+            for (int k = 0; k < contacts; ++k)
+                x1 = project_onto(*touching[k], x1);
+        }
+        a = (v1 - v0) * (T(1) / h);  // the constrained path, for the impact stage
+        changed = true;
+    }
 
-    // Then impacts, earliest first, flying the rest of the step after each bounce.
+    // Stage 2: impacts, earliest first, flying the rest of the step after each bounce.
     T start = T(0);
     for (int event = 0; event < kMaxEvents; ++event) {
         const Plane<T>* hit = nullptr;
@@ -153,9 +203,16 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
             const T d_end = signed_distance(p, x1);
             if (d_end >= T(0))
                 continue;
-            // Lying on the wall within the contact tolerances is contact, not an impact.
-            if (d_end > -tol.distance && dot(p.normal, v1) > -tol.speed)
+            // Ending on the wall within the contact tolerances, slowly, is contact, not an
+            // impact: the particle is put back on the wall and stops pressing into it.
+            const T vn_end = dot(p.normal, v1);
+            if (d_end > -tol.distance && vn_end > -tol.speed) {
+                x1 -= d_end * p.normal;
+                if (vn_end < T(0))
+                    v1 -= vn_end * p.normal;
+                changed = true;
                 continue;
+            }
             const T d0 = signed_distance(p, x0);
             const T vn = dot(p.normal, v0);
             const T s = time_of_impact(d0, vn, dot(p.normal, a), h - start, d_end);
@@ -175,8 +232,12 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
         Vec3<T> bounced = vn < T(0) ? vt - p.restitution * vn * p.normal : vc;
         const T remaining = (h - start) - hit_time;
         if (std::abs(dot(bounced, p.normal)) < tol.speed) {
+            // Too slow to leave: it comes to rest on (or slides along) the wall instead of
+            // bouncing ever smaller; the contact force cancels the push into the wall.
             bounced = vt;
-            if (!contact_motion(p, remaining, xc, bounced, a, x1, v1)) {
+            if (contact_motion(p, remaining, xc, bounced, a, x1, v1)) {
+                a -= dot(a, p.normal) * p.normal;
+            } else {
                 x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
                 v1 = bounced + remaining * a;
             }
@@ -188,15 +249,22 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
         v0 = bounced;
         start += hit_time;
     }
-    // Out of events (a particle pinned into a corner at huge speed): keep it outside every wall.
-    for (const Plane<T>& p : planes) {
-        const T d = signed_distance(p, x1);
-        if (d < T(0)) {
-            x1 = project_onto(p, x1);
-            const T vn = dot(v1, p.normal);
-            if (vn < T(0))
-                v1 -= vn * p.normal;
+    // Out of events (a particle wedged in an acute corner at huge speed): put it back outside
+    // every wall and take away the velocity into them.
+    for (int pass = 0; pass < 4; ++pass) {
+        bool outside = true;
+        for (const Plane<T>& p : planes) {
+            const T d = signed_distance(p, x1);
+            if (d < T(0)) {
+                outside = false;
+                x1 -= d * p.normal;
+                const T vn = dot(v1, p.normal);
+                if (vn < T(0))
+                    v1 -= vn * p.normal;
+            }
         }
+        if (outside)
+            break;
     }
     return changed;
 }
