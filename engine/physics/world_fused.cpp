@@ -308,9 +308,20 @@ void verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
 //                                                  v' = v- + v- x t,  v+ = v- + v' x s
 //   v1 = v+ + (h/2) (f_e(x*, v1) / m)              implicit in the linear part, as in Verlet
 //   x1 = x* + (h/2) v1
-// The rotation is exact, so |v| is kept to rounding in a pure magnetic field for any w h, and
-// the gyration phase is exact with the tan correction. Second order; with no magnetic field it
-// is position Verlet.
+// The rotation is exact, so |v| is kept in a pure magnetic field for any w h, and the
+// gyration phase is exact with the tan correction. Second order; with no magnetic field it is
+// position Verlet.
+//
+// In floating point the rounded s makes the map a rotation times a fixed factor 1 + O(eps),
+// the same every step (t and s do not change), so |v| drifted linearly: 5.6e-12 relative
+// after 2e4 steps and 2.8e-10 after 1e6 at w h = 3.1. The rotated vector is therefore scaled
+// back to its length before the rotation, by the first-order factor 1 + (|v|^2 - |v'|^2) /
+// (2 |v'|^2) added as a small correction (its error is O(eps^2)). Left is a rounding walk:
+// below 4e-14 after 2e4 steps and 2e-12 after 1e6, at every w h tried (0.01 to 1000).
+// Rejected: v' sqrt(|v|^2 / |v'|^2), whose quotient rounds on the grid around 1, twice as
+// fine below 1 as above, a bias of its own (1e-12 after 2e4 steps at every w h); and
+// Rodrigues' formula with cos and sin, whose rounded cos^2 + sin^2 != 1 is a fixed factor
+// again.
 template <typename T>
 inline Vec3<T> rotate_magnetic(const Vec3<T>& v, T inv_m, T q, const Vec3<T>& field, T h) {
     const Vec3<T> w = (inv_m * q) * field;
@@ -320,7 +331,12 @@ inline Vec3<T> rotate_magnetic(const Vec3<T>& v, T inv_m, T q, const Vec3<T>& fi
     const Vec3<T> t = (std::tan(wn * h / T(2)) / wn) * w;
     const Vec3<T> s = (T(2) / (T(1) + dot(t, t))) * t;
     const Vec3<T> vp = v + cross(v, t);
-    return v + cross(vp, s);
+    const Vec3<T> rotated = v + cross(vp, s);
+    const T before = dot(v, v);
+    const T after = dot(rotated, rotated);
+    if (!(after > T(0)))
+        return rotated;
+    return rotated + (T(0.5) * (before - after) / after) * rotated;
 }
 
 template <typename T, bool G, bool D, bool M, bool F>
