@@ -168,7 +168,9 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     const T tol = std::max(T(settings.cg_tolerance), T(8) * std::numeric_limits<T>::epsilon());
     const T target = tol * tol * dot3(n, im.cg_b, im.cg_b);
     for (int it = 0; it < settings.cg_max_iterations; ++it) {
-        if (dot3(n, im.cg_r, im.cg_r) <= target)
+        // Converged; or r . M^-1 r underflowed (denormals are flushed), which also means
+        // converged, and would make beta 0 / 0.
+        if (dot3(n, im.cg_r, im.cg_r) <= target || !(rz > T(0)))
             break;
         apply(p, q);
         const T pq = dot3(n, im.cg_p, im.cg_q);
