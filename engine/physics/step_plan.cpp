@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
+#include <variant>
 
 namespace gust {
 namespace {
@@ -11,17 +13,22 @@ bool is_zero(const Vec3d& v) {
     return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
 }
 
-/// How many particles the emitters can keep alive at once, at most.
-double emitter_population_bound(const EmitterDesc& e) {
+/// How many particles an emitter can keep alive at once, at most, at step dt. A particle of
+/// lifetime L is removed at the end of the step in which its age k dt reaches L, so it is
+/// alive at ceil(L / dt) - 1 step ends (one more when k dt rounds below an exact L): the
+/// particles alive after a step were spawned in the last L / dt + 1 steps, at most
+/// rate (L + dt) + 1 of them, plus every burst. One more dt of slack covers the rounding of
+/// the counts.
+double emitter_population_bound(const EmitterDesc& e, double dt) {
     double bursts = 0.0;
     for (const Burst& b : e.bursts)
         bursts += b.count;
-    const double window = e.stop - e.start;
-    const double life = e.lifetime.max;
-    const double span = std::min(window, life);
     if (e.rate == 0.0)
         return bursts;
-    return e.rate * span + bursts + 1.0;
+    const double window = std::max(0.0, e.stop - e.start) + dt;
+    const double life = e.lifetime.max + 2.0 * dt;
+    const double span = std::min(window, life);
+    return std::floor(e.rate * span) + 1.0 + bursts;
 }
 
 // The scheme's largest stable w*h on x'' + 2 z w x' + w^2 x = 0, found from the amplification
@@ -104,8 +111,10 @@ double stability_limit(Integrator integrator, double zeta) {
     if (integrator == Integrator::ImplicitEuler || integrator == Integrator::Auto) {
         return kInfinity;
     }
-    // Explicit Euler is unstable for every h when undamped.
-    if (integrator == Integrator::Euler && zeta == 0.0)
+    // Explicit Euler (|1 + i h|^2 = 1 + h^2) and the midpoint rule (|R|^2 = 1 + h^4/4) are
+    // unstable for every h when undamped; the bisection below would return the h at which the
+    // growth first exceeds its tolerance instead of 0.
+    if ((integrator == Integrator::Euler || integrator == Integrator::Midpoint) && zeta == 0.0)
         return 0.0;
     const double tol = 1e-12;
     auto stable = [&](double h) {
@@ -125,6 +134,18 @@ double stability_limit(Integrator integrator, double zeta) {
         (stable(mid) ? lo : hi) = mid;
     }
     return lo;
+}
+
+ForceReads force_reads(const ForceDesc& force) {
+    struct Visitor {
+        ForceReads operator()(const GravityDesc&) const { return {}; }
+        ForceReads operator()(const DragDesc&) const { return {false, true, false, false}; }
+        ForceReads operator()(const MagneticDesc&) const { return {false, true, false, true}; }
+        ForceReads operator()(const VortexDesc&) const { return {true, true, false, false}; }
+        ForceReads operator()(const TornadoDesc&) const { return {true, true, false, false}; }
+        ForceReads operator()(const AttractorDesc&) const { return {true, false, false, false}; }
+    };
+    return std::visit(Visitor{}, force);
 }
 
 double spring_frequency_bound(const WorldDesc& desc) {
@@ -189,21 +210,45 @@ StepPlan make_step_plan(const WorldDesc& desc) {
     plan.springs = !desc.springs.empty();
     plan.planes = !desc.planes.empty();
     plan.emitters = !desc.emitters.empty();
-    plan.needs_charge = plan.magnetic;
-    for (const EmitterDesc& e : desc.emitters) {
-        plan.needs_age |= std::isfinite(e.lifetime.min) || std::isfinite(e.lifetime.max);
-    }
+    // A lifetime range whose max is infinite never ends (sample_emission gives infinity).
+    for (const EmitterDesc& e : desc.emitters)
+        plan.needs_age |= std::isfinite(e.lifetime.max);
+
+    // What the forces that act read decides the arrays and the kind of step.
+    auto acts = [&](const ForceDesc& force) {
+        switch (force.index()) {
+            case 0:
+                return plan.gravity;
+            case 1:
+                return plan.drag;
+            case 2:
+                return plan.magnetic;
+            case 3:
+            case 4:
+                return plan.fields;
+            default:
+                return plan.attractors;
+        }
+    };
+    static_assert(std::is_same_v<std::variant_alternative_t<4, ForceDesc>, TornadoDesc>);
     bool spring_damping = false;
     for (const SpringDesc& s : desc.springs)
         spring_damping |= s.damping != 0.0;
-    plan.velocity_dependent = plan.drag || plan.magnetic || plan.fields || spring_damping;
+    plan.velocity_dependent = spring_damping;
+    for (const ForceDesc& force : desc.forces) {
+        if (!acts(force))
+            continue;
+        const ForceReads reads = force_reads(force);
+        plan.velocity_dependent |= reads.velocity;
+        plan.needs_charge |= reads.charge;
+    }
     plan.constant_acceleration =
         !plan.drag && !plan.magnetic && !plan.fields && !plan.attractors && !plan.springs;
     plan.spring_omega_bound = spring_frequency_bound(desc);
 
     double capacity = double(desc.particles.size());
     for (const EmitterDesc& e : desc.emitters)
-        capacity += emitter_population_bound(e);
+        capacity += emitter_population_bound(e, desc.settings.dt);
     if (desc.settings.max_particles != 0) {
         plan.capacity = desc.settings.max_particles;
     } else {

@@ -39,6 +39,22 @@ struct StepPlan {
     std::string describe() const;
 };
 
+/// What a force reads besides the particle's mass, so that the plan knows which stages and
+/// arrays the force needs: a force that reads the velocity makes the step velocity-dependent
+/// (Verlet and Boris solve its linear part implicitly), one that reads the charge needs the
+/// charge array. No force reads the time yet; the generic integrators pass their stage times
+/// through World::set_stage_time for those that will.
+struct ForceReads {
+    bool position = false;
+    bool velocity = false;
+    bool time = false;
+    bool charge = false;
+};
+
+/// gravity: nothing; drag: velocity; magnetic: velocity and charge; vortex and tornado:
+/// position and velocity (a relaxation towards the air's velocity); attractor: position.
+ForceReads force_reads(const ForceDesc& force);
+
 /// Builds the plan for a description (World does this; exposed for the loader and tests).
 StepPlan make_step_plan(const WorldDesc& desc);
 
