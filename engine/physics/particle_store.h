@@ -7,7 +7,7 @@
 // and storage order changes, but ids do not.
 //
 // Optional arrays are empty unless the step plan needs them: `charge` only with a magnetic
-// field, `age`/`lifetime` only with finite lifetimes, `emitter` only with emitters.
+// field, `age`/`lifetime`/`birth` only with finite lifetimes, `emitter` only with emitters.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +30,7 @@ struct ParticleStore {
     std::vector<T> charge;               // C, only with a magnetic field
     std::vector<T> age;                  // s since spawn, only with finite lifetimes
     std::vector<T> lifetime;             // s, only with finite lifetimes
+    std::vector<std::uint64_t> birth;    // steps completed when spawned, with finite lifetimes
     std::vector<std::uint32_t> emitter;  // emitter index + 1, 0 for explicit; only with emitters
 
     std::size_t count = 0;

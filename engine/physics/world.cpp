@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "engine/core/fp_env.h"
 #include "engine/core/hash.h"
@@ -40,8 +41,10 @@ World<T>::World(const WorldDesc& desc)
     s.id.assign(cap, 0);
     if (plan_.needs_charge)
         s.charge.assign(cap, T(0));
-    if (plan_.needs_age)
+    if (plan_.needs_age) {
         resize_all<T>(cap, {&s.age, &s.lifetime});
+        s.birth.assign(cap, 0);
+    }
     if (plan_.emitters)
         s.emitter.assign(cap, 0);
 
@@ -227,6 +230,7 @@ void World<T>::spawn(std::size_t emitter, std::uint64_t index) {
     if (s.has_age()) {
         s.age[i] = T(0);
         s.lifetime[i] = T(em.lifetime);
+        s.birth[i] = steps_;
     }
     s.emitter[i] = std::uint32_t(emitter + 1);
 }
@@ -267,7 +271,7 @@ void World<T>::remove(std::size_t slot) {
     };
     move(s.x), move(s.y), move(s.z), move(s.vx), move(s.vy), move(s.vz);
     move(s.fx), move(s.fy), move(s.fz), move(s.inv_mass), move(s.mass), move(s.id);
-    move(s.charge), move(s.age), move(s.lifetime), move(s.emitter);
+    move(s.charge), move(s.age), move(s.lifetime), move(s.birth), move(s.emitter);
 }
 
 template <typename T>
@@ -275,14 +279,38 @@ void World<T>::age() {
     ParticleStore<T>& s = store_;
     if (!s.has_age())
         return;
-    const T h = T(settings_.dt);
+    // The age is k dt for a particle k steps old, rounded once (a running sum of dt would
+    // drift by a rounding a step and move deaths across step boundaries). A particle dies at
+    // the end of the step in which its age reaches its lifetime.
+    const std::uint64_t now = steps_ + 1;  // this step is being completed
+    const double dt = settings_.dt;
     for (std::size_t i = s.count; i-- > 0;) {
-        s.age[i] += h;
+        s.age[i] = T(double(now - s.birth[i]) * dt);
         if (s.age[i] >= s.lifetime[i])
             remove(i);
     }
     impl_->accel_valid = std::min(impl_->accel_valid, s.count);
 }
+
+namespace {
+
+/// True when no element of p[0, n) is infinite or NaN. It tests the exponent bits: branch-free
+/// (it vectorises) and quiet (an ordered comparison with a NaN raises FE_INVALID, which the
+/// tests trap).
+template <typename T>
+bool all_finite(const T* p, std::size_t n) {
+    using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+    constexpr Bits kExponent = sizeof(T) == 4 ? Bits(0x7f800000u) : Bits(0x7ff0000000000000ull);
+    Bits any_special = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        Bits b;
+        std::memcpy(&b, p + i, sizeof b);
+        any_special |= Bits((b & kExponent) == kExponent);
+    }
+    return any_special == 0;
+}
+
+}  // namespace
 
 template <typename T>
 bool World<T>::validate() {
@@ -290,22 +318,23 @@ bool World<T>::validate() {
     const std::vector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
     static constexpr const char* kNames[6] = {"position.x", "position.y", "position.z",
                                               "velocity.x", "velocity.y", "velocity.z"};
-    // One branch-free pass per array (it vectorises); the rare failure is located after.
-    bool bad = false;
-    for (const std::vector<T>* a : arrays) {
-        const T* p = a->data();
-        int finite = 1;
-        for (std::size_t i = 0; i < s.count; ++i)
-            finite &= int(std::abs(p[i]) <= std::numeric_limits<T>::max());
-        bad |= finite == 0;
-    }
-    if (!bad)
+    // One branch-free pass per array; the rare failure is located after.
+    bool ok = true;
+    for (const std::vector<T>* a : arrays)
+        ok &= all_finite(a->data(), s.count);
+    if (ok)
         return true;
-    for (std::size_t i = 0; i < s.count; ++i) {
-        for (int k = 0; k < 6; ++k) {
-            if (!std::isfinite((*arrays[k])[i])) {
-                failure_ = {steps_, s.id[i], kNames[k]};
-                return false;
+    // Name a free particle if one is bad: a pinned particle only turns non-finite when the
+    // forces on it did, and the particle that blew up is the one to report.
+    for (const bool free_only : {true, false}) {
+        for (std::size_t i = 0; i < s.count; ++i) {
+            if (free_only && s.inv_mass[i] == T(0))
+                continue;
+            for (int k = 0; k < 6; ++k) {
+                if (!std::isfinite((*arrays[k])[i])) {
+                    failure_ = {steps_, s.id[i], kNames[k]};
+                    return false;
+                }
             }
         }
     }
@@ -410,7 +439,7 @@ void World<T>::derivative(std::span<T> dydt) {
 namespace {
 
 constexpr std::uint32_t kSnapshotMagic = 0x54535547;  // "GUST"
-constexpr std::uint32_t kSnapshotVersion = 1;
+constexpr std::uint32_t kSnapshotVersion = 2;
 
 class Writer {
 public:
@@ -421,7 +450,8 @@ public:
     }
     template <typename V>
     void put_array(const std::vector<V>& a, std::size_t n) {
-        if (!a.empty()) append(a.data(), n * sizeof(V));
+        if (!a.empty())
+            append(a.data(), n * sizeof(V));
     }
 
 private:
@@ -486,6 +516,7 @@ std::vector<std::uint8_t> World<T>::save_state() const {
     }
     w.put_array(s.id, s.count);
     w.put_array(s.emitter, s.count);
+    w.put_array(s.birth, s.count);
     return out;
 }
 
@@ -515,7 +546,8 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
           &copy.inv_mass, &copy.mass, &copy.charge, &copy.age, &copy.lifetime}) {
         ok = ok && r.get_array(*a, count);
     }
-    ok = ok && r.get_array(copy.id, count) && r.get_array(copy.emitter, count) && r.done();
+    ok = ok && r.get_array(copy.id, count) && r.get_array(copy.emitter, count) &&
+         r.get_array(copy.birth, count) && r.done();
     if (!ok)
         return false;
     copy.count = count;

@@ -30,7 +30,8 @@ enum class StepStatus {
 /// What went wrong when a step returned StepStatus::NonFinite.
 struct Failure {
     std::uint64_t step = 0;         // the step (counted from 1) that produced it
-    std::uint32_t particle_id = 0;  // the first particle, in storage order, found non-finite
+    std::uint32_t particle_id = 0;  // the first free particle, in storage order, found
+                                    // non-finite (a pinned one only when no free one is)
     std::string quantity;           // "position.x", "velocity.z", ...
 };
 
