@@ -294,7 +294,7 @@ private:
 
     bool particle_index(TableReader& r, std::string_view key, std::uint32_t& out) {
         std::uint64_t index = 0;
-        if (!r.integer(key, index, 0, kMaxU32))
+        if (!r.integer(key, index, 0, std::numeric_limits<std::uint64_t>::max()))
             return false;
         const std::size_t count = world().particles.size();
         if (index >= count) {
