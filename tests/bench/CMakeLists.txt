@@ -1,0 +1,20 @@
+# Smoke configurations of `gust bench` (seconds each): the CSV columns and a few invariants of
+# the measured numbers, never a timing.
+gust_add_test_executable(gust_bench_tests bench main.cpp bench_test.cpp)
+target_link_libraries(gust_bench_tests PRIVATE gust::bench)
+
+if(TARGET gust)
+  # The command line: a bad benchmark name is a usage error (exit 2), and a quick run writes
+  # its CSV files.
+  add_test(NAME "gust bench rejects an unknown benchmark with exit code 2"
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gust> -DEXPECT=2
+            "-DARGS=bench;nonsense;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_bad"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  add_test(NAME "gust bench throughput --quick writes throughput.csv"
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gust> -DEXPECT=0
+            "-DARGS=bench;throughput;--quick;--sizes;500;--quiet;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_quick"
+            -DFILE=${CMAKE_CURRENT_BINARY_DIR}/cli_quick/throughput.csv
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  set_tests_properties("gust bench rejects an unknown benchmark with exit code 2"
+    "gust bench throughput --quick writes throughput.csv" PROPERTIES LABELS bench)
+endif()
