@@ -4,7 +4,7 @@ project(gust VERSION 0.1.0 LANGUAGES C CXX)
 option(GUST_BUILD_RENDER "Build gust::render (OpenGL through EGL/OSMesa/SDL2)" ON)
 option(GUST_BUILD_GAME "Build the gust executable" ${PROJECT_IS_TOP_LEVEL})
 option(GUST_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
-option(GUST_BUILD_BENCH "Build the benchmarks (needs Boost.Odeint, Google Benchmark)" OFF)
+option(GUST_BUILD_BENCH "Require Boost.Odeint for gust bench (else its odeint:* rows need Boost found)" OFF)
 option(GUST_VALIDATE "Compile in invariant checks that cost something (the tests turn it on)" OFF)
 option(GUST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
