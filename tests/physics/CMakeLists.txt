@@ -1,0 +1,16 @@
+# The physics tests: one executable, every case registered with CTest under the label physics.
+# They need no GL, no scene parser: gust::physics alone.
+gust_add_test_executable(gust_physics_tests physics
+  main.cpp
+  allocation_counter.cpp
+  closed_form_test.cpp
+  diagnostics_test.cpp
+  emitter_test.cpp
+  force_test.cpp
+  order_test.cpp
+  recurrence_test.cpp
+  stability_test.cpp
+  step_plan_test.cpp
+  wall_test.cpp
+)
+target_link_libraries(gust_physics_tests PRIVATE gust::physics)

@@ -1,0 +1,310 @@
+// The force laws, read back through the solver interface's derivative (f/m), and one implicit
+// Euler step checked against a dense solve of Baraff and Witkin's linear system.
+#include <cmath>
+
+#include "tests/physics/physics_test_support.h"
+
+namespace gust::test {
+namespace {
+
+/// f/m of particle `slot` at the world's state, through derivative().
+template <typename T>
+Vec3d acceleration(World<T>& world, std::size_t slot) {
+    std::vector<T> dydt(world.dimension());
+    world.derivative(dydt);
+    const std::size_t n = world.size();
+    return {double(dydt[3 * n + slot]), double(dydt[4 * n + slot]), double(dydt[5 * n + slot])};
+}
+
+WorldDesc single(Vec3d x, Vec3d v, double mass, double charge) {
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.particles.push_back({x, v, mass, charge, false});
+    return d;
+}
+
+bool near(const Vec3d& a, const Vec3d& b, double tol) {
+    return distance(a, b) <= tol * std::max(1.0, length(b));
+}
+
+}  // namespace
+
+TEST_CASE("gravity, drag, magnetic and attractor forces follow their laws", "[forces]") {
+    const FpTrapGuard traps;
+    const Vec3d x{0.3, -1.2, 2.0}, v{1.5, -0.5, 0.25};
+    const double m = 0.7, q = -0.4;
+    WorldDesc d = single(x, v, m, q);
+    d.forces.push_back(GravityDesc{{0.1, -kG, 0.2}});
+    d.forces.push_back(GravityDesc{{0.0, 1.0, 0.0}});  // gravities add
+    d.forces.push_back(DragDesc{0.3});
+    d.forces.push_back(MagneticDesc{{0.2, -0.1, 1.5}});
+    const AttractorDesc attractor{{1.0, 1.0, -1.0}, 2.5, 0.3};
+    d.forces.push_back(attractor);
+    World<double> world(d);
+    const Vec3d to = attractor.center - x;
+    const double s = dot(to, to) + attractor.softening * attractor.softening;
+    const Vec3d f = m * Vec3d{0.1, 1.0 - kG, 0.2} - 0.3 * v + q * cross(v, Vec3d{0.2, -0.1, 1.5}) +
+                    (m * attractor.strength / (s * std::sqrt(s))) * to;
+    CHECK(near(acceleration(world, 0), (1.0 / m) * f, 1e-14));
+}
+
+TEST_CASE("a vortex relaxes particles towards a swirl of angular speed magnitude / R^tightness",
+          "[forces]") {
+    const FpTrapGuard traps;
+    const VortexDesc vortex{{1.0, 0.0, -0.5}, {0.0, 2.0, 0.0}, 1.8, 1.5, 0.05, 0.8};
+    const Vec3d axis{0, 1, 0};
+    auto air = [&](const Vec3d& x) {
+        const Vec3d dd = x - vortex.center;
+        const Vec3d r = dd - dot(dd, axis) * axis;
+        const double w =
+            vortex.magnitude /
+            std::pow(dot(r, r) + vortex.core_radius * vortex.core_radius, vortex.tightness / 2.0);
+        return w * cross(axis, r);
+    };
+    for (const Vec3d x : {Vec3d{2.0, 3.0, -0.5}, Vec3d{1.0, 0.5, 0.7}, Vec3d{-3.0, 0.0, 2.0}}) {
+        const Vec3d v{0.2, 0.1, -0.3};
+        WorldDesc d = single(x, v, 2.0, 0.0);
+        d.forces.push_back(vortex);
+        World<double> world(d);
+        // A relaxation towards the air velocity: f / m = coupling (u(x) - v).
+        CHECK(near(acceleration(world, 0), vortex.coupling * (air(x) - v), 1e-14));
+    }
+    // Far outside the core the angular speed is the seed lecture's magnitude / R^tightness.
+    const Vec3d far{101.0, 0.0, -0.5};
+    CHECK(length(air(far)) / 100.0 ==
+          Approx(vortex.magnitude / std::pow(100.0, vortex.tightness)).epsilon(1e-6));
+    // On the axis, R = 0: the softened law is finite, and the air is still.
+    WorldDesc d = single(vortex.center + Vec3d{0, 4, 0}, {}, 1.0, 0.0);
+    d.forces.push_back(vortex);
+    World<double> world(d);
+    const Vec3d a = acceleration(world, 0);
+    CHECK(is_finite(a));
+    CHECK(length(a) == 0.0);
+    // Just off the axis the swirl is bounded by magnitude R / core^tightness.
+    const Vec3d off = vortex.center + Vec3d{1e-9, 0, 0};
+    const double radius = off.x - vortex.center.x;  // 1e-9 as rounded
+    WorldDesc d2 = single(off, {}, 1.0, 0.0);
+    d2.forces.push_back(vortex);
+    World<double> w2(d2);
+    CHECK(length(acceleration(w2, 0)) <= vortex.coupling * vortex.magnitude * radius /
+                                             std::pow(vortex.core_radius, 1.5) * (1 + 1e-12));
+}
+
+TEST_CASE("a tornado adds lift along its axis and inflow towards it", "[forces]") {
+    const FpTrapGuard traps;
+    TornadoDesc t;
+    t.vortex = {{0, 0, 0}, {0, 1, 0}, 1.0, 1.0, 0.1, 1.2};
+    t.lift = 3.0;
+    t.lift_radius = 2.0;
+    t.inflow = 0.5;
+    const Vec3d x{1.5, 2.0, -2.0}, v{0.3, 0.0, 0.1};
+    WorldDesc d = single(x, v, 1.0, 0.0);
+    d.forces.push_back(t);
+    World<double> world(d);
+    const Vec3d r{1.5, 0.0, -2.0};
+    const double radius = length(r);  // 2.5
+    const double w = 1.0 / std::sqrt(radius * radius + 0.01);
+    const Vec3d u =
+        w * cross(Vec3d{0, 1, 0}, r) +
+        (t.lift / (1.0 + (radius / t.lift_radius) * (radius / t.lift_radius))) * Vec3d{0, 1, 0} -
+        (t.inflow / radius) * r;
+    CHECK(near(acceleration(world, 0), 1.2 * (u - v), 1e-14));
+    // On the axis: finite, pure lift.
+    WorldDesc d2 = single({0, 5, 0}, {}, 1.0, 0.0);
+    d2.forces.push_back(t);
+    World<double> w2(d2);
+    CHECK(near(acceleration(w2, 0), Vec3d{0, 1.2 * t.lift, 0}, 1e-15));
+}
+
+TEST_CASE("the damped spring follows the course notes' force law", "[forces]") {
+    const FpTrapGuard traps;
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    const Vec3d xa{0.2, 0.1, -0.3}, xb{1.1, 0.9, 0.4}, va{0.5, -0.2, 0.1}, vb{-0.1, 0.3, 0.2};
+    d.particles.push_back({xa, va, 0.5, 0.0, false});
+    d.particles.push_back({xb, vb, 2.0, 0.0, false});
+    d.springs.push_back({0, 1, 35.0, 1.5, 0.8});
+    World<double> world(d);
+    // f_a = -[k_s (|dx| - r) + k_d (dv . dx) / |dx|] dx / |dx|, f_b = -f_a.
+    const Vec3d dx = xa - xb, dv = va - vb;
+    const double len = length(dx);
+    const Vec3d fa = -(35.0 * (len - 0.8) + 1.5 * dot(dv, dx) / len) * (1.0 / len) * dx;
+    std::vector<double> dydt(world.dimension());
+    world.derivative(dydt);
+    CHECK(near({dydt[6], dydt[8], dydt[10]}, (1.0 / 0.5) * fa, 1e-14));
+    CHECK(near({dydt[7], dydt[9], dydt[11]}, (-1.0 / 2.0) * fa, 1e-14));
+}
+
+namespace {
+
+/// Solves a x = b by Gaussian elimination with partial pivoting.
+std::vector<double> dense_solve(std::vector<std::vector<double>> a, std::vector<double> b) {
+    const std::size_t n = b.size();
+    for (std::size_t c = 0; c < n; ++c) {
+        std::size_t p = c;
+        for (std::size_t r = c + 1; r < n; ++r)
+            if (std::abs(a[r][c]) > std::abs(a[p][c]))
+                p = r;
+        std::swap(a[c], a[p]);
+        std::swap(b[c], b[p]);
+        for (std::size_t r = c + 1; r < n; ++r) {
+            const double f = a[r][c] / a[c][c];
+            for (std::size_t k = c; k < n; ++k)
+                a[r][k] -= f * a[c][k];
+            b[r] -= f * b[c];
+        }
+    }
+    std::vector<double> x(n);
+    for (std::size_t r = n; r-- > 0;) {
+        double s = b[r];
+        for (std::size_t k = r + 1; k < n; ++k)
+            s -= a[r][k] * x[k];
+        x[r] = s / a[r][r];
+    }
+    return x;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "one implicit euler step solves (M - h D - h^2 K) dv = h (f0 + h K v0) with pinned "
+    "particles held",
+    "[forces][implicit]") {
+    const FpTrapGuard traps;
+    // A small 3D network: particle 0 pinned, springs stretched and compressed, damped, with
+    // gravity and drag.
+    WorldDesc d;
+    d.settings.dt = 0.05;
+    d.settings.integrator = Integrator::ImplicitEuler;
+    d.particles.push_back({{0, 2, 0}, {}, 1.0, 0.0, true});
+    d.particles.push_back({{0.9, 1.6, 0.2}, {0.3, -0.1, 0.0}, 0.6, 0.0, false});
+    d.particles.push_back({{0.1, 0.8, -0.4}, {-0.2, 0.0, 0.4}, 1.4, 0.0, false});
+    d.particles.push_back({{1.0, 0.7, 0.6}, {0.0, 0.2, -0.1}, 0.9, 0.0, false});
+    struct S {
+        std::uint32_t a, b;
+        double k, kd, r;
+    };
+    const std::vector<S> springs = {{0, 1, 400, 2.0, 0.8},
+                                    {0, 2, 300, 0.0, 1.5},
+                                    {1, 2, 500, 1.0, 1.2},
+                                    {1, 3, 250, 0.5, 0.6},
+                                    {2, 3, 350, 0.0, 1.3}};
+    for (const S& s : springs)
+        d.springs.push_back({s.a, s.b, s.k, s.kd, s.r});
+    const double c = 0.2;
+    d.forces.push_back(GravityDesc{{0, -kG, 0}});
+    d.forces.push_back(DragDesc{c});
+    d.settings.cg_tolerance = 1e-14;
+    World<double> world(d);
+
+    // Assemble the 9x9 system of the free particles 1..3 (pinned rows and columns dropped):
+    // K = df/dx and D = df/dv as dense matrices, then A = M - h D - h^2 K, b = h (f0 + h K v0).
+    const double h = d.settings.dt;
+    const std::size_t dim = 9;
+    using Matrix = std::vector<std::vector<double>>;
+    Matrix kmat(dim, std::vector<double>(dim, 0.0)), dmat = kmat, a = kmat;
+    std::vector<double> f0(dim, 0.0), v0(dim, 0.0), mass(dim, 0.0);
+    auto free_index = [](std::uint32_t p) { return int(p) - 1; };  // -1: pinned
+    for (std::uint32_t p = 1; p <= 3; ++p) {
+        const ParticleDesc& pd = d.particles[p];
+        const int i = free_index(p);
+        const double vv[3] = {pd.velocity.x, pd.velocity.y, pd.velocity.z};
+        for (int r = 0; r < 3; ++r) {
+            mass[3 * i + r] = pd.mass;
+            v0[3 * i + r] = vv[r];
+            dmat[3 * i + r][3 * i + r] -= c;
+            f0[3 * i + r] += -c * vv[r] + (r == 1 ? -kG * pd.mass : 0.0);
+        }
+    }
+    for (const S& s : springs) {
+        const ParticleDesc &pa = d.particles[s.a], &pb = d.particles[s.b];
+        const Vec3d dx = pa.position - pb.position, dv = pa.velocity - pb.velocity;
+        const double len = length(dx);
+        const Vec3d u = (1.0 / len) * dx;
+        const Vec3d fa = -(s.k * (len - s.r) + s.kd * dot(dv, u)) * u;
+        // K_s = -(alpha (I - u u^T) + k u u^T), alpha = k max(0, 1 - r / L); D_s = -k_d u u^T.
+        const double alpha = s.k * std::max(0.0, 1.0 - s.r / len);
+        const double uv[3] = {u.x, u.y, u.z};
+        const double fav[3] = {fa.x, fa.y, fa.z};
+        const int ia = free_index(s.a), ib = free_index(s.b);
+        for (int r = 0; r < 3; ++r) {
+            if (ia >= 0)
+                f0[3 * ia + r] += fav[r];
+            if (ib >= 0)
+                f0[3 * ib + r] -= fav[r];
+        }
+        for (int r = 0; r < 3; ++r) {
+            for (int q = 0; q < 3; ++q) {
+                const double uu = uv[r] * uv[q];
+                const double ks = -(alpha * ((r == q ? 1.0 : 0.0) - uu) + s.k * uu);
+                const double ds = -s.kd * uu;
+                for (const auto& [i, j] : {std::pair{ia, ib}, std::pair{ib, ia}}) {
+                    if (i < 0)
+                        continue;
+                    kmat[3 * i + r][3 * i + q] += ks;
+                    dmat[3 * i + r][3 * i + q] += ds;
+                    if (j >= 0) {
+                        kmat[3 * i + r][3 * j + q] -= ks;
+                        dmat[3 * i + r][3 * j + q] -= ds;
+                    }
+                }
+            }
+        }
+    }
+    std::vector<double> b(dim);
+    for (std::size_t r = 0; r < dim; ++r) {
+        double kv = 0.0;
+        for (std::size_t q = 0; q < dim; ++q) {
+            a[r][q] = (r == q ? mass[r] : 0.0) - h * dmat[r][q] - h * h * kmat[r][q];
+            kv += kmat[r][q] * v0[q];
+        }
+        b[r] = h * (f0[r] + h * kv);
+    }
+    const std::vector<double> dv = dense_solve(a, b);
+
+    REQUIRE(world.step() == StepStatus::Ok);
+    CHECK(position_of(world, 0) == Vec3d{0, 2, 0});
+    CHECK(velocity_of(world, 0) == Vec3d{});
+    double worst = 0.0;
+    for (std::uint32_t p = 1; p <= 3; ++p) {
+        const int i = free_index(p);
+        const Vec3d v1 = d.particles[p].velocity + Vec3d{dv[3 * i], dv[3 * i + 1], dv[3 * i + 2]};
+        const Vec3d x1 = d.particles[p].position + h * v1;
+        worst = std::max(
+            {worst, distance(velocity_of(world, p), v1), distance(position_of(world, p), x1)});
+    }
+    INFO("largest difference from the dense solve: " << worst);
+    CHECK(worst <= 1e-12);
+}
+
+TEST_CASE("implicit euler hangs a stiff chain from a pinned particle at its static equilibrium",
+          "[forces][implicit]") {
+    const FpTrapGuard traps;
+    // Vertical chain: spring i carries the weight of everything below it.
+    const std::vector<double> masses = {0.0, 0.5, 1.0, 0.25, 2.0};
+    const double k = 1e5, rest = 0.1;
+    WorldDesc d;
+    d.settings.dt = 1.0 / 60.0;  // w h ~ 10 for the lightest particle: far past Verlet's limit
+    d.forces.push_back(GravityDesc{{0, -kG, 0}});
+    for (std::size_t i = 0; i < masses.size(); ++i)
+        d.particles.push_back(
+            {{0, -rest * double(i), 0}, {}, i == 0 ? 1.0 : masses[i], 0.0, i == 0});
+    for (std::uint32_t i = 0; i + 1 < masses.size(); ++i)
+        d.springs.push_back({i, i + 1, k, 5.0, rest});
+    World<double> world(d);
+    REQUIRE(world.plan().integrator == Integrator::ImplicitEuler);
+    run_ok(world, 3000);
+    double y = 0.0;
+    for (std::size_t i = 1; i < masses.size(); ++i) {
+        double below = 0.0;
+        for (std::size_t j = i; j < masses.size(); ++j)
+            below += masses[j];
+        y -= rest + below * kG / k;
+        INFO("particle " << i);
+        CHECK(position_of(world, i).y == Approx(y).epsilon(1e-12));
+        CHECK(std::abs(position_of(world, i).x) <= 1e-15);
+    }
+    CHECK(position_of(world, 0) == Vec3d{});
+}
+
+}  // namespace gust::test
