@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine/core/hash.h"
@@ -48,7 +49,8 @@ TEST_CASE("rationals are read from decimals as the simplest nearby fraction", "[
     CHECK_FALSE(Rational::from_double(0.004, 0.0));
     CHECK_FALSE(Rational::from_double(0.0));
     CHECK_FALSE(Rational::from_double(-1.0));
-    CHECK_FALSE(Rational::from_double(1.0 / 0.0));
+    CHECK_FALSE(Rational::from_double(std::numeric_limits<double>::infinity()));
+    CHECK_FALSE(Rational::from_double(std::numeric_limits<double>::quiet_NaN()));
     CHECK(Rational::make(6, -8) == Rational{-3, 4});
 }
 

@@ -16,4 +16,11 @@ endif()
 if(GUST_WITH_OSMESA)
   target_compile_definitions(gust_render_tests PRIVATE GUST_WITH_OSMESA=1)
 endif()
-catch_discover_tests(gust_render_tests PROPERTIES LABELS render)
+# Under GUST_SANITIZE, leak checking is off for these tests only: Mesa and SDL leak inside
+# themselves (measured: OSMesaMakeCurrent's buffers are never freed, 640 B; a bare
+# SDL_GL_CreateContext on the offscreen driver, 6.9 kB), with stacks LSan cannot always
+# symbolise for a suppression. AddressSanitizer and UBSan still check every access.
+if(GUST_SANITIZE)
+  set(gust_render_test_env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+catch_discover_tests(gust_render_tests PROPERTIES LABELS render ${gust_render_test_env})

@@ -173,6 +173,23 @@ TEST_CASE("the SDL backend gives a context through the offscreen driver", "[cont
     CHECK(at_least_33(*made.value()));
     CHECK(made.value()->poll_events());
     CHECK(made.value()->drawable_size().width == options.window_width);
+    // Draw, show the frame in the window, and draw again: no GL error on the way.
+    auto renderer = Renderer::create(*made.value());
+    INFO(renderer.error());
+    REQUIRE(renderer);
+    FrameSettings settings;
+    settings.width = 64;
+    settings.height = 32;
+    for (int frame = 0; frame < 2; ++frame) {
+        renderer->begin_frame(settings);
+        renderer->draw_plane({});
+        const Status status = renderer->end_frame();
+        INFO(status.error());
+        REQUIRE(status);
+        renderer->blit_to_window(options.window_width, options.window_height);
+        made.value()->swap_buffers();
+    }
+    CHECK(renderer->read_pixels().width == 64);
 }
 #else
 TEST_CASE("the SDL backend says it was not built", "[context][sdl]") {
