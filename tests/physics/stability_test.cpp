@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
 #include <iostream>
 
 #include "engine/physics/step_plan.h"
@@ -52,9 +53,10 @@ TEST_CASE("verlet's energy error stays within (h w)^2 / 4 over a million steps a
         }
     }
     const double early_mean = early_sum / kWindow, late_mean = late_sum / kWindow;
-    std::cout << "verlet energy, h w = " << hw << ": bound (h w)^2/4 = " << bound
-              << ", max relative error first 1e5 steps " << early_max << ", last 1e5 steps "
-              << late_max << "; mean " << early_mean << " -> " << late_mean << "\n";
+    std::cout << std::setprecision(8) << "verlet energy, h w = " << hw
+              << ": bound (h w)^2/4 = " << bound << ", max relative error first 1e5 steps "
+              << early_max << ", last 1e5 steps " << late_max << " (" << late_max / bound
+              << " x the bound); mean " << early_mean << " -> " << late_mean << "\n";
     CHECK(early_max <= 1.05 * bound);
     CHECK(late_max <= 1.05 * bound);
     // No drift: the error oscillates with the same envelope and mean at the end as at the start.
