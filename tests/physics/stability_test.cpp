@@ -56,7 +56,8 @@ TEST_CASE("verlet's energy error stays within (h w)^2 / 4 over a million steps a
     std::cout << std::setprecision(8) << "verlet energy, h w = " << hw
               << ": bound (h w)^2/4 = " << bound << ", max relative error first 1e5 steps "
               << early_max << ", last 1e5 steps " << late_max << " (" << late_max / bound
-              << " x the bound); mean " << early_mean << " -> " << late_mean << "\n";
+              << " x the bound); mean " << early_mean << " -> " << late_mean << "\n"
+              << std::setprecision(6);
     CHECK(early_max <= 1.05 * bound);
     CHECK(late_max <= 1.05 * bound);
     // No drift: the error oscillates with the same envelope and mean at the end as at the start.
