@@ -60,14 +60,15 @@ T per_item(std::span<const T> values, std::size_t i) {
     return values.size() == 1 ? values[0] : values[i];
 }
 
-/// Binds a streaming buffer, grows it by half again when smaller than `bytes` and orphans it, so
-/// that the GL need not wait for the previous frame's draws before the new data goes in.
-void orphan(const GlApi& gl, GLuint buffer, std::size_t& capacity, std::size_t bytes) {
+/// Binds a streaming buffer and makes it hold at least `bytes`, growing it by half again when
+/// too small. Not orphaned each frame: end_frame waits for the GL (glFinish), so no draw can still
+/// be reading it when the next frame's data goes in.
+void reserve(const GlApi& gl, GLuint buffer, std::size_t& capacity, std::size_t bytes) {
     gl.BindBuffer(GL_ARRAY_BUFFER, buffer);
     if (bytes > capacity) {
         capacity = std::max(bytes, capacity + capacity / 2);
+        gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capacity), nullptr, GL_STREAM_DRAW);
     }
-    gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capacity), nullptr, GL_STREAM_DRAW);
 }
 
 template <typename T>
@@ -459,7 +460,7 @@ Status Renderer::end_frame() {
     gl.BlendEquation(GL_FUNC_ADD);
     if (!r.lines.empty()) {
         gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-        orphan(gl, r.line_vbo.id(), r.line_capacity, r.lines.size() * sizeof(LineVertex));
+        reserve(gl, r.line_vbo.id(), r.line_capacity, r.lines.size() * sizeof(LineVertex));
         upload(gl, 0, r.lines);
         gl.UseProgram(r.line_program.id());
         gl.UniformMatrix4fv(r.line_uniforms.view_projection, 1, GL_FALSE, view_projection.m.data());
@@ -472,7 +473,7 @@ Status Renderer::end_frame() {
     if (!r.additive.empty() || !r.blended.empty()) {
         r.sort_blended(camera.position, forward);
         const std::size_t total = r.additive.size() + r.sorted.size();
-        orphan(gl, r.particle_vbo.id(), r.particle_capacity, total * sizeof(ParticleVertex));
+        reserve(gl, r.particle_vbo.id(), r.particle_capacity, total * sizeof(ParticleVertex));
         upload(gl, 0, r.additive);
         upload(gl, r.additive.size(), r.sorted);
 
