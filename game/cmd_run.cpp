@@ -131,8 +131,8 @@ bool write_stats(const std::string& path, const std::string& json) {
 template <typename T>
 int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string& name, int width,
               int height, std::uint64_t frames, const std::vector<render::Backend>& backends) {
-    const auto step = Rational::from_double(sc.world.settings.dt, 1e-9);
-    const auto fps = Rational::from_double(o.fps, 1e-9);
+    const auto step = Rational::from_double(sc.world.settings.dt);
+    const auto fps = Rational::from_double(o.fps);
     if (!step || !fps) {
         error("dt and --fps must be representable as fractions with denominators below 2^31");
         return kExitBadInput;
@@ -319,12 +319,13 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
             "  \"dropped_seconds\": %.9f,\n  \"particles_final\": %zu,\n"
             "  \"ms_per_frame\": {\"simulate\": %.4f, \"draw\": %.4f, \"read_back\": %.4f, "
             "\"encode\": %.4f, \"write\": %.4f, \"queue_wait\": %.4f},\n"
-            "  \"bytes_written\": %llu\n}\n",
+            "  \"bytes_written\": %llu,\n  \"state_hash\": \"0x%016llx\"\n}\n",
             name.c_str(), (unsigned long long)ws.frames_written, width, height,
             std::string(gl.name()).c_str(), wall, (long long)tel.steps, tel.min_substeps,
             tel.max_substeps, (long long)tel.capped_frames, tel.dropped_seconds, world.size(),
             stage.simulate / n, stage.draw / n, stage.read_back / n, ws.encode.mean_ms(),
-            ws.write.mean_ms(), ws.wait.total_ms / n, (unsigned long long)ws.bytes_written);
+            ws.write.mean_ms(), ws.wait.total_ms / n, (unsigned long long)ws.bytes_written,
+            (unsigned long long)world.state_hash());
         if (!write_stats(o.stats, json)) {
             error("cannot write --stats file " + o.stats);
             if (status == kExitOk)
