@@ -31,6 +31,8 @@ constexpr Precision kPrecisions[] = {Precision::Double, Precision::Float};
 
 /// Errors at or below this are rounding, not the scheme: left out of the order fits (double).
 constexpr double kOrderFloor = 1e-10;
+/// The order fit uses the finest runs above the floor, at most this many.
+constexpr std::size_t kOrderPoints = 4;
 
 /// The target errors of the summary.
 constexpr double kTargets[] = {1e-3, 1e-6, 1e-9};
@@ -114,8 +116,8 @@ std::string summary(const std::vector<WorkCurve>& curves,
     }
 
     out << "\n## Observed order (double)\n\nThe least-squares slope of log(error) against "
-           "log(dt) over the runs with error above "
-        << format("%.0e", kOrderFloor)
+           "log(dt) over the finest "
+        << kOrderPoints << " runs with error above " << format("%.0e", kOrderFloor)
         << " (below it rounding sets the error; `-`: fewer than two such runs, exact or "
            "not applicable). Nominal order in brackets.\n\n| problem |";
     std::vector<std::string> ordered;
@@ -133,7 +135,8 @@ std::string summary(const std::vector<WorkCurve>& curves,
         out << "| " << p->name() << " |";
         for (const std::string& m : ordered) {
             const WorkCurve* c = find_curve(curves, std::string(p->name()), m, "double");
-            out << " " << (c ? format("%.2f", observed_order(*c, kOrderFloor)) : "") << " |";
+            out << " " << (c ? format("%.2f", observed_order(*c, kOrderFloor, kOrderPoints)) : "")
+                << " |";
         }
         out << "\n";
     }
@@ -177,7 +180,7 @@ std::string summary(const std::vector<WorkCurve>& curves,
            "among the odeint steppers measured.\n\n| problem | gust / odeint |";
     for (double t : kTargets)
         out << " at " << format("%.0e", t) << " |";
-    out << "\n|---|---|---|---|---|\n";
+    out << " at equal dt (median) |\n|---|---|---|---|---|---|\n";
     for (const auto& p : problems) {
         for (const auto& [gust, odeint] : counterparts()) {
             const WorkCurve* a = find_curve(curves, std::string(p->name()), gust, "double");
@@ -190,7 +193,12 @@ std::string summary(const std::vector<WorkCurve>& curves,
                 const double tb = seconds_at_error(*b, target);
                 out << " " << format("%.2f", ta / tb) << " |";
             }
-            out << "\n";
+            std::vector<double> ratios;
+            for (std::size_t i = 0; i < a->points.size() && i < b->points.size(); ++i) {
+                if (a->points[i].dt == b->points[i].dt)
+                    ratios.push_back(a->points[i].seconds / b->points[i].seconds);
+            }
+            out << " " << (ratios.empty() ? "-" : format("%.2f", median(ratios))) << " |\n";
         }
     }
 

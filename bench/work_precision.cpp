@@ -1,15 +1,23 @@
 #include "bench/work_precision.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace gust::bench {
 
-double observed_order(const WorkCurve& curve, double floor) {
-    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+double observed_order(const WorkCurve& curve, double floor, std::size_t finest) {
+    std::vector<WorkPoint> used;
     for (const WorkPoint& p : curve.points) {
-        if (!std::isfinite(p.error) || !(p.error > floor) || !(p.dt > 0.0))
-            continue;
+        if (std::isfinite(p.error) && p.error > floor && p.dt > 0.0)
+            used.push_back(p);
+    }
+    std::sort(used.begin(), used.end(),
+              [](const WorkPoint& a, const WorkPoint& b) { return a.dt < b.dt; });
+    if (finest > 0 && used.size() > finest)
+        used.resize(finest);
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const WorkPoint& p : used) {
         const double x = std::log(p.dt);
         const double y = std::log(p.error);
         n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;

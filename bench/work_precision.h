@@ -21,9 +21,10 @@ struct WorkCurve {
 };
 
 /// The least-squares slope of log(error) against log(dt) over the points whose error is finite
-/// and above `floor` (below it rounding, not the scheme, sets the error). NaN with fewer than
-/// two such points.
-double observed_order(const WorkCurve& curve, double floor);
+/// and above `floor` (below it rounding, not the scheme, sets the error), the finest
+/// `finest` of them when `finest` > 0 (the asymptotic range: the coarsest steps can be
+/// outside it). NaN with fewer than two such points.
+double observed_order(const WorkCurve& curve, double floor, std::size_t finest = 0);
 
 /// The cost of reaching `target`: seconds per simulated second interpolated log-log between
 /// the two runs whose errors bracket it. When the coarsest run is already below the target,
