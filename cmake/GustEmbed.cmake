@@ -1,18 +1,27 @@
-# gust_embed_text(<target> <header> <namespace> FILES <file>...)
-# Generates <header> in the target's build directory with every file's text as a
-# std::string_view, so that the program runs from any directory:
-#     namespace <namespace> { struct EmbeddedText { std::string_view name, text; };
-#                             inline constexpr EmbeddedText kTexts[] = {{"fountain", R"..."}, ...}; }
-# `name` is the file name without its extension. Regenerated when a file changes.
+# gust_embed_text(<target> <header> <namespace> FILES <file relative to the source root>...)
+# Generates <header> (in the target's build tree) holding every file's text, so that the
+# program carries its shaders and demo scenes and runs from any directory:
+#
+#     namespace <namespace> {
+#     struct EmbeddedText { std::string_view path; std::string_view text; };
+#     inline constexpr EmbeddedText kParticleVert{"shaders/particle.vert", R"gust_embed(...)gust_embed"};
+#     inline constexpr EmbeddedText kAll[] = {kParticleVert, ...};   // in the order given
+#     }
+#
+# The constant's name is the file name in CamelCase with a k. The header is rewritten only when
+# its content changes, so an unchanged file recompiles nothing.
 set(GUST_EMBED_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/GustEmbedScript.cmake)
 
 function(gust_embed_text target header namespace)
   cmake_parse_arguments(ARG "" "" "FILES" ${ARGN})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/${header})
+  list(TRANSFORM ARG_FILES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE paths)
+  # A list cannot cross the command line with its semicolons; the script splits on "|".
+  list(JOIN ARG_FILES "|" files_arg)
   add_custom_command(OUTPUT ${out}
-    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DNAMESPACE=${namespace} "-DFILES=${ARG_FILES}"
-            -P ${GUST_EMBED_SCRIPT}
-    DEPENDS ${ARG_FILES} ${GUST_EMBED_SCRIPT}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DNAMESPACE=${namespace} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            "-DFILES=${files_arg}" -P ${GUST_EMBED_SCRIPT}
+    DEPENDS ${paths} ${GUST_EMBED_SCRIPT}
     COMMENT "Embedding ${header}" VERBATIM)
   target_sources(${target} PRIVATE ${out})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

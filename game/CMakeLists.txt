@@ -3,11 +3,11 @@ include(${PROJECT_SOURCE_DIR}/cmake/GustEmbed.cmake)
 
 # The demo scenes, in name order (the order `gust run --help` lists them).
 set(gust_demo_scenes
-  ${PROJECT_SOURCE_DIR}/assets/scenes/aurora.toml
-  ${PROJECT_SOURCE_DIR}/assets/scenes/box.toml
-  ${PROJECT_SOURCE_DIR}/assets/scenes/cloth.toml
-  ${PROJECT_SOURCE_DIR}/assets/scenes/fountain.toml
-  ${PROJECT_SOURCE_DIR}/assets/scenes/tornado.toml)
+  assets/scenes/aurora.toml
+  assets/scenes/box.toml
+  assets/scenes/cloth.toml
+  assets/scenes/fountain.toml
+  assets/scenes/tornado.toml)
 
 # The game glue: demo scenes and, with the renderer, the World -> draw-call adapter.
 add_library(gust_game STATIC demo_scenes.cpp)
@@ -23,6 +23,7 @@ if(GUST_BUILD_RENDER)
   target_sources(gust_game PRIVATE particle_view.cpp)
   target_link_libraries(gust_game PUBLIC gust::render)
   target_sources(gust PRIVATE cmd_run.cpp)
+  target_sources(gust PRIVATE cmd_compare.cpp)
   target_compile_definitions(gust PRIVATE GUST_WITH_RENDER=1)
 endif()
 install(TARGETS gust RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

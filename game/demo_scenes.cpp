@@ -7,10 +7,16 @@
 namespace gust::game {
 namespace {
 
+/// "assets/scenes/fountain.toml" -> "fountain".
+constexpr std::string_view stem(std::string_view path) {
+    path.remove_prefix(path.rfind('/') + 1);
+    return path.substr(0, path.rfind('.'));
+}
+
 constexpr auto kScenes = [] {
-    std::array<EmbeddedScene, std::size(embedded::kTexts)> scenes{};
+    std::array<EmbeddedScene, std::size(embedded::kAll)> scenes{};
     for (std::size_t i = 0; i < scenes.size(); ++i) {
-        scenes[i] = {embedded::kTexts[i].name, embedded::kTexts[i].text};
+        scenes[i] = {stem(embedded::kAll[i].path), embedded::kAll[i].text};
     }
     return scenes;
 }();
