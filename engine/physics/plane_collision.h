@@ -5,7 +5,8 @@
 // Over the step the motion is taken as the parabola x(s) = x0 + v0 s + a s^2 / 2 with
 // a = (v1 - v0) / h, the step's mean acceleration (exact for velocity Verlet under constant
 // forces). Then, following Witkin and Baraff's notes (section 6, "Collisions"):
-//  * contact: a wall with |(x0 - P).N| < eps and |N.v0| < eps_v holds the particle. The inward
+//  * contact: a wall with |(x0 - P).N| < eps and |N.v0| < eps_v holds the particle (eps
+//    widened to the rounding of the coordinates, contact_distance()). The inward
 //    normal part of a is cancelled (the contact force), and Coulomb friction of magnitude
 //    k_f (-N.a) opposes the tangential velocity; when it would reverse it, the particle stops
 //    at the exact stopping point, and a particle at rest stays at rest while |a_T| <= k_f (-N.a)
@@ -19,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "engine/core/vec3.h"
@@ -42,6 +44,19 @@ struct ContactTolerances {
 template <typename T>
 inline T signed_distance(const Plane<T>& p, const Vec3<T>& x) {
     return dot(x - p.point, p.normal);
+}
+
+/// The contact distance for wall p at x: `distance` (WorldSettings::contact_distance), widened
+/// to the rounding of the signed distance itself, 8 eps (|x|_1 + |P|_1). In double the
+/// setting of 1e-6 m governs within 100 000 km of the origin; in float this is about 2e-4 m at
+/// 100 m and 2e-3 m at 1 km, where a fixed 1e-6 m is below the resolution of the coordinates:
+/// a particle resting on a tilted wall 1 km out was never seen as touching it and slid away
+/// (6 km in 170 s) through static friction.
+template <typename T>
+inline T contact_distance(const Plane<T>& p, const Vec3<T>& x, T distance) {
+    const T scale = std::abs(x.x) + std::abs(x.y) + std::abs(x.z) + std::abs(p.point.x) +
+                    std::abs(p.point.y) + std::abs(p.point.z);
+    return std::max(distance, T(8) * std::numeric_limits<T>::epsilon() * scale);
 }
 
 /// Moves x onto the plane along its normal.
@@ -158,7 +173,8 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
             break;
         const T d0 = signed_distance(p, x0);
         const T an = dot(a, p.normal);
-        if (std::abs(d0) < tol.distance && std::abs(dot(p.normal, v0)) < tol.speed && an < T(0)) {
+        if (std::abs(d0) < contact_distance(p, x0, tol.distance) &&
+            std::abs(dot(p.normal, v0)) < tol.speed && an < T(0)) {
             touching[contacts++] = &p;
             limit += p.friction * -an;  // the contact force cancels -an: Coulomb bound k_f |f_N|
             a -= an * p.normal;
@@ -206,7 +222,7 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
             // Ending on the wall within the contact tolerances, slowly, is contact, not an
             // impact: the particle is put back on the wall and stops pressing into it.
             const T vn_end = dot(p.normal, v1);
-            if (d_end > -tol.distance && vn_end > -tol.speed) {
+            if (d_end > -contact_distance(p, x1, tol.distance) && vn_end > -tol.speed) {
                 x1 -= d_end * p.normal;
                 if (vn_end < T(0))
                     v1 -= vn_end * p.normal;

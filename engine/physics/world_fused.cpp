@@ -113,8 +113,8 @@ void walls(typename World<T>::Impl& im, const Arrays<T>& a, T h, std::size_t beg
         const Vec3<T> x1 = a.pos(i);
         const Vec3<T> x0{s0.x[k], s0.y[k], s0.z[k]};
         for (const Plane<T>& p : planes) {
-            near |= signed_distance(p, x1) < im.tolerances.distance ||
-                    signed_distance(p, x0) < im.tolerances.distance;
+            const T eps = contact_distance(p, x1, im.tolerances.distance);
+            near |= signed_distance(p, x1) < eps || signed_distance(p, x0) < eps;
         }
         if (!near)
             continue;
