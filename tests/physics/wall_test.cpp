@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <numbers>
 
 #include "engine/core/hash.h"
@@ -146,6 +147,41 @@ TEST_CASE("static friction holds a particle on a slope when tan(angle) < mu, els
             CHECK(std::abs(dot(x, normal)) <= 1e-12);
             CHECK(dot(velocity_of(world, 0), downhill) == Approx(accel * t).epsilon(1e-9));
         }
+    }
+}
+
+TEMPLATE_TEST_CASE("far from the origin a slope and a corner still hold a resting particle",
+                   "[walls][contact]", float, double) {
+    const FpTrapGuard traps;
+    const double angle = 20.0 * std::numbers::pi / 180.0;
+    for (const Vec3d origin : {Vec3d{100.0, 50.0, -30.0}, Vec3d{1000.0, 500.0, 700.0}}) {
+        // A tilted wall through `origin`, static friction enough to hold.
+        const Vec3d normal{-std::sin(angle), std::cos(angle), 0.0};
+        const Vec3d start = origin + 2.0 * Vec3d{std::cos(angle), std::sin(angle), 0.0};
+        WorldDesc d = ball(start, {}, 1.0 / 120.0);
+        d.planes.push_back({origin, normal, 0.3, 0.5});
+        World<TestType> world(d);
+        const Vec3d placed = position_of(world, 0);  // start rounded to T
+        run_ok(world, 2000);
+        // Float resolution at 1 km is 6e-5 m: the particle may settle by a few ulps, no more.
+        const double ulps = 8.0 * std::numeric_limits<TestType>::epsilon() * length(start);
+        INFO("origin " << origin.x << ": moved " << distance(position_of(world, 0), placed));
+        CHECK(distance(position_of(world, 0), placed) <= std::max(1e-12, ulps));
+        CHECK(velocity_of(world, 0) == Vec3d{});
+        // A floor and a wall meeting at `origin`, the particle pushed into both.
+        WorldDesc c;
+        c.settings.dt = 1.0 / 120.0;
+        c.particles.push_back({origin + Vec3d{0.5, 0.0, 0.0}, {}, 1.0, 0.0, false});
+        c.forces.push_back(GravityDesc{{-2.0, -kG, 0.0}});
+        c.planes.push_back({origin, {0, 1, 0}, 0.5, 0.2});
+        c.planes.push_back({origin, {1, 0, 0}, 0.5, 0.2});
+        World<TestType> corner(c);
+        run_ok(corner, 2000);
+        const Vec3d rest = position_of(corner, 0);
+        CHECK(std::abs(rest.x - origin.x) <= std::max(1e-9, ulps));
+        CHECK(std::abs(rest.y - origin.y) <= std::max(1e-9, ulps));
+        run_ok(corner, 2000);
+        CHECK(position_of(corner, 0) == rest);
     }
 }
 
