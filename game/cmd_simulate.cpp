@@ -2,9 +2,15 @@
 //
 //   gust simulate SCENE.toml [--steps N | --duration T] [--dt H] [--integrator NAME]
 //                [--precision double|float] [--dump FILE.csv] [--energy FILE.csv] [--verbose]
+//                [--save-state FILE] [--load-state FILE] [--hash]
 //
-// Exit codes: 0 done; 1 an output file could not be written; 2 bad scene or usage (located
-// errors on stderr, nothing written); 3 the state became non-finite (step, particle and
+// --load-state resumes from a World::save_state snapshot of the same scene and precision (then
+// --steps counts the steps after it); --save-state writes the final state as one; --hash
+// prints World::state_hash() of the final state on stdout as 0x0123456789abcdef (the
+// determinism tests compare it with committed values).
+//
+// Exit codes: 0 done; 1 a file could not be written (or a snapshot read); 2 bad scene or usage
+// (located errors on stderr, nothing written); 3 the state became non-finite (step, particle and
 // quantity named; nothing written). Output files are written under a temporary name next to
 // the final one and renamed when the run has succeeded, so a file that exists is whole.
 #include <unistd.h>
@@ -40,6 +46,9 @@ struct SimulateOptions {
     std::string precision = "double";
     std::string dump;
     std::string energy;
+    std::string save_state;
+    std::string load_state;
+    bool hash = false;
     bool verbose = false;
     // Which of the optional ones were given.
     bool has_steps = false;
@@ -150,19 +159,53 @@ void write_dump(std::FILE* file, const World<T>& world) {
     }
 }
 
+/// The whole file, or nullopt with errno set.
+std::optional<std::vector<std::uint8_t>> read_bytes(const std::string& path) {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr)
+        return std::nullopt;
+    std::vector<std::uint8_t> bytes;
+    std::uint8_t buffer[1 << 16];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0)
+        bytes.insert(bytes.end(), buffer, buffer + n);
+    const bool failed = std::ferror(file) != 0;
+    const int saved = errno;
+    std::fclose(file);
+    if (failed) {
+        errno = saved != 0 ? saved : EIO;
+        return std::nullopt;
+    }
+    return bytes;
+}
+
 template <typename T>
 int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const SimulateOptions& o) {
     World<T> world(scene.world);
     if (o.verbose)
         std::fputs(world.plan().describe().c_str(), stderr);
+    if (!o.load_state.empty()) {
+        const auto bytes = read_bytes(o.load_state);
+        if (!bytes) {
+            error("cannot read the snapshot '" + o.load_state + "': " + std::strerror(errno));
+            return kExitFailure;
+        }
+        if (!world.load_state(*bytes)) {
+            error("'" + o.load_state + "' is not a snapshot of this scene at " +
+                  (sizeof(T) == sizeof(float) ? "float" : "double") +
+                  " precision (written by --save-state from the same scene)");
+            return kExitBadInput;
+        }
+    }
 
     AtomicFile dump(o.dump);
     AtomicFile energy(o.energy);
-    if (!dump.open() || !energy.open())
+    AtomicFile snapshot(o.save_state);
+    if (!dump.open() || !energy.open() || !snapshot.open())
         return kExitFailure;
     if (energy.wanted()) {
         std::fputs("step,t,kinetic,potential,total\n", energy.get());
-        write_energy_row(energy.get(), 0, world.time(), world.energy());
+        write_energy_row(energy.get(), world.steps(), world.time(), world.energy());
     }
 
     const auto start = std::chrono::steady_clock::now();
@@ -200,8 +243,14 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
 
     if (dump.wanted())
         write_dump(dump.get(), world);
-    if (!dump.commit() || !energy.commit())
+    if (snapshot.wanted()) {
+        const std::vector<std::uint8_t> bytes = world.save_state();
+        std::fwrite(bytes.data(), 1, bytes.size(), snapshot.get());
+    }
+    if (!dump.commit() || !energy.commit() || !snapshot.commit())
         return kExitFailure;
+    if (o.hash)
+        std::printf("0x%016llx\n", static_cast<unsigned long long>(world.state_hash()));
 
     std::string dropped;
     if (world.dropped_spawns() > 0) {
@@ -210,10 +259,10 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
     std::fprintf(stderr,
                  "gust simulate: %llu steps (t = %.6g s, dt = %.6g s, %s, %s), %zu particles%s, "
                  "%.3f s wall (%.0f steps/s)\n",
-                 static_cast<unsigned long long>(world.steps()), world.time(), world.settings().dt,
+                 static_cast<unsigned long long>(steps), world.time(), world.settings().dt,
                  std::string(integrator_name(world.plan().integrator)).c_str(),
                  sizeof(T) == sizeof(float) ? "float" : "double", world.size(), dropped.c_str(),
-                 wall, wall > 0.0 ? double(world.steps()) / wall : 0.0);
+                 wall, wall > 0.0 ? double(steps) / wall : 0.0);
     return kExitOk;
 }
 
@@ -309,8 +358,15 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
         ->check(CLI::IsMember({"double", "float"}));
     sub->add_option("--dump", options->dump,
                     "Write the final state: id,x,y,z,vx,vy,vz, one row a particle in id order");
-    sub->add_option("--energy", options->energy,
-                    "Write step,t,kinetic,potential,total for step 0 and every step after");
+    sub->add_option(
+        "--energy", options->energy,
+        "Write step,t,kinetic,potential,total for the first state and every step after");
+    sub->add_option("--save-state", options->save_state,
+                    "Write the final state as a snapshot that --load-state resumes from");
+    sub->add_option("--load-state", options->load_state,
+                    "Start from a snapshot of this scene (written by --save-state)");
+    sub->add_flag("--hash", options->hash,
+                  "Print the final state hash on stdout (0x0123456789abcdef)");
     sub->add_flag("--verbose", options->verbose, "Print the step plan to stderr");
     sub->callback([options, steps, duration, dt, integrator, &run] {
         options->has_steps = steps->count() > 0;

@@ -417,3 +417,38 @@ TEST_CASE("an output file that cannot be written is a runtime failure, exit 1",
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("cannot write"));
 }
+
+TEST_CASE("a run saved half way and resumed prints the hash of the run in one go",
+          "[game][simulate]") {
+    TempDir dir;
+    const std::string scene = dir.write("burst.toml", R"([simulation]
+dt = 0.01
+[[forces]]
+type = "gravity"
+[[planes]]
+normal = [0, 1, 0]
+[[emitters]]
+shape = "sphere"
+position = [0, 1, 0]
+radius = 0.5
+rate = 200.0
+lifetime = [0.1, 0.3]
+)");
+    const std::string snapshot = (dir / "half.bin").string();
+    const Result whole = run_gust(dir, {"simulate", scene, "--steps", "40", "--hash"});
+    REQUIRE(whole.exit_code == 0);
+    REQUIRE(lines_of(whole.out).size() == 1);
+    CHECK_THAT(whole.out, Catch::Matches("0x[0-9a-f]{16}\n"));
+    REQUIRE(
+        run_gust(dir, {"simulate", scene, "--steps", "25", "--save-state", snapshot}).exit_code ==
+        0);
+    const Result resumed =
+        run_gust(dir, {"simulate", scene, "--steps", "15", "--load-state", snapshot, "--hash"});
+    INFO(resumed.err);
+    REQUIRE(resumed.exit_code == 0);
+    CHECK(resumed.out == whole.out);
+    const Result other = run_gust(dir, {"simulate", scene, "--steps", "15", "--precision", "float",
+                                        "--load-state", snapshot});
+    CHECK(other.exit_code == 2);
+    CHECK_THAT(other.err, Catch::Contains("is not a snapshot of this scene at float precision"));
+}
