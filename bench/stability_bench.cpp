@@ -26,12 +26,14 @@ constexpr Integrator kIntegrators[] = {
     Integrator::Verlet, Integrator::Boris,           Integrator::ImplicitEuler};
 constexpr double kZetas[] = {0.0, 0.1, 0.5, 1.0};
 
-constexpr double kRest = 1.0;        // m, rest length of the test spring
-constexpr double kStretch = 0.01;    // m, initial stretch: the amplitude scale
-constexpr double kLinearRange = 50;  // amplitudes beyond 50 x kStretch count as unstable
-constexpr double kCap = 1e4;         // largest w*dt tried; stable there reads as infinite
-constexpr double kGrowth = 1e-4;     // late amplitude above early by this much: unstable
-constexpr double kBisection = 1e-5;  // relative width at which the bisection stops
+constexpr double kRest = 1.0;         // m, rest length of the test spring
+constexpr double kStretch = 1e-6;     // m, initial stretch of the bisection runs
+constexpr double kLinearRange = 1e5;  // amplitudes beyond 1e5 x kStretch (0.1 m) count as
+                                      // unstable: far above the transient growth of a stable
+                                      // but non-normal step (critical damping), far below r
+constexpr double kCap = 1e4;          // largest w*dt tried; stable there reads as infinite
+constexpr double kGrowth = 1e-4;      // late amplitude above early by this much: unstable
+constexpr double kBisection = 1e-5;   // relative width at which the bisection stops
 
 std::string fmt(const char* f, double v) {
     char buffer[64];
@@ -41,8 +43,7 @@ std::string fmt(const char* f, double v) {
 
 /// A particle of 1 kg hanging from a pinned anchor on a spring of k_s = 1 N/m (w = 1 rad/s),
 /// k_d = 2 zeta, stretched by `stretch` along x; dt = w*dt.
-WorldDesc oscillator(Integrator integrator, double zeta, double h_omega,
-                     double stretch = kStretch) {
+WorldDesc oscillator(Integrator integrator, double zeta, double h_omega, double stretch) {
     WorldDesc d;
     d.settings.dt = h_omega;
     d.settings.integrator = integrator;
@@ -63,7 +64,7 @@ bool stable(Integrator integrator, double zeta, double h, std::uint64_t base, st
     constexpr double kPeriods = 50.0;
     const std::uint64_t steps = std::clamp<std::uint64_t>(
         std::uint64_t(std::ceil(kPeriods * 2.0 * std::numbers::pi / h)), base, cap);
-    World<double> world(oscillator(integrator, zeta, h));
+    World<double> world(oscillator(integrator, zeta, h, kStretch));
     const ParticleStore<double>& p = world.particles();
     const std::uint64_t quarter = std::max<std::uint64_t>(1, steps / 4);
     double early = 0.0, late = 0.0;
@@ -133,7 +134,7 @@ std::string oscillator_scene(Integrator integrator, double zeta, double h) {
     s << "[simulation]\ndt = " << fmt("%.17g", h) << "\nintegrator = \""
       << integrator_name(integrator) << "\"\n\n"
       << "[[particles]]\nposition = [0.0, 0.0, 0.0]\npinned = true\n\n"
-      << "[[particles]]\nposition = [" << fmt("%.17g", kRest + kStretch)
+      << "[[particles]]\nposition = [" << fmt("%.17g", kRest + 0.01)
       << ", 0.0, 0.0]\nmass = 1.0\n\n"
       << "[[springs]]\na = 0\nb = 1\nstiffness = 1.0\ndamping = " << fmt("%.17g", 2.0 * zeta)
       << "\nrest_length = " << fmt("%.17g", kRest) << "\n";
@@ -331,7 +332,7 @@ void check_box(Integrator integrator, std::uint32_t count, std::uint64_t steps,
 template <typename T>
 void check_past_limit(Integrator integrator, std::vector<Check>& out) {
     const double limit = theory(integrator, 0.0);
-    World<T> world(oscillator(integrator, 0.0, limit > 0.0 ? 1.5 * limit : 0.5));
+    World<T> world(oscillator(integrator, 0.0, limit > 0.0 ? 1.5 * limit : 0.5, 0.01));
     constexpr std::uint64_t kMaxSteps = 1000000;
     bool reported = false, silent_nan = false;
     for (std::uint64_t n = 0; n < kMaxSteps && !reported && !silent_nan; ++n) {
@@ -466,7 +467,7 @@ int run_stability(const BenchOptions& o) {
        << " steps\n\n| h w | max abs(dE/E) | (h w)^2/4 | ratio | first tenth | last tenth |\n"
           "|---|---|---|---|---|---|\n";
     for (double hw : {0.05, 0.1, 0.3, 0.7, 1.3}) {
-        World<double> world(oscillator(Integrator::Verlet, 0.0, hw));
+        World<double> world(oscillator(Integrator::Verlet, 0.0, hw, 0.01));
         const double e0 = world.energy().total();
         const std::uint64_t window = energy_steps / 10;
         double worst = 0.0, early = 0.0, late = 0.0;

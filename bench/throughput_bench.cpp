@@ -23,6 +23,7 @@ namespace gust::bench {
 namespace {
 
 constexpr double kDt = 1.0 / 240.0;  // s
+constexpr int kTimedSteps = 4;       // steps a repeat times
 const Vec3d kGravity{0.0, -9.81, 0.0};
 
 // Fountain constants (assets/scenes/fountain.toml).
@@ -257,9 +258,12 @@ int run_throughput(const BenchOptions& o) {
         sizes = o.quick ? std::vector<std::size_t>{1000, 10000}
                         : std::vector<std::size_t>{10000, 100000, 1000000, 10000000};
     }
-    const int repeats = o.repeats > 0 ? o.repeats : (o.quick ? 1 : 7);
-    const double sample_seconds = o.quick ? 0.001 : 0.02;  // the least time a repeat runs
-    const int max_steps = o.quick ? 4 : 240;
+    // Every repeat times the same steps (3 to 3 + kTimedSteps after the burst) at every n, so
+    // that the work per particle does not change with n. Small worlds get more repeats: at
+    // least `least_repeats`, more until the gust samples add up to `least_seconds`.
+    const int steps = o.quick ? 2 : kTimedSteps;
+    const int least_repeats = o.repeats > 0 ? o.repeats : (o.quick ? 1 : 7);
+    const double least_seconds = o.quick || o.repeats > 0 ? 0.0 : 0.05;
     const float h = float(kDt);
     const Vec3<float> g(kGravity);
     Stopwatch total;
@@ -371,13 +375,15 @@ int run_throughput(const BenchOptions& o) {
             kernels.push_back(handwritten);
             kernels.push_back(probe_kernel);
 
-            // Steps a repeat: enough for sample_seconds of the first gust world, at most
-            // max_steps (one simulated second), at least one.
+            // The least of three single-step times, so that one preempted step does not cut
+            // the repeats short.
             std::vector<std::vector<double>> once;
             std::vector<Kernel> first = {kernels.front()};
-            if (!interleave(first, 1, 1, once))
+            if (!interleave(first, 3, 1, once))
                 return kBenchIoFailure;
-            const int steps = std::clamp(int(std::ceil(sample_seconds / once[0][0])), 1, max_steps);
+            const double one = *std::min_element(once[0].begin(), once[0].end());
+            const int repeats = std::clamp(int(std::ceil(least_seconds / (steps * one))),
+                                           least_repeats, std::max(least_repeats, 101));
             std::vector<std::vector<double>> seconds;
             if (!interleave(kernels, repeats, steps, seconds))
                 return kBenchIoFailure;
@@ -433,9 +439,9 @@ int run_throughput(const BenchOptions& o) {
         zero.row({std::size_t(z[0]), z[1], z[2], z[3]});
 
     std::ostringstream md;
-    md << "# gust bench throughput: summary\n\nWorld<float>, dt = 1/240 s, 1 thread; the "
-          "median of "
-       << repeats
+    md << "# gust bench throughput: summary\n\nWorld<float>, dt = 1/240 s, 1 thread; each "
+          "repeat times steps 3 to "
+       << 2 + steps << " after the burst; the median of at least " << least_repeats
        << " interleaved repeats. 2 threads: not supported (World<T> steps on one thread), no "
           "rows.\n\n| scene | n | ns/particle-step | x hand-written | x probe | hand-written "
           "ns | probe ns (GB/s) |\n|---|---|---|---|---|---|---|\n";

@@ -13,7 +13,9 @@
 //                        auto picks Verlet), drag, gravity, two pinned corners
 // The particles of the first four are a burst of a box emitter (so N = 10M needs no 10M
 // descriptions); every scene steps at dt = 1/240 s. Each repeat restores the state saved
-// after two warm-up steps, so every repeat times the same steps.
+// after two warm-up steps and times the next four, at every n: the particles are in flight
+// (a few hit the floor), so the work per particle is the same at every n. Small worlds get
+// more repeats (at least 7, up to 101, until the gust samples add up to 50 ms).
 //
 //   DIR/throughput.csv            scene,n,threads,ns_per_particle_step,ratio_vs_handwritten,
 //                                 ratio_vs_probe
