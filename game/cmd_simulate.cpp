@@ -257,12 +257,13 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
         dropped = ", " + std::to_string(world.dropped_spawns()) + " spawns dropped";
     }
     std::fprintf(stderr,
-                 "gust simulate: %llu steps (t = %.6g s, dt = %.6g s, %s, %s), %zu particles%s, "
+                 "gust simulate: %llu steps (t = %.6g s, dt = %.6g s, %s, %s), %zu particle%s%s, "
                  "%.3f s wall (%.0f steps/s)\n",
                  static_cast<unsigned long long>(steps), world.time(), world.settings().dt,
                  std::string(integrator_name(world.plan().integrator)).c_str(),
-                 sizeof(T) == sizeof(float) ? "float" : "double", world.size(), dropped.c_str(),
-                 wall, wall > 0.0 ? double(steps) / wall : 0.0);
+                 sizeof(T) == sizeof(float) ? "float" : "double", world.size(),
+                 world.size() == 1 ? "" : "s", dropped.c_str(), wall,
+                 wall > 0.0 ? double(steps) / wall : 0.0);
     return kExitOk;
 }
 

@@ -21,10 +21,13 @@ std::string brief(double value) {
 
 std::optional<Diagnostic> check_spring_stiffness(const SceneDesc& scene) {
     const WorldDesc& world = scene.world;
-    const Integrator integrator = world.settings.integrator;
-    if (integrator == Integrator::Auto || integrator == Integrator::ImplicitEuler) {
+    // For auto, the scheme it resolves to: it picks implicit Euler itself for a spring too stiff
+    // for Verlet, but a magnetic field makes it pick Boris whatever the springs.
+    const bool automatic = world.settings.integrator == Integrator::Auto;
+    const Integrator integrator =
+        automatic ? make_step_plan(world).integrator : world.settings.integrator;
+    if (integrator == Integrator::ImplicitEuler || integrator == Integrator::Auto)
         return std::nullopt;
-    }
     // The stiffest spring: the largest k_s / mu = k_s (1/m_a + 1/m_b), its own frequency squared.
     auto inverse_mass = [&](std::uint32_t i) {
         const ParticleDesc& p = world.particles[i];
@@ -53,9 +56,10 @@ std::optional<Diagnostic> check_spring_stiffness(const SceneDesc& scene) {
         return std::nullopt;
 
     const std::string name(integrator_name(integrator));
+    const std::string chosen = automatic ? " (chosen by 'auto')" : "";
     std::string message = "spring " + std::to_string(stiffest) + " (stiffness " +
                           format_number(s.stiffness) + " N/m) is too stiff for integrator '" +
-                          name + "' at dt = " + format_number(dt) +
+                          name + "'" + chosen + " at dt = " + format_number(dt) +
                           " s: w*dt = " + brief(omega * dt) + " (w <= " + brief(omega) +
                           " rad/s, Gershgorin bound) exceeds its stability limit " + brief(limit) +
                           " at damping ratio " + brief(zeta);
@@ -64,7 +68,8 @@ std::optional<Diagnostic> check_spring_stiffness(const SceneDesc& scene) {
     } else {
         message += " ('" + name + "' is unstable on an undamped spring at any dt); use";
     }
-    message += " integrator 'implicit_euler' or 'auto'";
+    message +=
+        automatic ? " integrator 'implicit_euler'" : " integrator 'implicit_euler' or 'auto'";
     // A scene built in code has no source table; its warning has no location.
     const Location where = stiffest < scene.source.springs.size()
                                ? scene.source.springs[stiffest].key("stiffness")

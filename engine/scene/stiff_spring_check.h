@@ -15,7 +15,9 @@ namespace gust::scene {
 /// spring network and zeta the damping ratio of the stiffest spring on its own,
 ///   zeta = k_d / (2 sqrt(k_s mu)),  mu = 1 / (1/m_a + 1/m_b) (a pinned end counts as infinite
 /// mass), the stiffest spring being the one with the largest k_s / mu.
-/// No warning for `auto` (it switches to implicit Euler when a spring is too stiff for dt) or
+/// For `auto` the integrator checked is the one the step plan resolves it to: auto switches to
+/// implicit Euler by itself when a spring is too stiff for Verlet, so it is warned about only
+/// when something else decides its choice (a magnetic field makes it Boris). No warning for
 /// `implicit_euler` (A-stable), nor when there are no springs.
 std::optional<Diagnostic> check_spring_stiffness(const SceneDesc& scene);
 

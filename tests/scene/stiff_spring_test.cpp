@@ -100,3 +100,14 @@ TEST_CASE("a scene built in code gets an unlocated warning", "[scene][warning]")
     REQUIRE(w);
     CHECK_FALSE(w->location.known());
 }
+
+TEST_CASE("auto is checked as the integrator it resolves to", "[scene][warning]") {
+    // A magnetic field and a charge make auto pick Boris, whatever the springs.
+    const std::string text = pair_scene("auto", 0.5) +
+                             "[[forces]]\ntype = \"magnetic\"\nfield = [0, 0, 1]\n"
+                             "[[particles]]\nposition = [0, 3, 0]\ncharge = 1.0\n";
+    const auto w = warnings(text);
+    REQUIRE(w.size() == 1);
+    CHECK_THAT(w[0].message, Catch::Contains("integrator 'boris' (chosen by 'auto') at dt = 0.5"));
+    CHECK_THAT(w[0].message, Catch::EndsWith("or integrator 'implicit_euler'"));
+}
