@@ -24,5 +24,6 @@ void register_simulate(CLI::App& app, std::function<int()>& run);
 void register_bench(CLI::App& app, std::function<int()>& run);
 /// Only in builds with the renderer (GUST_WITH_RENDER).
 void register_run(CLI::App& app, std::function<int()>& run);
+void register_compare(CLI::App& app, std::function<int()>& run);
 
 }  // namespace gust::game

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     gust::game::register_bench(app, run);
 #ifdef GUST_WITH_RENDER
     gust::game::register_run(app, run);
+    gust::game::register_compare(app, run);
 #endif
     try {
         app.parse(argc, argv);
