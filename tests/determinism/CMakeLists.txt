@@ -1,0 +1,20 @@
+# Determinism: committed state hashes, snapshots, pacing (in process; physics and scene only),
+# and through the real `gust` executable when it is built (render rates need the renderer).
+find_package(tomlplusplus REQUIRED)
+set(gust_determinism_sources main.cpp committed_hash_test.cpp pacing_test.cpp)
+if(TARGET gust)
+  list(APPEND gust_determinism_sources snapshot_file_test.cpp)
+  if(GUST_BUILD_RENDER)
+    list(APPEND gust_determinism_sources render_rate_test.cpp)
+  endif()
+endif()
+gust_add_test_executable(gust_determinism_tests determinism ${gust_determinism_sources})
+target_link_libraries(gust_determinism_tests PRIVATE gust::scene gust::physics
+  tomlplusplus::tomlplusplus)
+target_compile_definitions(gust_determinism_tests PRIVATE
+  GUST_DETERMINISM_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  GUST_DETERMINISM_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+if(TARGET gust)
+  target_compile_definitions(gust_determinism_tests PRIVATE GUST_EXE="$<TARGET_FILE:gust>")
+  add_dependencies(gust_determinism_tests gust)
+endif()

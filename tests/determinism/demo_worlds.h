@@ -1,0 +1,118 @@
+// The demo scenes of assets/scenes/ (the text `gust run --demo` renders) as worlds to step, and
+// the committed state hashes of tests/determinism/state_hashes.toml.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <toml++/toml.h>
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "engine/physics/world.h"
+#include "engine/scene/scene_loader.h"
+#include "tests/determinism/approved_file.h"
+
+namespace gust::test {
+
+/// Steps of the committed hashes, and the step the snapshot tests save at.
+inline constexpr std::uint64_t kCommittedSteps = 10000;
+inline constexpr std::uint64_t kSnapshotStep = 5000;
+
+inline const std::string kStateHashFile = GUST_DETERMINISM_DIR "/state_hashes.toml";
+
+template <typename T>
+constexpr const char* precision_name() {
+    return sizeof(T) == sizeof(float) ? "float" : "double";
+}
+
+inline std::string demo_path(const std::string& name) {
+    return GUST_SOURCE_DIR "/assets/scenes/" + name + ".toml";
+}
+
+/// The demo scene `name`; the test stops if it does not load.
+inline scene::SceneDesc load_demo(const std::string& name) {
+    scene::LoadResult loaded = scene::load_scene(demo_path(name));
+    std::string errors;
+    for (const scene::Diagnostic& d : loaded.errors)
+        errors += d.to_string() + "\n";
+    INFO(errors);
+    REQUIRE(loaded);
+    return std::move(*loaded.scene);
+}
+
+/// Steps `world` until it has taken `steps` steps; the test stops if the state turns non-finite.
+template <typename T>
+void step_to(World<T>& world, std::uint64_t steps) {
+    while (world.steps() < steps) {
+        if (world.step() == StepStatus::NonFinite) {
+            const Failure& f = world.failure();
+            INFO("non-finite " << f.quantity << " of particle " << f.particle_id << " at step "
+                               << f.step);
+            REQUIRE(false);
+        }
+    }
+}
+
+/// scene -> precision -> hash, as state_hashes.toml holds them.
+using HashTable = std::map<std::string, std::map<std::string, std::string>>;
+
+inline HashTable parse_hash_table(const std::string& text) {
+    HashTable table;
+    const toml::table root = toml::parse(text, kStateHashFile);
+    for (const auto& [scene, value] : root) {
+        const toml::table* precisions = value.as_table();
+        if (precisions == nullptr)
+            continue;
+        for (const auto& [precision, hash] : *precisions) {
+            if (const auto* s = hash.as_string())
+                table[std::string(scene.str())][std::string(precision.str())] = s->get();
+        }
+    }
+    return table;
+}
+
+inline std::string format_hash_table(const HashTable& table) {
+    std::string text =
+        "# World::state_hash() after 10000 steps of each demo scene (assets/scenes/), per\n"
+        "# precision: FNV-1a over the step count, emitter counters, ids, positions, velocities "
+        "and\n"
+        "# ages in storage order. Read by tests/determinism; rewritten by UPDATE_GOLDENS=1\n"
+        "# (tests/README.md). A change here is a change of the simulation: say why in the "
+        "commit.\n";
+    for (const auto& [scene, precisions] : table) {
+        text += "\n[" + scene + "]\n";
+        for (const auto& [precision, hash] : precisions)
+            text += precision + " = \"" + hash + "\"\n";
+    }
+    return text;
+}
+
+/// Checks `observed` against the committed hash of (scene, precision) and prints both when they
+/// differ; with UPDATE_GOLDENS=1 records it instead.
+inline void check_committed_hash(const std::string& scene, const std::string& precision,
+                                 std::uint64_t observed) {
+    if (update_goldens()) {
+        rewrite_approved(kStateHashFile, [&](const std::string& old) {
+            HashTable table = parse_hash_table(old);
+            table[scene][precision] = hex64(observed);
+            return format_hash_table(table);
+        });
+        WARN("UPDATE_GOLDENS=1: recorded " << scene << " " << precision << " = " << hex64(observed)
+                                           << " in " << kStateHashFile);
+        return;
+    }
+    const HashTable table = parse_hash_table(read_approved(kStateHashFile));
+    std::string committed = "(none)";
+    if (auto s = table.find(scene); s != table.end()) {
+        if (auto p = s->second.find(precision); p != s->second.end())
+            committed = p->second;
+    }
+    INFO(scene << " " << precision << ": observed state hash " << hex64(observed) << ", committed "
+               << committed << " in " << kStateHashFile
+               << "\nIf the simulation was changed on purpose, re-bless with UPDATE_GOLDENS=1 "
+                  "(tests/README.md).");
+    CHECK(hex64(observed) == committed);
+}
+
+}  // namespace gust::test
