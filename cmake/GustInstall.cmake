@@ -8,7 +8,8 @@ install(TARGETS ${gust_install_targets} EXPORT gustTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY engine/core engine/physics engine/scene
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gust/engine
-  FILES_MATCHING PATTERN "*.h")
+  FILES_MATCHING PATTERN "*.h"
+  PATTERN "toml_reader.h" EXCLUDE)  # internal to gust::scene: it includes toml++
 install(EXPORT gustTargets NAMESPACE gust:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gust)
 configure_package_config_file(cmake/gustConfig.cmake.in
   ${PROJECT_BINARY_DIR}/gustConfig.cmake

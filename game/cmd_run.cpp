@@ -44,7 +44,7 @@ struct RunOptions {
     std::string size = "1280x720";
     std::string backend = "auto";
     bool realtime = false;
-    std::optional<std::uint64_t> seed;
+    std::string seed;  // parsed here, like frames
     std::string precision = "double";
     std::string stats;
     bool quiet = false;
@@ -368,7 +368,13 @@ int run(const RunOptions& o) {
     }
 
     scene::LoadOptions load_options;
-    load_options.seed = o.seed;
+    if (!o.seed.empty()) {
+        load_options.seed = parse_count(o.seed);
+        if (!load_options.seed) {
+            error("--seed must be a whole number >= 0 (got '" + o.seed + "')");
+            return kExitBadInput;
+        }
+    }
     scene::LoadResult loaded;
     std::string name;
     if (!o.demo.empty()) {
