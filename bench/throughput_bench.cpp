@@ -197,6 +197,7 @@ struct Row {
     std::string scene;
     std::size_t n = 0;
     double ns = 0.0;
+    double min_ns = 0.0;  // the fastest repeat: the cost with the least interference
     double ratio_hand = 0.0;
     double ratio_probe = 0.0;
 };
@@ -206,7 +207,13 @@ struct Reference {
     std::size_t n = 0;
     double hand_ns = 0.0;
     double probe_ns = 0.0;
+    double hand_min_ns = 0.0;
+    double probe_min_ns = 0.0;
 };
+
+double least(const std::vector<double>& v) {
+    return *std::min_element(v.begin(), v.end());
+}
 
 /// A gust world with its snapshot after the warm-up.
 struct Subject {
@@ -391,11 +398,12 @@ int run_throughput(const BenchOptions& o) {
             const std::size_t hand_k = subjects.size(), probe_k = subjects.size() + 1;
             for (std::size_t k = 0; k < subjects.size(); ++k) {
                 rows.push_back({subjects[k].scene, count, median(seconds[k]) * per,
-                                median_ratio(seconds[k], seconds[hand_k]),
+                                least(seconds[k]) * per, median_ratio(seconds[k], seconds[hand_k]),
                                 median_ratio(seconds[k], seconds[probe_k])});
             }
-            references.push_back(
-                {name, count, median(seconds[hand_k]) * per, median(seconds[probe_k]) * per});
+            references.push_back({name, count, median(seconds[hand_k]) * per,
+                                  median(seconds[probe_k]) * per, least(seconds[hand_k]) * per,
+                                  least(seconds[probe_k]) * per});
             if (subjects.size() == 2) {
                 zero_forces.push_back({double(count), median(seconds[0]) * per,
                                        median(seconds[1]) * per,
@@ -443,16 +451,18 @@ int run_throughput(const BenchOptions& o) {
           "repeat times steps 3 to "
        << 2 + steps << " after the burst; the median of at least " << least_repeats
        << " interleaved repeats. 2 threads: not supported (World<T> steps on one thread), no "
-          "rows.\n\n| scene | n | ns/particle-step | x hand-written | x probe | hand-written "
-          "ns | probe ns (GB/s) |\n|---|---|---|---|---|---|---|\n";
+          "rows. min: the fastest repeat (the least interference from other processes).\n\n"
+          "| scene | n | ns/particle-step | min | x hand-written | x probe | hand-written ns "
+          "(min) | probe ns (min) | probe GB/s |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
         const std::string base = r.scene == "gravity_zero_forces" ? "gravity_only" : r.scene;
         const auto it = std::find_if(references.begin(), references.end(),
                                      [&](const auto& x) { return x.scene == base && x.n == r.n; });
         md << "| " << r.scene << " | " << r.n << " | " << fmt("%.3f", r.ns) << " | "
-           << fmt("%.3f", r.ratio_hand) << " | " << fmt("%.3f", r.ratio_probe) << " | "
-           << fmt("%.3f", it->hand_ns) << " | " << fmt("%.3f", it->probe_ns) << " ("
-           << fmt("%.1f", 48.0 / it->probe_ns) << ") |\n";
+           << fmt("%.3f", r.min_ns) << " | " << fmt("%.3f", r.ratio_hand) << " | "
+           << fmt("%.3f", r.ratio_probe) << " | " << fmt("%.3f", it->hand_ns) << " ("
+           << fmt("%.3f", it->hand_min_ns) << ") | " << fmt("%.3f", it->probe_ns) << " ("
+           << fmt("%.3f", it->probe_min_ns) << ") | " << fmt("%.1f", 48.0 / it->probe_ns) << " |\n";
     }
     md << "\n## Zero-strength forces\n\n| n | gravity_only ns | with five zero forces ns | "
           "ratio |\n|---|---|---|---|\n";
