@@ -28,6 +28,7 @@
 #include "engine/render/gl_context.h"
 #include "engine/render/renderer.h"
 #include "engine/scene/scene_loader.h"
+#include "game/cli_parse.h"
 #include "game/commands.h"
 #include "game/demo_scenes.h"
 #include "game/particle_view.h"
@@ -52,15 +53,6 @@ struct RunOptions {
 
 void error(const std::string& message) {
     std::fprintf(stderr, "gust run: error: %s\n", message.c_str());
-}
-
-std::optional<std::uint64_t> parse_count(const std::string& text) {
-    std::uint64_t value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    if (text.empty() || ec != std::errc() || ptr != end)
-        return std::nullopt;
-    return value;
 }
 
 std::optional<std::pair<int, int>> parse_size(const std::string& text) {

@@ -32,6 +32,7 @@
 #include "engine/core/fp_env.h"
 #include "engine/physics/world.h"
 #include "engine/scene/scene_loader.h"
+#include "game/cli_parse.h"
 #include "game/commands.h"
 
 namespace gust::game {
@@ -265,16 +266,6 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
                  world.size() == 1 ? "" : "s", dropped.c_str(), wall,
                  wall > 0.0 ? double(steps) / wall : 0.0);
     return kExitOk;
-}
-
-/// A decimal whole number, digits only.
-std::optional<std::uint64_t> parse_count(const std::string& text) {
-    std::uint64_t value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    if (text.empty() || ec != std::errc() || ptr != end)
-        return std::nullopt;
-    return value;
 }
 
 int simulate(const SimulateOptions& o) {

@@ -207,6 +207,9 @@ StepPlan make_step_plan(const WorldDesc& desc) {
     plan.gravity = !is_zero(gravity);
     plan.drag = drag != 0.0;
     plan.magnetic = !is_zero(field) && any_charge;
+    plan.gravity_acceleration = gravity;
+    plan.drag_coefficient = drag;
+    plan.magnetic_field = plan.magnetic ? field : Vec3d{};
     plan.springs = !desc.springs.empty();
     plan.planes = !desc.planes.empty();
     plan.emitters = !desc.emitters.empty();

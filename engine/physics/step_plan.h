@@ -18,6 +18,9 @@ struct StepPlan {
     bool gravity = false;
     bool drag = false;
     bool magnetic = false;
+    Vec3d gravity_acceleration;     // m/s^2, the sum of every gravity force
+    double drag_coefficient = 0.0;  // kg/s, the sum of every drag force
+    Vec3d magnetic_field;     // T, the sum of every magnetic field (zero when nothing is charged)
     bool fields = false;      // vortex and tornado fields of non-zero magnitude, lift or inflow
     bool attractors = false;  // attractors of non-zero strength
     bool springs = false;

@@ -69,17 +69,9 @@ World<T>::World(const WorldDesc& desc)
     im.explicit_count = std::uint32_t(s.count);
     im.next_id = im.explicit_count;
 
-    // Forces, merged.
+    // Forces: the uniform ones as the plan merged them, the fields and attractors one by one.
     detail::ForceSet<T>& fs = im.forces;
-    Vec3d gravity, field;
-    double drag = 0.0;
     for (const ForceDesc& force : desc.forces) {
-        if (const auto* g = std::get_if<GravityDesc>(&force))
-            gravity += g->acceleration;
-        if (const auto* d = std::get_if<DragDesc>(&force))
-            drag += d->coefficient;
-        if (const auto* m = std::get_if<MagneticDesc>(&force))
-            field += m->field;
         const VortexDesc* v = nullptr;
         detail::Field<T> f;
         if (const auto* vd = std::get_if<VortexDesc>(&force)) {
@@ -111,9 +103,9 @@ World<T>::World(const WorldDesc& desc)
                 {cast<T>(a->center), T(a->strength), T(a->softening * a->softening)});
         }
     }
-    fs.gravity = cast<T>(gravity);
-    fs.drag = T(drag);
-    fs.magnetic = plan_.magnetic ? cast<T>(field) : Vec3<T>{};
+    fs.gravity = cast<T>(plan_.gravity_acceleration);
+    fs.drag = T(plan_.drag_coefficient);
+    fs.magnetic = cast<T>(plan_.magnetic_field);
     im.terms = {plan_.gravity, plan_.drag, plan_.magnetic, plan_.fields || plan_.attractors};
 
     // Springs.

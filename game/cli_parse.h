@@ -1,0 +1,22 @@
+// Command-line values parsed by hand: CLI11 2.1 reads "-4" as 2^64 - 4 for an unsigned option
+// and "010" as octal, so whole numbers go through here instead.
+#pragma once
+
+#include <charconv>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace gust::game {
+
+/// A decimal whole number, digits only; nullopt for anything else (a sign, spaces, overflow).
+inline std::optional<std::uint64_t> parse_count(const std::string& text) {
+    std::uint64_t value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc() || ptr != end)
+        return std::nullopt;
+    return value;
+}
+
+}  // namespace gust::game
