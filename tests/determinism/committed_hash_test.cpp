@@ -35,28 +35,31 @@ void check_scene(const std::string& name) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("aurora reaches its committed state hash at step 10000, also from a snapshot",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "aurora reaches its committed state hash at step 10000 and again from a snapshot",
+    "[determinism]", float, double) {
     check_scene<TestType>("aurora");
 }
 
-TEMPLATE_TEST_CASE("box reaches its committed state hash at step 10000, also from a snapshot",
+TEMPLATE_TEST_CASE("box reaches its committed state hash at step 10000 and again from a snapshot",
                    "[determinism]", float, double) {
     check_scene<TestType>("box");
 }
 
-TEMPLATE_TEST_CASE("cloth reaches its committed state hash at step 10000, also from a snapshot",
+TEMPLATE_TEST_CASE("cloth reaches its committed state hash at step 10000 and again from a snapshot",
                    "[determinism]", float, double) {
     check_scene<TestType>("cloth");
 }
 
-TEMPLATE_TEST_CASE("fountain reaches its committed state hash at step 10000, also from a snapshot",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "fountain reaches its committed state hash at step 10000 and again from a snapshot",
+    "[determinism]", float, double) {
     check_scene<TestType>("fountain");
 }
 
-TEMPLATE_TEST_CASE("tornado reaches its committed state hash at step 10000, also from a snapshot",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "tornado reaches its committed state hash at step 10000 and again from a snapshot",
+    "[determinism]", float, double) {
     check_scene<TestType>("tornado");
 }
 

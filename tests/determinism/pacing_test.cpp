@@ -91,27 +91,32 @@ void check_pacing(const std::string& name) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("aurora steps the same at any frame rate and under a jittering realtime clock",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "aurora steps the same offline at 144 frames/s and under a jittering realtime clock",
+    "[determinism]", float, double) {
     check_pacing<TestType>("aurora");
 }
 
-TEMPLATE_TEST_CASE("box steps the same at any frame rate and under a jittering realtime clock",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "box steps the same offline at 144 frames/s and under a jittering realtime clock",
+    "[determinism]", float, double) {
     check_pacing<TestType>("box");
 }
 
-TEMPLATE_TEST_CASE("cloth steps the same at any frame rate and under a jittering realtime clock",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "cloth steps the same offline at 144 frames/s and under a jittering realtime clock",
+    "[determinism]", float, double) {
     check_pacing<TestType>("cloth");
 }
 
-TEMPLATE_TEST_CASE("fountain steps the same at any frame rate and under a jittering realtime clock",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "fountain steps the same offline at 144 frames/s and under a jittering realtime clock",
+    "[determinism]", float, double) {
     check_pacing<TestType>("fountain");
 }
 
-TEMPLATE_TEST_CASE("tornado steps the same at any frame rate and under a jittering realtime clock",
-                   "[determinism]", float, double) {
+TEMPLATE_TEST_CASE(
+    "tornado steps the same offline at 144 frames/s and under a jittering realtime clock",
+    "[determinism]", float, double) {
     check_pacing<TestType>("tornado");
 }

@@ -41,28 +41,28 @@ void check_render_rates(const std::string& scene, const std::string& precision) 
 
 }  // namespace
 
-TEST_CASE("aurora rendered at 24, 30, 60 or 144 frames/s or not at all has one state hash",
+TEST_CASE("aurora has one state hash rendered at 24/30/60/144 frames/s or not at all",
           "[determinism]") {
     check_render_rates("aurora", "double");
 }
 
-TEST_CASE("box rendered at 24, 30, 60 or 144 frames/s or not at all has one state hash",
+TEST_CASE("box has one state hash rendered at 24/30/60/144 frames/s or not at all",
           "[determinism]") {
     check_render_rates("box", "double");
 }
 
-TEST_CASE("cloth rendered at 24, 30, 60 or 144 frames/s or not at all has one state hash",
+TEST_CASE("cloth has one state hash rendered at 24/30/60/144 frames/s or not at all",
           "[determinism]") {
     check_render_rates("cloth", "double");
 }
 
-TEST_CASE("fountain rendered at 24, 30, 60 or 144 frames/s or not at all has one state hash",
+TEST_CASE("fountain has one state hash rendered at 24/30/60/144 frames/s or not at all",
           "[determinism]") {
     check_render_rates("fountain", "double");
     check_render_rates("fountain", "float");
 }
 
-TEST_CASE("tornado rendered at 24, 30, 60 or 144 frames/s or not at all has one state hash",
+TEST_CASE("tornado has one state hash rendered at 24/30/60/144 frames/s or not at all",
           "[determinism]") {
     check_render_rates("tornado", "double");
 }

@@ -51,8 +51,9 @@ void check_golden(const std::string& scene) {
     const RendererInfo& info = renderer_info();
 
     const auto golden = render::read_png(golden_png(scene));
-    INFO(golden.error() << "\nNo golden frame: render it with UPDATE_GOLDENS=1 (tests/README.md).");
-    REQUIRE(golden);
+    if (!golden)
+        FAIL(golden.error()
+             << "\nNo golden frame: render it with UPDATE_GOLDENS=1 (tests/README.md).");
     const render::Image& expected = golden.value();
     const std::vector<ApprovedDigest> approved = parse_digests(read_approved(kDigestFile))[scene];
     const std::string golden_digest = render::digest_hex(render::pixel_digest(expected));

@@ -136,7 +136,7 @@ TEST_CASE("a colour shift of 10/255 fails against each golden frame", "[golden][
     }
 }
 
-TEST_CASE("1% of the particles removed fails tier B for the aurora, the box and the fountain",
+TEST_CASE("1% of the particles removed from the aurora or the box or the fountain fails tier B",
           "[golden][negative]") {
     for (const std::string scene : {"aurora", "box", "fountain"}) {
         SECTION(scene) {
