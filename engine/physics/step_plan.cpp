@@ -1,6 +1,7 @@
 #include "engine/physics/step_plan.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <type_traits>
@@ -82,27 +83,87 @@ Mat2 step_matrix(Integrator integrator, double zeta, double h) {
             return mul(drift, kick);
         }
         case Integrator::Verlet:
-        case Integrator::Boris: {
-            // Velocity Verlet with the second half-kick implicit in the velocity terms
-            // (docs/physics.md): v* = v0 + h/2 (-x0 - 2 z v0); x1 = x0 + h v*;
-            // v1 = (v* - h/2 x1) / (1 + z h). Boris reduces to the same map with no magnetic
-            // field, except that it drifts, kicks, drifts; its limit is computed below.
-            if (integrator == Integrator::Boris) {
-                const Mat2 half_drift{1, h / 2, 0, 1};
-                // kick: v1 = ((1 - z h) v0 - h x) / (1 + z h)
-                const Mat2 kick{1, 0, -h / (1 + zeta * h), (1 - zeta * h) / (1 + zeta * h)};
-                return mul(half_drift, mul(kick, half_drift));
-            }
-            const Mat2 half_kick{1, 0, -h / 2, 1 - zeta * h};
-            const Mat2 drift{1, h, 0, 1};
-            const Mat2 second{1, 0, -h / 2 / (1 + zeta * h), 1 / (1 + zeta * h)};
-            return mul(second, mul(drift, half_kick));
-        }
+        case Integrator::Boris:
+            break;  // three state variables: see fused_step_matrix
         case Integrator::ImplicitEuler:
         case Integrator::Auto:
             break;
     }
     return id;
+}
+
+// Verlet and Boris as the fused kernels run them on a damped spring (world_fused.cpp), with the
+// spring damping evaluated by fixed-point passes rather than solved. Verlet carries its
+// acceleration from step to step, so its state is (x, v, a); Boris needs only (x, v). With
+// w = 1 and c = 2 zeta:
+//   verlet: v* = v + h/2 a, x1 = x + h v*, v' = v* + h/2 (-x1 - c v*), v1 = v* + h/2 (-x1 - c v'),
+//           a1 = -x1 - c v'                       (the damping at the first pass's v')
+//   boris:  x* = x + h/2 v, v- = v + h/2 (-x* - c v), p = v- + h/2 (-x* - c v-),
+//           v1 = v- + h/2 (-x* - c p), x1 = x* + h/2 v1
+// The fixed-point passes converge only while zeta w h < 1, so for zeta > 0 the limit falls
+// below Verlet's 2 (to 1 at zeta = 1). Damping by drag is solved exactly and keeps the limit
+// at 2 for every zeta; the limit returned is the smaller, spring-damping one, which is what
+// the loader's stiffness warning needs.
+using Mat3 = std::array<std::array<double, 3>, 3>;
+
+Mat3 mul3(const Mat3& p, const Mat3& q) {
+    Mat3 r{};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k)
+                r[i][j] += p[i][k] * q[k][j];
+    return r;
+}
+
+/// Spectral radius by repeated squaring: rho = lim |A^(2^k)|^(1/2^k); 60 squarings bound the
+/// error of a Jordan block's polynomial growth by log(2^60) / 2^60.
+double spectral_radius3(Mat3 m) {
+    double log_scale = 0.0;  // log of the factor divided out of A^(2^k), over 2^k
+    double weight = 1.0;
+    for (int k = 0; k < 60; ++k) {
+        double big = 0.0;
+        for (const auto& row : m)
+            for (double v : row)
+                big = std::max(big, std::abs(v));
+        if (big == 0.0)
+            return 0.0;
+        for (auto& row : m)
+            for (double& v : row)
+                v /= big;
+        log_scale += weight * std::log(big);
+        m = mul3(m, m);
+        weight /= 2.0;
+    }
+    double big = 0.0;
+    for (const auto& row : m)
+        for (double v : row)
+            big = std::max(big, std::abs(v));
+    return std::exp(log_scale + weight * std::log(std::max(big, 1e-300)));
+}
+
+Mat3 fused_step_matrix(Integrator integrator, double zeta, double h) {
+    const double c = 2.0 * zeta;
+    auto step = [&](double x, double v, double a) -> std::array<double, 3> {
+        if (integrator == Integrator::Verlet) {
+            const double vs = v + h / 2 * a;
+            const double x1 = x + h * vs;
+            const double v_pass = vs + h / 2 * (-x1 - c * vs);
+            const double v1 = vs + h / 2 * (-x1 - c * v_pass);
+            return {x1, v1, -x1 - c * v_pass};
+        }
+        const double xs = x + h / 2 * v;
+        const double v_minus = v + h / 2 * (-xs - c * v);
+        const double predicted = v_minus + h / 2 * (-xs - c * v_minus);
+        const double v1 = v_minus + h / 2 * (-xs - c * predicted);
+        return {xs + h / 2 * v1, v1, 0.0};
+    };
+    Mat3 m{};
+    for (int j = 0; j < 3; ++j) {
+        const auto col = step(j == 0, j == 1, j == 2);
+        for (int i = 0; i < 3; ++i)
+            m[i][j] = col[i];
+    }
+    return m;
 }
 
 }  // namespace
@@ -117,8 +178,11 @@ double stability_limit(Integrator integrator, double zeta) {
     if ((integrator == Integrator::Euler || integrator == Integrator::Midpoint) && zeta == 0.0)
         return 0.0;
     const double tol = 1e-12;
+    const bool fused = integrator == Integrator::Verlet || integrator == Integrator::Boris;
     auto stable = [&](double h) {
-        return spectral_radius(step_matrix(integrator, zeta, h)) <= 1.0 + tol;
+        const double rho = fused ? spectral_radius3(fused_step_matrix(integrator, zeta, h))
+                                 : spectral_radius(step_matrix(integrator, zeta, h));
+        return rho <= 1.0 + tol;
     };
     // Walk up from a small step to the first unstable one, then bisect the boundary.
     double lo = 1e-6;

@@ -16,6 +16,17 @@ namespace {
 
 constexpr std::size_t kBlock = 128;
 
+// GCC does not honour __restrict on the members of Arrays<T>, so it assumes the arrays may
+// alias and keeps the kernels scalar; the pragma asserts that iterations are independent
+// (each writes only its own particle). Element-wise, so the results are the same bits.
+#if defined(__GNUC__) && !defined(__clang__)
+#define GUST_IVDEP _Pragma("GCC ivdep")
+#elif defined(__clang__)
+#define GUST_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#else
+#define GUST_IVDEP
+#endif
+
 template <typename T>
 struct Arrays {
     T* __restrict x;
@@ -176,7 +187,8 @@ void symplectic_euler(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         const std::size_t end = std::min(n, begin + kBlock);
         if (!im.planes.empty())
             start.save(a, begin, end);
-        for (std::size_t i = begin; i < end; ++i) {
+        GUST_IVDEP  // the arrays never alias: lets GCC vectorise despite the struct of pointers
+            for (std::size_t i = begin; i < end; ++i) {
             const Vec3<T> x = a.pos(i);
             const Vec3<T> v = a.vel(i);
             const T q = M ? a.charge[i] : T(0);
@@ -239,7 +251,8 @@ void verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             const std::size_t end = std::min(n, begin + kBlock);
             if (walls_on)
                 start.save(a, begin, end);
-            for (std::size_t i = begin; i < end; ++i) {
+            GUST_IVDEP  // the arrays never alias: lets GCC vectorise despite the struct of pointers
+                for (std::size_t i = begin; i < end; ++i) {
                 const T inv_m = a.inv_mass[i];
                 const T m = a.mass[i];
                 const T q = M ? a.charge[i] : T(0);
@@ -367,7 +380,8 @@ void boris(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             const std::size_t end = std::min(n, begin + kBlock);
             if (walls_on)
                 start.save(a, begin, end);
-            for (std::size_t i = begin; i < end; ++i) {
+            GUST_IVDEP  // the arrays never alias: lets GCC vectorise despite the struct of pointers
+                for (std::size_t i = begin; i < end; ++i) {
                 const T m = a.mass[i];
                 const Vec3<T> x_half = a.pos(i) + half_h * a.vel(i);
                 const Vec3<T> fp = position_force<G, F>(fs, x_half, m);
