@@ -98,7 +98,7 @@ Mat2 step_matrix(Integrator integrator, double zeta, double h) {
 // w = 1 and c = 2 zeta:
 //   verlet: v* = v + h/2 a, x1 = x + h v*, v' = v* + h/2 (-x1 - c v*), v1 = v* + h/2 (-x1 - c v'),
 //           a1 = -x1 - c v'                       (the damping at the first pass's v')
-//   boris:  x* = x + h/2 v, v- = v + h/2 (-x* - c v), p = v- + h/2 (-x* - c v-),
+//   boris:  x* = x + h/2 v, v- = v + h/2 (-x* - c v), p = v- + h/2 (-x* - c v),
 //           v1 = v- + h/2 (-x* - c p), x1 = x* + h/2 v1
 // The fixed-point passes converge only while zeta w h < 1, so for zeta > 0 the limit falls
 // below Verlet's 2 (to 1 at zeta = 1). Damping by drag is solved exactly and keeps the limit
@@ -153,7 +153,7 @@ Mat3 fused_step_matrix(Integrator integrator, double zeta, double h) {
         }
         const double xs = x + h / 2 * v;
         const double v_minus = v + h / 2 * (-xs - c * v);
-        const double predicted = v_minus + h / 2 * (-xs - c * v_minus);
+        const double predicted = v_minus + h / 2 * (-xs - c * v);  // the first kick's force
         const double v1 = v_minus + h / 2 * (-xs - c * predicted);
         return {xs + h / 2 * v1, v1, 0.0};
     };
