@@ -1,5 +1,6 @@
 // The committed state hash of every demo scene after 10000 steps, in float and double, and the
-// same hash from a snapshot taken at step 5000 and restored into a fresh world.
+// same hash from a snapshot taken at step 5000 and restored into a fresh world; and the
+// committed hashes after 480 steps (what another compiler at -O0 can afford to check).
 #include <catch2/catch.hpp>
 
 #include <vector>
@@ -22,7 +23,7 @@ void check_scene(const std::string& name) {
     const std::uint64_t hash_at_snapshot = world.state_hash();
     step_to(world, kCommittedSteps);
     const std::uint64_t uninterrupted = world.state_hash();
-    check_committed_hash(name, precision_name<T>(), uninterrupted);
+    check_committed_hash(name, precision_name<T>(), kCommittedSteps, uninterrupted);
 
     World<T> restored(sc.world);
     REQUIRE(restored.load_state(snapshot));
@@ -61,6 +62,17 @@ TEMPLATE_TEST_CASE(
     "tornado reaches its committed state hash at step 10000 and again from a snapshot",
     "[determinism]", float, double) {
     check_scene<TestType>("tornado");
+}
+
+TEMPLATE_TEST_CASE("every demo reaches its committed state hash at step 480", "[determinism]",
+                   float, double) {
+    for (const std::string name : {"aurora", "box", "cloth", "fountain", "tornado"}) {
+        SECTION(name) {
+            World<TestType> world(load_demo(name).world);
+            step_to(world, kShortSteps);
+            check_committed_hash(name, precision_name<TestType>(), kShortSteps, world.state_hash());
+        }
+    }
 }
 
 TEST_CASE("a snapshot of one scene is refused by a world of another", "[determinism]") {

@@ -18,6 +18,9 @@ namespace gust::test {
 /// Steps of the committed hashes, and the step the snapshot tests save at.
 inline constexpr std::uint64_t kCommittedSteps = 10000;
 inline constexpr std::uint64_t kSnapshotStep = 5000;
+/// A short run with committed hashes too (the state of the golden frames, 2 s at dt = 1/240 s),
+/// cheap enough for the -O0 build of another compiler to check every scene.
+inline constexpr std::uint64_t kShortSteps = 480;
 
 inline const std::string kStateHashFile = GUST_DETERMINISM_DIR "/state_hashes.toml";
 
@@ -54,7 +57,12 @@ void step_to(World<T>& world, std::uint64_t steps) {
     }
 }
 
-/// scene -> precision -> hash, as state_hashes.toml holds them.
+/// The key of a committed hash in a scene's table: "double_10000", "float_480", ...
+inline std::string hash_key(const std::string& precision, std::uint64_t steps) {
+    return precision + "_" + std::to_string(steps);
+}
+
+/// scene -> key (hash_key) -> hash, as state_hashes.toml holds them.
 using HashTable = std::map<std::string, std::map<std::string, std::string>>;
 
 inline HashTable parse_hash_table(const std::string& text) {
@@ -74,42 +82,42 @@ inline HashTable parse_hash_table(const std::string& text) {
 
 inline std::string format_hash_table(const HashTable& table) {
     std::string text =
-        "# World::state_hash() after 10000 steps of each demo scene (assets/scenes/), per\n"
-        "# precision: FNV-1a over the step count, emitter counters, ids, positions, velocities "
-        "and\n"
-        "# ages in storage order. Read by tests/determinism; rewritten by UPDATE_GOLDENS=1\n"
-        "# (tests/README.md). A change here is a change of the simulation: say why in the "
-        "commit.\n";
+        "# World::state_hash() of each demo scene (assets/scenes/), keyed PRECISION_STEPS:\n"
+        "# FNV-1a over the step count, emitter counters, ids, positions, velocities and ages\n"
+        "# in storage order (docs/determinism.md). Read by tests/determinism; rewritten by\n"
+        "# UPDATE_GOLDENS=1 (tests/README.md). A change here is a change of the simulation:\n"
+        "# say why in the commit.\n";
     for (const auto& [scene, precisions] : table) {
         text += "\n[" + scene + "]\n";
-        for (const auto& [precision, hash] : precisions)
-            text += precision + " = \"" + hash + "\"\n";
+        for (const auto& [key, hash] : precisions)
+            text += key + " = \"" + hash + "\"\n";
     }
     return text;
 }
 
-/// Checks `observed` against the committed hash of (scene, precision) and prints both when they
-/// differ; with UPDATE_GOLDENS=1 records it instead.
+/// Checks `observed` against the committed hash of (scene, precision, steps) and prints both
+/// when they differ; with UPDATE_GOLDENS=1 records it instead.
 inline void check_committed_hash(const std::string& scene, const std::string& precision,
-                                 std::uint64_t observed) {
+                                 std::uint64_t steps, std::uint64_t observed) {
+    const std::string key = hash_key(precision, steps);
     if (update_goldens()) {
         rewrite_approved(kStateHashFile, [&](const std::string& old) {
             HashTable table = parse_hash_table(old);
-            table[scene][precision] = hex64(observed);
+            table[scene][key] = hex64(observed);
             return format_hash_table(table);
         });
-        WARN("UPDATE_GOLDENS=1: recorded " << scene << " " << precision << " = " << hex64(observed)
+        WARN("UPDATE_GOLDENS=1: recorded " << scene << " " << key << " = " << hex64(observed)
                                            << " in " << kStateHashFile);
         return;
     }
     const HashTable table = parse_hash_table(read_approved(kStateHashFile));
     std::string committed = "(none)";
     if (auto s = table.find(scene); s != table.end()) {
-        if (auto p = s->second.find(precision); p != s->second.end())
+        if (auto p = s->second.find(key); p != s->second.end())
             committed = p->second;
     }
-    INFO(scene << " " << precision << ": observed state hash " << hex64(observed) << ", committed "
-               << committed << " in " << kStateHashFile
+    INFO(scene << " " << precision << " after " << steps << " steps: observed state hash "
+               << hex64(observed) << ", committed " << committed << " in " << kStateHashFile
                << "\nIf the simulation was changed on purpose, re-bless with UPDATE_GOLDENS=1 "
                   "(tests/README.md).");
     CHECK(hex64(observed) == committed);

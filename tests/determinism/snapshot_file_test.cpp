@@ -32,14 +32,14 @@ TEST_CASE("the fountain saved by gust simulate at step 5000 resumes to the commi
           "[determinism]") {
     const std::uint64_t hash = resumed_hash("fountain", "double");
     if (!update_goldens())
-        check_committed_hash("fountain", "double", hash);
+        check_committed_hash("fountain", "double", kCommittedSteps, hash);
 }
 
 TEST_CASE("the box saved by gust simulate at step 5000 resumes to the committed hash",
           "[determinism]") {
     const std::uint64_t hash = resumed_hash("box", "float");
     if (!update_goldens())
-        check_committed_hash("box", "float", hash);
+        check_committed_hash("box", "float", kCommittedSteps, hash);
 }
 
 TEST_CASE("gust simulate --load-state refuses another scene's snapshot with exit 2",
