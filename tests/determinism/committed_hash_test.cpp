@@ -75,6 +75,8 @@ TEMPLATE_TEST_CASE("every demo reaches its committed state hash at step 480", "[
     }
 }
 
+// load_state checks precision, capacity and emitter count; the fountain and the box differ in
+// capacity. (A scene that matches in all three is not told apart: docs/determinism.md.)
 TEST_CASE("a snapshot of one scene is refused by a world of another", "[determinism]") {
     const World<double> fountain(load_demo("fountain").world);
     World<double> box(load_demo("box").world);
