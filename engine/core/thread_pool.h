@@ -1,0 +1,77 @@
+// A fork-join pool for the step: run(parts, fn) calls fn(0) .. fn(parts - 1) on the pool's
+// threads (the caller is one of them) and returns when every call has returned.
+//
+// Part p always runs on thread p % size(), but nothing may depend on that: callers give each
+// part a disjoint slice of the work whose result does not depend on which thread computes it
+// (World splits particles into ranges and every particle's update reads only its own state), so
+// results are bit-identical for any thread count. The workers sleep on a futex between jobs
+// (std::atomic wait/notify), so an idle pool costs nothing; waking them costs a few
+// microseconds, which is why World only splits steps with enough particles to pay for it.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <thread>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace gust {
+
+class ThreadPool {
+public:
+    /// threads: the threads a job runs on, the caller included (1: no worker is started).
+    explicit ThreadPool(unsigned threads);
+    ~ThreadPool();
+    ThreadPool(const ThreadPool&) = delete;
+    ThreadPool& operator=(const ThreadPool&) = delete;
+
+    unsigned size() const { return unsigned(workers_.size()) + 1; }
+
+    /// Calls fn(p) for every p in [0, parts); returns when all have returned. fn must not throw.
+    /// Not reentrant: one job at a time, from one thread.
+    template <typename Fn>
+    void run(unsigned parts, Fn&& fn) {
+        using F = std::remove_reference_t<Fn>;
+        run_erased(parts, [](void* f, unsigned p) { (*static_cast<F*>(f))(p); },
+                   const_cast<void*>(static_cast<const void*>(&fn)));
+    }
+
+private:
+    using Call = void (*)(void*, unsigned);
+    void run_erased(unsigned parts, Call call, void* fn);
+    void work(unsigned thread);
+    void run_parts(unsigned thread);
+
+    std::vector<std::thread> workers_;
+    // The job, published by generation_ (release) and read by the workers (acquire).
+    Call call_ = nullptr;
+    void* fn_ = nullptr;
+    unsigned parts_ = 0;
+    std::atomic<std::uint64_t> generation_{0};  // +1 a job; the workers wait on it
+    std::atomic<unsigned> pending_{0};          // workers still running the current job
+    std::atomic<bool> stop_{false};
+};
+
+/// Splits [0, n) into at most `parts` contiguous ranges whose bounds are multiples of `align`
+/// (the last one ends at n), and calls fn(begin, end) for each on the pool; with no pool, one
+/// call for the whole range on the caller.
+template <typename Fn>
+void parallel_ranges(ThreadPool* pool, std::size_t n, std::size_t align, Fn&& fn) {
+    const unsigned threads = pool != nullptr ? pool->size() : 1;
+    const std::size_t blocks = (n + align - 1) / align;
+    if (threads <= 1 || blocks <= 1) {
+        fn(std::size_t{0}, n);
+        return;
+    }
+    const unsigned parts = unsigned(std::min<std::size_t>(threads, blocks));
+    pool->run(parts, [&](unsigned p) {
+        const std::size_t begin = std::min(n, blocks * p / parts * align);
+        const std::size_t end = std::min(n, blocks * (p + 1) / parts * align);
+        fn(begin, end);
+    });
+}
+
+}  // namespace gust
