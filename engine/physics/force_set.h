@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "engine/core/vec3.h"
@@ -39,6 +40,19 @@ struct Attractor {
     T softening2 = 0;
 };
 
+/// The forces by value, with the fields and attractors by span: what a kernel captures, so that
+/// the constants live in registers (a reference would let the compiler assume that every
+/// store to a particle array may change them, and reload them for each particle).
+template <typename T>
+struct ForceView {
+    Vec3<T> gravity;
+    T drag = 0;
+    Vec3<T> magnetic;
+    T coupling_sum = 0;
+    std::span<const Field<T>> fields;
+    std::span<const Attractor<T>> attractors;
+};
+
 template <typename T>
 struct ForceSet {
     Vec3<T> gravity;     // m/s^2
@@ -47,6 +61,8 @@ struct ForceSet {
     T coupling_sum = 0;  // 1/s, sum of the fields' couplings
     std::vector<Field<T>> fields;
     std::vector<Attractor<T>> attractors;
+
+    ForceView<T> view() const { return {gravity, drag, magnetic, coupling_sum, fields, attractors}; }
 };
 
 /// Which terms a kernel evaluates: template flags, so an absent force costs nothing.
@@ -72,9 +88,11 @@ Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
     return u;
 }
 
+// The force laws take a ForceSet or a ForceView (FS): the same members, the same operations.
+
 /// f_pos(x): the position-dependent part, N.
-template <bool Gravity, bool Fields, typename T>
-inline Vec3<T> position_force(const ForceSet<T>& fs, const Vec3<T>& x, T m) {
+template <bool Gravity, bool Fields, typename FS, typename T>
+inline Vec3<T> position_force(const FS& fs, const Vec3<T>& x, T m) {
     Vec3<T> f;
     if constexpr (Gravity)
         f += m * fs.gravity;
@@ -91,8 +109,8 @@ inline Vec3<T> position_force(const ForceSet<T>& fs, const Vec3<T>& x, T m) {
 }
 
 /// The velocity-linear damping coefficient k + m sum c, kg/s.
-template <bool Drag, bool Fields, typename T>
-inline T linear_damping(const ForceSet<T>& fs, T m) {
+template <bool Drag, bool Fields, typename FS, typename T>
+inline T linear_damping(const FS& fs, T m) {
     T c = 0;
     if constexpr (Drag)
         c += fs.drag;
@@ -103,8 +121,8 @@ inline T linear_damping(const ForceSet<T>& fs, T m) {
 
 /// The whole per-particle force with the spring force fs already accumulated, N. The generic
 /// derivative and every fused kernel call this one function, so they agree to the bit.
-template <bool Gravity, bool Drag, bool Magnetic, bool Fields, typename T>
-inline Vec3<T> total_force(const ForceSet<T>& fs, const Vec3<T>& x, const Vec3<T>& v, T m, T q,
+template <bool Gravity, bool Drag, bool Magnetic, bool Fields, typename FS, typename T>
+inline Vec3<T> total_force(const FS& fs, const Vec3<T>& x, const Vec3<T>& v, T m, T q,
                            const Vec3<T>& f_spring) {
     Vec3<T> f = f_spring + position_force<Gravity, Fields>(fs, x, m);
     if constexpr (Drag || Fields)

@@ -311,6 +311,22 @@ StepPlan make_step_plan(const WorldDesc& desc) {
     }
     plan.constant_acceleration =
         !plan.drag && !plan.magnetic && !plan.fields && !plan.attractors && !plan.springs;
+
+    // One mass for every particle that can exist: the explicit ones and each emitter's range.
+    std::vector<double> masses;
+    for (const ParticleDesc& p : desc.particles) {
+        plan.pinned |= p.pinned;
+        masses.push_back(p.mass);
+    }
+    bool fixed = true;
+    for (const EmitterDesc& e : desc.emitters) {
+        fixed &= e.mass.min == e.mass.max;
+        masses.push_back(e.mass.min);
+    }
+    plan.uniform_mass = fixed && !plan.pinned && !masses.empty() &&
+                        std::all_of(masses.begin(), masses.end(),
+                                    [&](double m) { return m == masses.front(); });
+    plan.mass = plan.uniform_mass ? masses.front() : 0.0;
     plan.spring_omega_bound = spring_frequency_bound(desc);
 
     double capacity = double(desc.particles.size());
@@ -367,6 +383,13 @@ std::string StepPlan::describe() const {
     flag("charge array:", needs_charge);
     flag("age arrays:", needs_age);
     flag("exact constant accel:", constant_acceleration);
+    flag("pinned particles:", pinned);
+    if (uniform_mass) {
+        std::snprintf(line, sizeof line, "uniform mass:          %.17g kg\n", mass);
+        out += line;
+    } else {
+        flag("uniform mass:", false);
+    }
     std::snprintf(line, sizeof line, "capacity:              %zu particles\n", capacity);
     out += line;
     if (springs) {

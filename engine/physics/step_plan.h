@@ -34,6 +34,12 @@ struct StepPlan {
     bool constant_acceleration = false;
     /// Some force depends on the velocity (drag, magnetic, fields, spring damping).
     bool velocity_dependent = false;
+    /// Some explicit particle is pinned (emitted particles never are).
+    bool pinned = false;
+    /// Every particle, explicit or emitted, has the same mass (`mass`), none is pinned: the
+    /// kernels without springs then read no mass arrays.
+    bool uniform_mass = false;
+    double mass = 0.0;  // kg, the common mass when uniform_mass
 
     double spring_omega_bound = 0.0;  // rad/s, Gershgorin bound on the largest spring frequency
     std::size_t capacity = 0;         // particles

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <type_traits>
 
 #include "engine/core/fp_env.h"
@@ -135,6 +136,16 @@ World<T>::World(const WorldDesc& desc)
     }
     im.spawned.assign(im.emitters.size(), 0);
 
+    im.uniform_mass = plan_.uniform_mass;
+    im.mass0 = T(plan_.mass);
+    im.inv_mass0 = plan_.uniform_mass ? T(1.0 / plan_.mass) : T(0);
+    im.constant_kernel = plan_.constant_acceleration && !plan_.pinned;
+    im.check_finite = settings_.check_finite;
+    const unsigned threads =
+        settings_.threads != 0 ? settings_.threads : std::max(1u, std::thread::hardware_concurrency());
+    if (threads > 1)
+        im.pool = std::make_unique<ThreadPool>(threads);
+
     // Scratch for the chosen scheme, so that step() never allocates.
     const Integrator integ = plan_.integrator;
     const bool generic =
@@ -172,10 +183,10 @@ StepStatus World<T>::step() {
         return StepStatus::NonFinite;
     DenormalFlushGuard flush;
     const StepStatus emitted = emit();
-    integrate();
-    age();
+    const bool checked = integrate();
+    age();  // removes particles, so it keeps the kernel's check true
     ++steps_;
-    if (!validate())
+    if (settings_.check_finite && !checked && !validate())
         return StepStatus::NonFinite;
     return emitted;
 }
@@ -228,15 +239,14 @@ void World<T>::spawn(std::size_t emitter, std::uint64_t index) {
 }
 
 template <typename T>
-void World<T>::integrate() {
+bool World<T>::integrate() {
     Impl& im = *impl_;
     const double t = time();
     switch (plan_.integrator) {
         case Integrator::SymplecticEuler:
         case Integrator::Verlet:
         case Integrator::Boris:
-            detail::integrate_fused(*this, im, store_, plan_.integrator, t);
-            break;
+            return detail::integrate_fused(*this, im, store_, plan_.integrator, t);
         case Integrator::Euler:
         case Integrator::Midpoint:
         case Integrator::Rk4:
@@ -249,6 +259,7 @@ void World<T>::integrate() {
             assert(false && "the plan resolves auto");
             break;
     }
+    return false;
 }
 
 template <typename T>
@@ -284,26 +295,6 @@ void World<T>::age() {
     impl_->accel_valid = std::min(impl_->accel_valid, s.count);
 }
 
-namespace {
-
-/// True when no element of p[0, n) is infinite or NaN. It tests the exponent bits: branch-free
-/// (it vectorises) and quiet (an ordered comparison with a NaN raises FE_INVALID, which the
-/// tests trap).
-template <typename T>
-bool all_finite(const T* p, std::size_t n) {
-    using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    constexpr Bits kExponent = sizeof(T) == 4 ? Bits(0x7f800000u) : Bits(0x7ff0000000000000ull);
-    Bits any_special = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        Bits b;
-        std::memcpy(&b, p + i, sizeof b);
-        any_special |= Bits((b & kExponent) == kExponent);
-    }
-    return any_special == 0;
-}
-
-}  // namespace
-
 template <typename T>
 bool World<T>::validate() {
     const ParticleStore<T>& s = store_;
@@ -313,7 +304,7 @@ bool World<T>::validate() {
     // One branch-free pass per array; the rare failure is located after.
     bool ok = true;
     for (const std::vector<T>* a : arrays)
-        ok &= all_finite(a->data(), s.count);
+        ok &= detail::all_finite(a->data(), s.count);
     if (ok)
         return true;
     // Name a free particle if one is bad: a pinned particle only turns non-finite when the
@@ -477,6 +468,7 @@ public:
         return true;
     }
     bool done() const { return pos_ == in_.size(); }
+    std::size_t remaining() const { return in_.size() - pos_; }
 
 private:
     std::span<const std::uint8_t> in_;
@@ -529,22 +521,27 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
         valid > count) {
         return false;
     }
-    // Read into copies first, so that a short file leaves the world as it was.
-    ParticleStore<T> copy = s;
-    std::vector<std::uint64_t> spawned = im.spawned;
-    bool ok = r.get_array(spawned, spawned.size());
-    for (std::vector<T>* a :
-         {&copy.x, &copy.y, &copy.z, &copy.vx, &copy.vy, &copy.vz, &copy.fx, &copy.fy, &copy.fz,
-          &copy.inv_mass, &copy.mass, &copy.charge, &copy.age, &copy.lifetime}) {
+    // Check the size of every array first, so that a short or long file leaves the world as it
+    // was, then read straight into the store (no allocation, no copy of the store).
+    std::size_t per_particle = 0;
+    for (const std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
+                                    &s.inv_mass, &s.mass, &s.charge, &s.age, &s.lifetime}) {
+        per_particle += a->empty() ? 0 : sizeof(T);
+    }
+    per_particle += s.id.empty() ? 0 : sizeof(std::uint32_t);
+    per_particle += s.emitter.empty() ? 0 : sizeof(std::uint32_t);
+    per_particle += s.birth.empty() ? 0 : sizeof(std::uint64_t);
+    if (r.remaining() != im.spawned.size() * sizeof(std::uint64_t) + count * per_particle)
+        return false;
+    [[maybe_unused]] bool ok = r.get_array(im.spawned, im.spawned.size());
+    for (std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
+                              &s.inv_mass, &s.mass, &s.charge, &s.age, &s.lifetime}) {
         ok = ok && r.get_array(*a, count);
     }
-    ok = ok && r.get_array(copy.id, count) && r.get_array(copy.emitter, count) &&
-         r.get_array(copy.birth, count) && r.done();
-    if (!ok)
-        return false;
-    copy.count = count;
-    s = std::move(copy);
-    im.spawned = std::move(spawned);
+    ok = ok && r.get_array(s.id, count) && r.get_array(s.emitter, count) &&
+         r.get_array(s.birth, count) && r.done();
+    assert(ok && "the sizes were checked");
+    s.count = count;
     im.next_id = next_id;
     im.accel_valid = valid;
     steps_ = steps;

@@ -7,7 +7,11 @@
 //   Emit      spawn the particles due this step (counter-based randomness, capacity-checked)
 //   Integrate the plan's kernel: forces, the integrator, swept wall collisions and contact
 //   Age       advance ages; particles at the end of their life are swap-removed
-//   Validate  stop with a Failure if any position or velocity became non-finite
+//   Validate  stop with a Failure if any position or velocity became non-finite (the kernels
+//             without springs check the state as they write it, so this costs no extra pass;
+//             WorldSettings::check_finite = false skips it)
+// A step splits its particles between WorldSettings::threads threads; the results are the same
+// bits for any count (every per-particle update reads only its own particle's state).
 #pragma once
 
 #include <cstdint>
@@ -94,7 +98,7 @@ private:
     StepStatus emit();
     void spawn(std::size_t emitter, std::uint64_t index);
     void remove(std::size_t slot);
-    void integrate();
+    bool integrate();  // true: the kernel found every particle finite (validate is skipped)
     void age();
     bool validate();
 

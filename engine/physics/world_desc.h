@@ -137,6 +137,13 @@ struct WorldSettings {
     Integrator integrator = Integrator::Auto;
     std::uint64_t seed = 1;           // emitter randomness
     std::uint32_t max_particles = 0;  // capacity; 0: explicit + what the emitters can keep alive
+    /// Threads a step runs on, the caller included (World splits the particles between them);
+    /// 0: one per hardware thread. Every count gives bit-identical results.
+    unsigned threads = 1;
+    /// The Validate stage: every step checks that positions and velocities are finite and stops
+    /// with StepStatus::NonFinite naming the step and particle. false skips the check (a game
+    /// that trusts its scene saves 25-35% of the cheapest kernel); a blow-up then goes unseen.
+    bool check_finite = true;
     double contact_distance = 1e-6;   // m: |(x - p) . n| below this counts as touching a wall
     double contact_speed = 1e-3;      // m/s: |n . v| below this counts as resting on a wall
     int cg_max_iterations = 500;      // implicit Euler: conjugate-gradient iteration cap

@@ -1,8 +1,13 @@
 // World<T>'s private parts, shared by the files that implement its stages. Internal.
 #pragma once
 
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
+#include "engine/core/thread_pool.h"
 #include "engine/physics/force_set.h"
 #include "engine/physics/plane_collision.h"
 #include "engine/physics/spring_set.h"
@@ -25,8 +30,19 @@ struct World<T>::Impl {
     std::uint32_t explicit_count = 0;
 
     /// Slots [0, accel_valid) hold a valid acceleration cache in f (Verlet's a_n); particles
-    /// spawned or set since are recomputed before the next kick.
+    /// spawned or set since are recomputed before the next kick. Only the kernels that keep
+    /// the cache use it (with springs or fields); the others recompute a_n from (x_n, v_n).
     std::size_t accel_valid = 0;
+
+    /// Every particle has mass `mass0` (StepPlan::uniform_mass): kernels read no mass arrays.
+    bool uniform_mass = false;
+    T mass0 = 0, inv_mass0 = 0;
+    /// Only constant forces and nothing pinned: a = g for every particle, no mass is read.
+    bool constant_kernel = false;
+    /// WorldSettings::check_finite: the kernels check the state they write.
+    bool check_finite = true;
+    /// The step's worker threads (WorldSettings::threads > 1), null on one thread.
+    std::unique_ptr<ThreadPool> pool;
 
     // Scratch, sized to capacity when built, only for the plans that use it.
     std::vector<T> y0, k1, k2, k3, k4, yt;  // generic integrators: 6 * capacity each
@@ -40,9 +56,27 @@ struct World<T>::Impl {
 
 namespace detail {
 
-/// Fused kernels (world_fused.cpp).
+/// True when no element of p[0, n) is infinite or NaN. It tests the exponent bits: branch-free
+/// (it vectorises) and quiet (an ordered comparison with a NaN raises FE_INVALID, which the
+/// tests trap).
 template <typename T>
-void integrate_fused(World<T>& world, typename World<T>::Impl& impl, ParticleStore<T>& store,
+bool all_finite(const T* p, std::size_t n) {
+    using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+    constexpr Bits kExponent = sizeof(T) == 4 ? Bits(0x7f800000u) : Bits(0x7ff0000000000000ull);
+    Bits any_special = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        Bits b;
+        std::memcpy(&b, p + i, sizeof b);
+        any_special |= Bits((b & kExponent) == kExponent);
+    }
+    return any_special == 0;
+}
+
+/// Fused kernels (world_fused.cpp). Returns true when the kernel checked every particle's
+/// position and velocity and found them finite (World::step then skips its own pass); false
+/// when it did not check, or found a non-finite value.
+template <typename T>
+bool integrate_fused(World<T>& world, typename World<T>::Impl& impl, ParticleStore<T>& store,
                      Integrator integrator, double t);
 /// Explicit Euler, midpoint and RK4 over the solver interface (world_generic.cpp).
 template <typename T>
