@@ -17,6 +17,10 @@ struct BenchOptions {
     int repeats = 0;
     /// Throughput particle counts; empty: 10k, 100k, 1M, 10M (1k and 10k in quick mode).
     std::vector<std::size_t> sizes;
+    /// Throughput scenes (throughput_scenes()); empty: all of them.
+    std::vector<std::string> scenes;
+    /// Throughput thread counts (WorldSettings::threads); empty: 1 and 2.
+    std::vector<unsigned> threads;
     bool plots = true;    // draw the PNG plots with gnuplot (when it is on PATH)
     bool verbose = true;  // progress and the summary tables on stdout
 };

@@ -6,6 +6,8 @@
 namespace gust::bench {
 namespace {
 
+constexpr std::size_t kAlign = 1024;  // range bounds of the split, in particles
+
 /// The floor y = 0 as a plain reflection, written as arithmetic on 0/1 masks so that the
 /// loops vectorise (GCC will not if-convert the selects under -ftrapping-math, the default).
 inline void floor_bounce(float& y, float& vx, float& vy, float& vz, float restitution,
@@ -68,17 +70,26 @@ void gravity_loop(std::size_t n, float* __restrict x, float* __restrict y, float
     }
 }
 
-}  // namespace
-
-void probe_pass(SoaState& s, float h, float s_scale) {
-    probe_loop(s.size(), s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
-               h, s_scale);
+/// fn(n, x, y, z, vx, vy, vz) on each range of the split, the pointers offset to its start.
+template <typename Fn>
+void split(ThreadPool* pool, SoaState& s, Fn&& fn) {
+    parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
+        fn(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
+           s.vy.data() + b, s.vz.data() + b);
+    });
 }
 
-void gravity_step(SoaState& s, float h, Vec3<float> g) {
+}  // namespace
+
+void probe_pass(SoaState& s, float h, float s_scale, ThreadPool* pool) {
+    split(pool, s, [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy,
+                       float* vz) { probe_loop(n, x, y, z, vx, vy, vz, h, s_scale); });
+}
+
+void gravity_step(SoaState& s, float h, Vec3<float> g, ThreadPool* pool) {
     const float hh = 0.5f * h * h;
-    gravity_loop(s.size(), s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
-                 s.vz.data(), h, hh * g, h * g);
+    split(pool, s, [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy,
+                       float* vz) { gravity_loop(n, x, y, z, vx, vy, vz, h, hh * g, h * g); });
 }
 
 namespace {
@@ -107,9 +118,11 @@ void fountain_loop(std::size_t n, float* __restrict x, float* __restrict y, floa
 }  // namespace
 
 void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restitution,
-                   float friction) {
-    fountain_loop(s.size(), s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
-                  s.vz.data(), h, g, c, restitution, friction);
+                   float friction, ThreadPool* pool) {
+    split(pool, s, [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy,
+                       float* vz) {
+        fountain_loop(n, x, y, z, vx, vy, vz, h, g, c, restitution, friction);
+    });
 }
 
 void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
@@ -159,9 +172,12 @@ void tornado_loop(std::size_t n, float* __restrict x, float* __restrict y, float
 
 void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                   std::vector<float>& az, float h, Vec3<float> g, const TornadoField& field,
-                  float restitution, float friction) {
-    tornado_loop(s.size(), s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
-                 s.vz.data(), ax.data(), ay.data(), az.data(), h, g, field, restitution, friction);
+                  float restitution, float friction, ThreadPool* pool) {
+    parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
+        tornado_loop(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
+                     s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b,
+                     az.data() + b, h, g, field, restitution, friction);
+    });
 }
 
 namespace {
@@ -258,17 +274,21 @@ void cloth_second_kick(std::size_t n, float* __restrict vx, float* __restrict vy
 }  // namespace
 
 void cloth_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
-                ClothGrid& cloth, float h, Vec3<float> g) {
-    const std::size_t n = s.size();
+                ClothGrid& cloth, float h, Vec3<float> g, ThreadPool* pool) {
     const float corner_x[2] = {s.x[0], s.x[cloth.side - 1]};
     const float corner_y[2] = {s.y[0], s.y[cloth.side - 1]};
     const float corner_z[2] = {s.z[0], s.z[cloth.side - 1]};
-    cloth_kick_drift(n, s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
-                     ax.data(), ay.data(), az.data(), h);
+    parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
+        cloth_kick_drift(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
+                         s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b,
+                         az.data() + b, h);
+    });
     cloth_springs(s, cloth);
-    cloth_second_kick(n, s.vx.data(), s.vy.data(), s.vz.data(), ax.data(), ay.data(), az.data(),
-                      cloth.fx.data(), cloth.fy.data(), cloth.fz.data(), h, g, cloth.inv_mass,
-                      cloth.drag_rate);
+    parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
+        cloth_second_kick(e - b, s.vx.data() + b, s.vy.data() + b, s.vz.data() + b, ax.data() + b,
+                          ay.data() + b, az.data() + b, cloth.fx.data() + b, cloth.fy.data() + b,
+                          cloth.fz.data() + b, h, g, cloth.inv_mass, cloth.drag_rate);
+    });
     pin(s, ax, ay, az, cloth, corner_x, corner_y, corner_z);
 }
 

@@ -1,7 +1,9 @@
 // The references of `gust bench throughput`: for each scene a hand-written fused loop for the
 // same physics, as a game programmer who knows the scene would write it, and a bandwidth probe
-// with the particle access pattern. Float, structure of arrays, one thread, compiled with the
-// same flags as gust (-O2/-O3 of the build type, -ffp-contract=off, no -march).
+// with the particle access pattern. Float, structure of arrays, compiled with the same flags as
+// gust (-O2/-O3 of the build type, -ffp-contract=off, no -march). Each step splits its
+// particles into contiguous ranges on `pool` (null: one thread), as World does; the cloth's
+// spring sum stays on one thread, as World's does.
 //
 // What each hand-written loop knows that gust does not: every particle has the same mass (no
 // mass or inverse-mass arrays are read), which forces exist (nothing is dispatched), and for
@@ -13,6 +15,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "engine/core/thread_pool.h"
 #include "engine/core/vec3.h"
 
 namespace gust::bench {
@@ -26,15 +29,16 @@ struct SoaState {
 
 /// The bandwidth probe: x += h v for each axis and v *= s, six arrays updated in place
 /// (24 bytes read and 24 written a particle).
-void probe_pass(SoaState& s, float h, float s_scale);
+void probe_pass(SoaState& s, float h, float s_scale, ThreadPool* pool);
 
 /// gravity_only: the exact constant-acceleration update x += h v + (h^2/2) g, v += h g.
-void gravity_step(SoaState& s, float h, Vec3<float> g);
+void gravity_step(SoaState& s, float h, Vec3<float> g, ThreadPool* pool);
 
 /// fountain: velocity Verlet with linear drag c = k/m solved implicitly in the second
 /// half-kick (the scheme gust's Verlet uses), then the floor y = 0.
 ///   a0 = g - c v0;  v* = v0 + (h/2) a0;  x1 = x0 + h v*;  v1 = (v* + (h/2) g) / (1 + h c / 2)
-void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restitution, float friction);
+void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restitution, float friction,
+                   ThreadPool* pool);
 
 /// The tornado field of force_set.h (vortex, lift and inflow about a vertical axis through the
 /// origin) with the same constants, for tornado_step.
@@ -48,7 +52,7 @@ struct TornadoField {
 /// floor. The cache must hold a(x0, v0) on the first call (tornado_acceleration).
 void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                   std::vector<float>& az, float h, Vec3<float> g, const TornadoField& field,
-                  float restitution, float friction);
+                  float restitution, float friction, ThreadPool* pool);
 void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                           std::vector<float>& az, Vec3<float> g, const TornadoField& field);
 
@@ -62,7 +66,7 @@ struct ClothGrid {
     std::vector<float> fx, fy, fz;  // scratch, side^2
 };
 void cloth_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
-                ClothGrid& cloth, float h, Vec3<float> g);
+                ClothGrid& cloth, float h, Vec3<float> g, ThreadPool* pool);
 void cloth_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                         std::vector<float>& az, ClothGrid& cloth, Vec3<float> g);
 

@@ -17,6 +17,7 @@
 #include "bench/handwritten_kernels.h"
 #include "bench/stopwatch.h"
 #include "engine/core/fp_env.h"
+#include "engine/core/thread_pool.h"
 #include "engine/physics/world.h"
 
 namespace gust::bench {
@@ -196,6 +197,7 @@ std::string fmt(const char* f, double v) {
 struct Row {
     std::string scene;
     std::size_t n = 0;
+    unsigned threads = 1;
     double ns = 0.0;
     double min_ns = 0.0;  // the fastest repeat: the cost with the least interference
     double ratio_hand = 0.0;
@@ -205,6 +207,7 @@ struct Row {
 struct Reference {
     std::string scene;
     std::size_t n = 0;
+    unsigned threads = 1;
     double hand_ns = 0.0;
     double probe_ns = 0.0;
     double hand_min_ns = 0.0;
@@ -253,6 +256,10 @@ Kernel gust_kernel(Subject& s) {
 
 }  // namespace
 
+std::vector<std::string> throughput_scenes() {
+    return {"gravity_only", "fountain", "tornado", "cloth"};
+}
+
 int run_throughput(const BenchOptions& o) {
     std::string error;
     if (!make_directories(o.out_dir, error)) {
@@ -277,34 +284,46 @@ int run_throughput(const BenchOptions& o) {
 
     std::vector<Row> rows;
     std::vector<Reference> references;
-    std::vector<std::array<double, 4>> zero_forces;  // n, ns without, ns with, ratio
+    std::vector<std::array<double, 5>> zero_forces;  // n, threads, ns without, ns with, ratio
 
-    const char* scenes[] = {"gravity_only", "fountain", "tornado", "cloth"};
-    for (const char* scene : scenes) {
+    const std::vector<std::string> scenes =
+        o.scenes.empty() ? throughput_scenes() : o.scenes;
+    const std::vector<unsigned> thread_counts =
+        o.threads.empty() ? std::vector<unsigned>{1, 2} : o.threads;
+    for (const std::string& name : scenes) {
         for (std::size_t n : sizes) {
+          for (unsigned threads : thread_counts) {
             // The gust worlds of this measurement.
+            auto world = [threads](WorldDesc d) {
+                d.settings.threads = threads;
+                return std::make_unique<World<float>>(d);
+            };
             std::vector<Subject> subjects;
-            const std::string name = scene;
             if (name == "gravity_only") {
-                subjects.push_back(
-                    {"gravity_only", std::make_unique<World<float>>(gravity_scene(n, false)), {}});
-                subjects.push_back({"gravity_zero_forces",
-                                    std::make_unique<World<float>>(gravity_scene(n, true)),
-                                    {}});
+                subjects.push_back({"gravity_only", world(gravity_scene(n, false)), {}});
+                subjects.push_back({"gravity_zero_forces", world(gravity_scene(n, true)), {}});
+                WorldDesc unchecked = gravity_scene(n, false);
+                unchecked.settings.check_finite = false;
+                subjects.push_back({"gravity_unchecked", world(unchecked), {}});
             } else if (name == "fountain") {
-                subjects.push_back({name, std::make_unique<World<float>>(fountain_scene(n)), {}});
+                subjects.push_back({name, world(fountain_scene(n)), {}});
             } else if (name == "tornado") {
-                subjects.push_back({name, std::make_unique<World<float>>(tornado_scene(n)), {}});
+                subjects.push_back({name, world(tornado_scene(n)), {}});
             } else {
-                subjects.push_back({name, std::make_unique<World<float>>(cloth_scene(n)), {}});
+                subjects.push_back({name, world(cloth_scene(n)), {}});
             }
             for (Subject& s : subjects) {
                 if (!warm_up(s))
                     return kBenchIoFailure;
             }
+            // The references split their particles between as many threads.
+            std::unique_ptr<ThreadPool> pool;
+            if (threads > 1)
+                pool = std::make_unique<ThreadPool>(threads);
             const std::size_t count = subjects.front().world->size();
             if (o.verbose) {
-                std::printf("gust bench throughput: %-12s n = %-9zu integrator %s\n", scene, count,
+                std::printf("gust bench throughput: %-12s n = %-9zu threads %u  integrator %s\n",
+                            name.c_str(), count, threads,
                             std::string(integrator_name(subjects.front().world->plan().integrator))
                                 .c_str());
                 std::fflush(stdout);
@@ -355,15 +374,16 @@ int run_throughput(const BenchOptions& o) {
                 },
                 [&] {
                     if (name == "gravity_only")
-                        gravity_step(hand, h, g);
+                        gravity_step(hand, h, g, pool.get());
                     else if (name == "fountain")
                         fountain_step(hand, h, g, float(kFountainDrag / kFountainMass),
-                                      float(kFountainRestitution), float(kFountainFriction));
+                                      float(kFountainRestitution), float(kFountainFriction),
+                                      pool.get());
                     else if (name == "tornado")
                         tornado_step(hand, ax, ay, az, h, g, field, float(kTornadoRestitution),
-                                     float(kTornadoFriction));
+                                     float(kTornadoFriction), pool.get());
                     else
-                        cloth_step(hand, ax, ay, az, cloth, h, g);
+                        cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
                     return true;
                 }};
             SoaState probe;
@@ -372,7 +392,7 @@ int run_throughput(const BenchOptions& o) {
                 probe.x[i] = float(i % 1024), probe.vx[i] = 1.0f;
             Kernel probe_kernel{"probe", [] { return true; },
                                 [&] {
-                                    probe_pass(probe, h, 1.0f);
+                                    probe_pass(probe, h, 1.0f, pool.get());
                                     return true;
                                 }};
 
@@ -397,15 +417,15 @@ int run_throughput(const BenchOptions& o) {
             const double per = 1e9 / (double(steps) * double(count));
             const std::size_t hand_k = subjects.size(), probe_k = subjects.size() + 1;
             for (std::size_t k = 0; k < subjects.size(); ++k) {
-                rows.push_back({subjects[k].scene, count, median(seconds[k]) * per,
+                rows.push_back({subjects[k].scene, count, threads, median(seconds[k]) * per,
                                 least(seconds[k]) * per, median_ratio(seconds[k], seconds[hand_k]),
                                 median_ratio(seconds[k], seconds[probe_k])});
             }
-            references.push_back({name, count, median(seconds[hand_k]) * per,
+            references.push_back({name, count, threads, median(seconds[hand_k]) * per,
                                   median(seconds[probe_k]) * per, least(seconds[hand_k]) * per,
                                   least(seconds[probe_k]) * per});
-            if (subjects.size() == 2) {
-                zero_forces.push_back({double(count), median(seconds[0]) * per,
+            if (name == "gravity_only") {
+                zero_forces.push_back({double(count), double(threads), median(seconds[0]) * per,
                                        median(seconds[1]) * per,
                                        median_ratio(seconds[1], seconds[0])});
             }
@@ -423,6 +443,7 @@ int run_throughput(const BenchOptions& o) {
                             48.0 / references.back().probe_ns);
                 std::fflush(stdout);
             }
+          }
         }
     }
 
@@ -430,9 +451,10 @@ int run_throughput(const BenchOptions& o) {
                   {"scene", "n", "threads", "ns_per_particle_step", "ratio_vs_handwritten",
                    "ratio_vs_probe"});
     CsvWriter ref((dir / "throughput_reference.csv").string(),
-                  {"scene", "n", "handwritten_ns_per_particle_step", "probe_ns_per_particle_step",
-                   "probe_gb_per_s"});
-    CsvWriter zero((dir / "zero_forces.csv").string(), {"n", "ns_without", "ns_with", "ratio"});
+                  {"scene", "n", "threads", "handwritten_ns_per_particle_step",
+                   "probe_ns_per_particle_step", "probe_gb_per_s"});
+    CsvWriter zero((dir / "zero_forces.csv").string(),
+                   {"n", "threads", "ns_without", "ns_with", "ratio"});
     for (CsvWriter* w : {&csv, &ref, &zero}) {
         if (!w->ok()) {
             std::fprintf(stderr, "gust bench: error: %s\n", w->error().c_str());
@@ -440,61 +462,65 @@ int run_throughput(const BenchOptions& o) {
         }
     }
     for (const Row& r : rows)
-        csv.row({r.scene, r.n, 1, r.ns, r.ratio_hand, r.ratio_probe});
+        csv.row({r.scene, r.n, std::size_t(r.threads), r.ns, r.ratio_hand, r.ratio_probe});
     for (const Reference& r : references)
-        ref.row({r.scene, r.n, r.hand_ns, r.probe_ns, 48.0 / r.probe_ns});
+        ref.row({r.scene, r.n, std::size_t(r.threads), r.hand_ns, r.probe_ns, 48.0 / r.probe_ns});
     for (const auto& z : zero_forces)
-        zero.row({std::size_t(z[0]), z[1], z[2], z[3]});
+        zero.row({std::size_t(z[0]), std::size_t(z[1]), z[2], z[3], z[4]});
 
     std::ostringstream md;
-    md << "# gust bench throughput: summary\n\nWorld<float>, dt = 1/240 s, 1 thread; each "
-          "repeat times steps 3 to "
+    md << "# gust bench throughput: summary\n\nWorld<float>, dt = 1/240 s; each repeat times "
+          "steps 3 to "
        << 2 + steps << " after the burst; the median of at least " << least_repeats
-       << " interleaved repeats. 2 threads: not supported (World<T> steps on one thread), no "
-          "rows. min: the fastest repeat (the least interference from other processes).\n\n"
-          "| scene | n | ns/particle-step | min | x hand-written | x probe | hand-written ns "
-          "(min) | probe ns (min) | probe GB/s |\n|---|---|---|---|---|---|---|---|---|\n";
+       << " interleaved repeats. threads: World<float> and both references split the particles "
+          "between this many threads. min: the fastest repeat (the least interference from "
+          "other processes).\n\n"
+          "| scene | n | threads | ns/particle-step | min | x hand-written | x probe | "
+          "hand-written ns (min) | probe ns (min) | probe GB/s |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
-        const std::string base = r.scene == "gravity_zero_forces" ? "gravity_only" : r.scene;
-        const auto it = std::find_if(references.begin(), references.end(),
-                                     [&](const auto& x) { return x.scene == base && x.n == r.n; });
-        md << "| " << r.scene << " | " << r.n << " | " << fmt("%.3f", r.ns) << " | "
-           << fmt("%.3f", r.min_ns) << " | " << fmt("%.3f", r.ratio_hand) << " | "
+        const std::string base = r.scene.starts_with("gravity") ? "gravity_only" : r.scene;
+        const auto it = std::find_if(references.begin(), references.end(), [&](const auto& x) {
+            return x.scene == base && x.n == r.n && x.threads == r.threads;
+        });
+        md << "| " << r.scene << " | " << r.n << " | " << r.threads << " | " << fmt("%.3f", r.ns)
+           << " | " << fmt("%.3f", r.min_ns) << " | " << fmt("%.3f", r.ratio_hand) << " | "
            << fmt("%.3f", r.ratio_probe) << " | " << fmt("%.3f", it->hand_ns) << " ("
            << fmt("%.3f", it->hand_min_ns) << ") | " << fmt("%.3f", it->probe_ns) << " ("
            << fmt("%.3f", it->probe_min_ns) << ") | " << fmt("%.1f", 48.0 / it->probe_ns) << " |\n";
     }
-    md << "\n## Zero-strength forces\n\n| n | gravity_only ns | with five zero forces ns | "
-          "ratio |\n|---|---|---|---|\n";
+    md << "\n## Zero-strength forces\n\n| n | threads | gravity_only ns | with five zero forces "
+          "ns | ratio |\n|---|---|---|---|---|\n";
     for (const auto& z : zero_forces) {
-        md << "| " << std::size_t(z[0]) << " | " << fmt("%.3f", z[1]) << " | " << fmt("%.3f", z[2])
-           << " | " << fmt("%.3f", z[3]) << " |\n";
+        md << "| " << std::size_t(z[0]) << " | " << std::size_t(z[1]) << " | "
+           << fmt("%.3f", z[2]) << " | " << fmt("%.3f", z[3]) << " | " << fmt("%.3f", z[4])
+           << " |\n";
     }
-    md << "\n## Targets\n\n";
+    md << "\n## Targets (1 thread)\n\n";
+    auto verdict = [](double v, double limit) {
+        return v <= limit ? std::string("met")
+                          : "missed by " + fmt("%.1f", 100.0 * (v / limit - 1.0)) + "%";
+    };
     auto target = [&](const char* what, const std::string& scene, std::size_t n, double limit,
                       bool vs_probe) {
         for (const Row& r : rows) {
-            if (r.scene == scene && r.n == n) {
+            if (r.scene == scene && r.n == n && r.threads == 1) {
                 const double v = vs_probe ? r.ratio_probe : r.ratio_hand;
                 md << "- " << what << ": " << fmt("%.3f", v) << " (target <= " << fmt("%.2f", limit)
-                   << "): "
-                   << (v <= limit ? "met"
-                                  : "missed by " + fmt("%.0f", 100.0 * (v / limit - 1.0)) + "%")
-                   << "\n";
+                   << "): " << verdict(v, limit) << "\n";
                 return;
             }
         }
-        md << "- " << what << ": not measured (n = " << n << " not in --sizes)\n";
+        md << "- " << what << ": not measured (n = " << n << ", 1 thread, not in the run)\n";
     };
     target("gravity_only against the hand-written loop at n = 1M", "gravity_only", 1000000, 1.10,
            false);
+    target("the same with check_finite = false (no Validate stage, as the hand-written loop)",
+           "gravity_unchecked", 1000000, 1.10, false);
     for (const auto& z : zero_forces) {
-        if (std::size_t(z[0]) == 1000000) {
-            md << "- five zero-strength forces against none at n = 1M: " << fmt("%.3f", z[3])
-               << " (target <= 1.03): "
-               << (z[3] <= 1.03 ? "met"
-                                : "missed by " + fmt("%.1f", 100.0 * (z[3] / 1.03 - 1.0)) + "%")
-               << "\n";
+        if (std::size_t(z[0]) == 1000000 && z[1] == 1.0) {
+            md << "- five zero-strength forces against none at n = 1M: " << fmt("%.3f", z[4])
+               << " (target <= 1.03): " << verdict(z[4], 1.03) << "\n";
         }
     }
     target("fountain against the probe at n = 10M", "fountain", 10000000, 1.15, true);

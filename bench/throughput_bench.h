@@ -6,6 +6,8 @@
 //   gravity_zero_forces  the same with five declared zero-strength forces: drag 0, magnetic
 //                        field 0, vortex magnitude 0, tornado with no swirl, lift or inflow,
 //                        attractor strength 0 (measured interleaved with gravity_only)
+//   gravity_unchecked    gravity_only with WorldSettings::check_finite = false: no Validate
+//                        stage, which the hand-written loop does not have either
 //   fountain             gravity, drag 0.0004 kg/s on 1 g droplets, a floor with restitution
 //                        0.25 and friction 0.4 (assets/scenes/fountain.toml's forces and wall)
 //   tornado              gravity, assets/scenes/tornado.toml's tornado and floor
@@ -21,16 +23,24 @@
 //                                 ratio_vs_probe
 //       ns: the median over the repeats; the ratios: the median of the per-repeat ratios
 //       (each repeat times gust, the hand-written loop and the probe back to back).
-//   DIR/throughput_reference.csv  scene,n,handwritten_ns_per_particle_step,
+//   DIR/throughput_reference.csv  scene,n,threads,handwritten_ns_per_particle_step,
 //                                 probe_ns_per_particle_step,probe_gb_per_s
-//   DIR/zero_forces.csv           n,ns_without,ns_with,ratio
+//   DIR/zero_forces.csv           n,threads,ns_without,ns_with,ratio
 //   DIR/throughput_summary.md
-// World<T> has no threading: there are no rows for 2 threads, and the summary says so.
+// Every measurement runs at each thread count of --threads (default 1 and 2): the gust worlds
+// with WorldSettings::threads, the hand-written loop and the probe split the same way.
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include "bench/bench_options.h"
 
 namespace gust::bench {
+
+/// The scene names, in the order they run: gravity_only (with gravity_zero_forces), fountain,
+/// tornado, cloth.
+std::vector<std::string> throughput_scenes();
 
 /// Runs the benchmark; returns a BenchStatus (1 when a file could not be written).
 int run_throughput(const BenchOptions& options);

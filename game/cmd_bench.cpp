@@ -1,7 +1,7 @@
 // `gust bench`: the benchmarks of docs/benchmarks.md (DESIGN.md, "The command-line contract").
 //
 //   gust bench accuracy|stability|throughput --out DIR [--quick] [--repeats N]
-//              [--sizes N,N,...] [--no-plots] [--quiet]
+//              [--sizes N,N,...] [--scenes A,B,...] [--threads N,N,...] [--no-plots] [--quiet]
 //
 // Exit codes: 0 done; 1 an output file could not be written; 2 bad usage.
 #include <CLI/CLI.hpp>
@@ -45,6 +45,14 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
                     "Throughput particle counts (default 10000,100000,1000000,10000000)")
         ->delimiter(',')
         ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
+    sub->add_option("--scenes", command->options.scenes,
+                    "Throughput scenes (default gravity_only,fountain,tornado,cloth)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(bench::throughput_scenes()));
+    sub->add_option("--threads", command->options.threads,
+                    "Throughput thread counts (default 1,2)")
+        ->delimiter(',')
+        ->check(CLI::Range(1u, 256u));
     sub->add_flag("--no-plots", command->no_plots, "Write the CSV files only");
     sub->add_flag("--quiet", command->quiet, "No progress or summary on stdout");
     sub->callback([command, &run] {
