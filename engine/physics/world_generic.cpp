@@ -1,21 +1,261 @@
-// Explicit Euler, explicit midpoint and classical RK4 over the Witkin-Baraff solver interface:
-// they see only dimension / get_state / set_state / derivative, as in the course notes
-// (section 5, "Solver interface"). State y = (x, v) in six SoA blocks, y' = (v, f/m).
+// Explicit Euler, explicit midpoint and classical RK4 on the state y = (x, v), y' = (v, f/m):
 //   euler     y1 = y0 + h f(t, y0)                                    order 1
 //   midpoint  y1 = y0 + h f(t + h/2, y0 + (h/2) f(t, y0))             order 2
 //   rk4       k1 = f(t, y0), k2 = f(t + h/2, y0 + h/2 k1),
 //             k3 = f(t + h/2, y0 + h/2 k2), k4 = f(t + h, y0 + h k3),
 //             y1 = y0 + h/6 (k1 + 2 k2 + 2 k3 + k4)                   order 4
 // Walls are applied after the step (plane_collision.h) from y0.
+//
+// The result is the one of the Witkin-Baraff solver loop over World's interface (get_state,
+// then per stage set_state and derivative into a 6n-vector k, y_s = y0 + c h k element by
+// element, the weighted sum (((k1 + 2 k2) + 2 k3) + k4) last), bit for bit: every stage
+// evaluates the same force function (total_force in force_set.h) on the same stage state with
+// the same spring force, and every element sees the same operations in the same order. What
+// the loop spends on copying y in and out of the store, it does not:
+// - without springs every particle is independent, so each particle's stages run in registers
+//   in a single pass over the particles;
+// - with springs a stage needs every particle's stage position first, so there is one pass a
+//   stage: the springs accumulate into f from the stage state, then one loop computes each
+//   particle's f and k and writes its next stage state (in im.yt, in place) and, for RK4, the
+//   running sum k1 + 2 k2 + 2 k3 (in im.k1). The last stage writes y1 into the store.
+// Either way f is left holding the force of the last stage, as derivative() leaves it.
+#include <algorithm>
+#include <span>
+
 #include "engine/physics/world_impl.h"
 
 namespace gust::detail {
 namespace {
 
+// Each iteration reads and writes only its own particle's elements (the stage arrays may be
+// the store's own arrays); the pragma lets GCC vectorise despite the possible aliasing.
+// Element-wise, so the results are the same bits.
+#if defined(__GNUC__) && !defined(__clang__)
+#define GUST_IVDEP _Pragma("GCC ivdep")
+#elif defined(__clang__)
+#define GUST_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#else
+#define GUST_IVDEP
+#endif
+
 template <typename T>
-void axpy(std::span<T> out, std::span<const T> y, T s, std::span<const T> k) {
-    for (std::size_t i = 0; i < out.size(); ++i)
-        out[i] = y[i] + s * k[i];
+using Impl = typename World<T>::Impl;
+
+/// Six arrays of n: positions x, y, z and velocities vx, vy, vz (the blocks of a 6n-vector, or
+/// the store's arrays).
+template <typename T>
+struct StateArrays {
+    T* a[6];
+
+    Vec3<T> pos(std::size_t i) const { return {a[0][i], a[1][i], a[2][i]}; }
+    Vec3<T> vel(std::size_t i) const { return {a[3][i], a[4][i], a[5][i]}; }
+    void set(std::size_t i, const Vec3<T>& x, const Vec3<T>& v) const {
+        a[0][i] = x.x, a[1][i] = x.y, a[2][i] = x.z;
+        a[3][i] = v.x, a[4][i] = v.y, a[5][i] = v.z;
+    }
+};
+
+template <typename T>
+StateArrays<T> store_arrays(ParticleStore<T>& s) {
+    return {{s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data()}};
+}
+
+/// The blocks of a 6n-vector of scratch.
+template <typename T>
+StateArrays<T> blocks(std::vector<T>& y, std::size_t n) {
+    T* p = y.data();
+    return {{p, p + n, p + 2 * n, p + 3 * n, p + 4 * n, p + 5 * n}};
+}
+
+/// The per-particle data every stage reads.
+template <typename T>
+struct Particle {
+    T m;      // mass
+    T inv_m;  // inverse mass (0: pinned)
+    T q;      // charge (0 without a magnetic field)
+};
+
+/// dv/dt = f / m of one particle at (x, v), with the spring force f_spring already summed;
+/// the force goes to f. As derivative(): f = total_force(...), then f * inv_mass per component.
+template <bool G, bool D, bool M, bool F, typename T>
+inline Vec3<T> acceleration(const ForceSet<T>& fs, const Particle<T>& p, const Vec3<T>& x,
+                            const Vec3<T>& v, const Vec3<T>& f_spring, Vec3<T>& f) {
+    f = total_force<G, D, M, F>(fs, x, v, p.m, p.q, f_spring);
+    return {f.x * p.inv_m, f.y * p.inv_m, f.z * p.inv_m};
+}
+
+/// The walls on one particle's step from (x0, v0) to (x1, v1), as collide_after_step does it:
+/// pinned particles are skipped, and the collided state is kept only when collide() says it
+/// changed something.
+template <typename T>
+inline void collide_one(const Impl<T>& im, T h, T inv_m, const Vec3<T>& x0, const Vec3<T>& v0,
+                        Vec3<T>& x1, Vec3<T>& v1) {
+    if (inv_m == T(0))
+        return;
+    Vec3<T> x = x1, v = v1;
+    if (collide(std::span<const Plane<T>>(im.planes), im.tolerances, h, x0, v0, x, v))
+        x1 = x, v1 = v;
+}
+
+/// No springs: one pass, each particle's stages in registers. The spring force is +0, as
+/// derivative() clears f to +0 and no spring adds to it (0 + -0 = +0 matters).
+template <Integrator I, bool G, bool D, bool M, bool F, bool Walls, typename T>
+void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
+    const std::size_t n = s.count;
+    const ForceSet<T>& fs = im.forces;
+    const StateArrays<T> y = store_arrays(s);
+    T* fx = s.fx.data();
+    T* fy = s.fy.data();
+    T* fz = s.fz.data();
+    const T* mass = s.mass.data();
+    const T* inv_mass = s.inv_mass.data();
+    const T* charge = M ? s.charge.data() : nullptr;
+    const Vec3<T> none{};
+    const T half = h / T(2);
+    const T sixth = h / T(6);
+    GUST_IVDEP
+    for (std::size_t i = 0; i < n; ++i) {
+        const Particle<T> p{mass[i], inv_mass[i], M ? charge[i] : T(0)};
+        const Vec3<T> x0 = y.pos(i), v0 = y.vel(i);
+        Vec3<T> f, x1, v1;
+        if constexpr (I == Integrator::Euler) {
+            const Vec3<T> a0 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
+            x1 = x0 + h * v0;
+            v1 = v0 + h * a0;
+        } else if constexpr (I == Integrator::Midpoint) {
+            const Vec3<T> a0 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
+            const Vec3<T> xm = x0 + half * v0, vm = v0 + half * a0;
+            const Vec3<T> am = acceleration<G, D, M, F>(fs, p, xm, vm, none, f);
+            x1 = x0 + h * vm;
+            v1 = v0 + h * am;
+        } else {
+            // k_s = (v_s, a_s): the position part of each k is the stage velocity.
+            const Vec3<T> a1 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
+            const Vec3<T> x2 = x0 + half * v0, v2 = v0 + half * a1;
+            const Vec3<T> a2 = acceleration<G, D, M, F>(fs, p, x2, v2, none, f);
+            const Vec3<T> x3 = x0 + half * v2, v3 = v0 + half * a2;
+            const Vec3<T> a3 = acceleration<G, D, M, F>(fs, p, x3, v3, none, f);
+            const Vec3<T> x4 = x0 + h * v3, v4 = v0 + h * a3;
+            const Vec3<T> a4 = acceleration<G, D, M, F>(fs, p, x4, v4, none, f);
+            x1 = x0 + sixth * (v0 + T(2) * v2 + T(2) * v3 + v4);
+            v1 = v0 + sixth * (a1 + T(2) * a2 + T(2) * a3 + a4);
+        }
+        if constexpr (Walls)
+            collide_one(im, h, p.inv_m, x0, v0, x1, v1);
+        y.set(i, x1, v1);
+        fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+    }
+}
+
+/// One stage with springs at the stage state st: the springs add into f (+0 everywhere), then
+/// for each particle completes f with total_force and calls fn(i, x_s, v_s, a_s) with the
+/// stage state and dv/dt; fn may overwrite particle i of st. The first stage clears f first
+/// (it holds the last step's forces); the last one leaves each particle's force in f. The
+/// others store +0 there instead: the clearing the next stage needs, without a pass of its own.
+template <bool First, bool Last, bool G, bool D, bool M, bool F, typename T, typename Fn>
+void spring_stage(Impl<T>& im, ParticleStore<T>& s, const StateArrays<T>& st, Fn&& fn) {
+    const std::size_t n = s.count;
+    const ForceSet<T>& fs = im.forces;
+    T* fx = s.fx.data();
+    T* fy = s.fy.data();
+    T* fz = s.fz.data();
+    const T* mass = s.mass.data();
+    const T* inv_mass = s.inv_mass.data();
+    const T* charge = M ? s.charge.data() : nullptr;
+    if constexpr (First) {
+        std::fill_n(fx, n, T(0));
+        std::fill_n(fy, n, T(0));
+        std::fill_n(fz, n, T(0));
+    }
+    im.springs.accumulate(st.a[0], st.a[1], st.a[2], st.a[3], st.a[4], st.a[5], fx, fy, fz);
+    GUST_IVDEP
+    for (std::size_t i = 0; i < n; ++i) {
+        const Particle<T> p{mass[i], inv_mass[i], M ? charge[i] : T(0)};
+        const Vec3<T> x = st.pos(i), v = st.vel(i);
+        Vec3<T> f;
+        const Vec3<T> a = acceleration<G, D, M, F>(fs, p, x, v, Vec3<T>{fx[i], fy[i], fz[i]}, f);
+        if constexpr (Last)
+            fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+        else
+            fx[i] = fy[i] = fz[i] = T(0);
+        fn(i, x, v, a);
+    }
+}
+
+/// With springs: one spring_stage a stage. y0 stays in the store until the last stage writes
+/// y1 over it; the stage states go to im.yt, RK4's running sum of the k to im.k1.
+template <Integrator I, bool G, bool D, bool M, bool F, bool Walls, typename T>
+void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
+    const std::size_t n = s.count;
+    const StateArrays<T> y = store_arrays(s);
+    const StateArrays<T> yt = blocks(im.yt, n);
+    const T* inv_mass = s.inv_mass.data();
+    const T half = h / T(2);
+    // The last stage: y1 = y0 + c k element by element, then the walls, into the store.
+    auto finish = [&](std::size_t i, const Vec3<T>& x1_in, const Vec3<T>& v1_in) {
+        Vec3<T> x1 = x1_in, v1 = v1_in;
+        if constexpr (Walls)
+            collide_one(im, h, inv_mass[i], y.pos(i), y.vel(i), x1, v1);
+        y.set(i, x1, v1);
+    };
+    if constexpr (I == Integrator::Euler) {
+        spring_stage<true, true, G, D, M, F>(
+            im, s, y, [&](std::size_t i, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a0) {
+                finish(i, x0 + h * v0, v0 + h * a0);
+            });
+    } else if constexpr (I == Integrator::Midpoint) {
+        spring_stage<true, false, G, D, M, F>(
+            im, s, y, [&](std::size_t i, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a0) {
+                yt.set(i, x0 + half * v0, v0 + half * a0);
+            });
+        spring_stage<false, true, G, D, M, F>(
+            im, s, yt, [&](std::size_t i, const Vec3<T>&, const Vec3<T>& vm, const Vec3<T>& am) {
+                finish(i, y.pos(i) + h * vm, y.vel(i) + h * am);
+            });
+    } else {
+        // sum holds k1, then k1 + 2 k2, then k1 + 2 k2 + 2 k3: the order of the weighted sum.
+        const StateArrays<T> sum = blocks(im.k1, n);
+        const T sixth = h / T(6);
+        spring_stage<true, false, G, D, M, F>(
+            im, s, y, [&](std::size_t i, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a1) {
+                sum.set(i, v0, a1);
+                yt.set(i, x0 + half * v0, v0 + half * a1);
+            });
+        spring_stage<false, false, G, D, M, F>(
+            im, s, yt, [&](std::size_t i, const Vec3<T>&, const Vec3<T>& v2, const Vec3<T>& a2) {
+                sum.set(i, sum.pos(i) + T(2) * v2, sum.vel(i) + T(2) * a2);
+                yt.set(i, y.pos(i) + half * v2, y.vel(i) + half * a2);
+            });
+        spring_stage<false, false, G, D, M, F>(
+            im, s, yt, [&](std::size_t i, const Vec3<T>&, const Vec3<T>& v3, const Vec3<T>& a3) {
+                sum.set(i, sum.pos(i) + T(2) * v3, sum.vel(i) + T(2) * a3);
+                yt.set(i, y.pos(i) + h * v3, y.vel(i) + h * a3);
+            });
+        spring_stage<false, true, G, D, M, F>(
+            im, s, yt, [&](std::size_t i, const Vec3<T>&, const Vec3<T>& v4, const Vec3<T>& a4) {
+                finish(i, y.pos(i) + sixth * (sum.pos(i) + v4),
+                       y.vel(i) + sixth * (sum.vel(i) + a4));
+            });
+    }
+}
+
+template <Integrator I, typename T>
+void step_scheme(Impl<T>& im, ParticleStore<T>& s, T h) {
+    const bool walls = !im.planes.empty();
+    const bool springs = im.springs.size() != 0;
+    dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
+        if (springs) {
+            if (walls)
+                step_coupled<I, G, D, M, F, true>(im, s, h);
+            else
+                step_coupled<I, G, D, M, F, false>(im, s, h);
+        } else {
+            if (walls)
+                step_independent<I, G, D, M, F, true>(im, s, h);
+            else
+                step_independent<I, G, D, M, F, false>(im, s, h);
+        }
+    });
 }
 
 }  // namespace
@@ -24,68 +264,39 @@ template <typename T>
 void collide_after_step(typename World<T>::Impl& im, ParticleStore<T>& s, T h,
                         const std::vector<T>& y0) {
     const std::size_t n = s.count;
-    const std::span<const Plane<T>> planes(im.planes);
+    const StateArrays<T> y = store_arrays(s);
     for (std::size_t i = 0; i < n; ++i) {
-        if (s.inv_mass[i] == T(0))
-            continue;
         const Vec3<T> x0{y0[i], y0[n + i], y0[2 * n + i]};
         const Vec3<T> v0{y0[3 * n + i], y0[4 * n + i], y0[5 * n + i]};
-        Vec3<T> x{s.x[i], s.y[i], s.z[i]};
-        Vec3<T> v{s.vx[i], s.vy[i], s.vz[i]};
-        if (collide(planes, im.tolerances, h, x0, v0, x, v)) {
-            s.x[i] = x.x, s.y[i] = x.y, s.z[i] = x.z;
-            s.vx[i] = v.x, s.vy[i] = v.y, s.vz[i] = v.z;
-        }
+        Vec3<T> x = y.pos(i), v = y.vel(i);
+        collide_one(im, h, s.inv_mass[i], x0, v0, x, v);
+        y.set(i, x, v);
     }
 }
 
 template <typename T>
 void integrate_generic(World<T>& world, typename World<T>::Impl& im, ParticleStore<T>& store,
                        Integrator integrator, double t) {
-    const std::size_t dim = world.dimension();
     const T h = T(im.dt);
-    const std::span<T> y0(im.y0.data(), dim);
-    const std::span<T> yt(im.yt.data(), dim);
-    const std::span<T> k1(im.k1.data(), dim);
-    world.get_state(y0);
+    // No force reads the time yet (step_plan.h): the stages' times are passed as the solver
+    // loop passes them, and the stage time is left where it leaves it.
     world.set_stage_time(t);
-    world.derivative(k1);
     switch (integrator) {
         case Integrator::Euler:
-            axpy<T>(yt, y0, h, k1);
+            step_scheme<Integrator::Euler>(im, store, h);
             break;
         case Integrator::Midpoint:
-            axpy<T>(yt, y0, h / T(2), k1);
-            world.set_state(yt);
             world.set_stage_time(t + 0.5 * im.dt);
-            world.derivative(k1);
-            axpy<T>(yt, y0, h, k1);
+            step_scheme<Integrator::Midpoint>(im, store, h);
             break;
-        case Integrator::Rk4: {
-            const std::span<T> k2(im.k2.data(), dim), k3(im.k3.data(), dim), k4(im.k4.data(), dim);
-            axpy<T>(yt, y0, h / T(2), k1);
-            world.set_state(yt);
-            world.set_stage_time(t + 0.5 * im.dt);
-            world.derivative(k2);
-            axpy<T>(yt, y0, h / T(2), k2);
-            world.set_state(yt);
-            world.derivative(k3);
-            axpy<T>(yt, y0, h, k3);
-            world.set_state(yt);
+        case Integrator::Rk4:
             world.set_stage_time(t + im.dt);
-            world.derivative(k4);
-            const T sixth = h / T(6);
-            for (std::size_t i = 0; i < dim; ++i) {
-                yt[i] = y0[i] + sixth * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
-            }
+            step_scheme<Integrator::Rk4>(im, store, h);
             break;
-        }
         default:
             break;
     }
-    world.set_state(yt);
-    if (!im.planes.empty())
-        collide_after_step<T>(im, store, h, im.y0);
+    im.accel_valid = 0;  // f holds forces, not the fused kernels' accelerations
 }
 
 template void integrate_generic<float>(World<float>&, World<float>::Impl&, ParticleStore<float>&,
