@@ -41,6 +41,9 @@ namespace {
 template <typename T>
 using Impl = typename World<T>::Impl;
 
+/// Particles a block of the wall stage (step_independent), as in the fused kernels.
+constexpr std::size_t kBlock = 128;
+
 /// Six arrays of n: positions x, y, z and velocities vx, vy, vz (the blocks of a 6n-vector, or
 /// the store's arrays).
 template <typename T>
@@ -98,7 +101,10 @@ inline void collide_one(const Impl<T>& im, T h, T inv_m, const Vec3<T>& x0, cons
 }
 
 /// No springs: one pass, each particle's stages in registers. The spring force is +0, as
-/// derivative() clears f to +0 and no spring adds to it (0 + -0 = +0 matters).
+/// derivative() clears f to +0 and no spring adds to it (0 + -0 = +0 matters). With walls the
+/// particles go in blocks of kBlock: the block's step-start state is kept in a stack buffer
+/// and the walls are applied to the block after its (vectorised) step, so the force loop
+/// stays branch-free and the walls cost no extra pass over memory.
 template <Integrator I, bool G, bool D, bool M, bool F, bool Walls, typename T>
 void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
     const std::size_t n = s.count;
@@ -113,37 +119,55 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
     const Vec3<T> none{};
     const T half = h / T(2);
     const T sixth = h / T(6);
-    GUST_IVDEP
-    for (std::size_t i = 0; i < n; ++i) {
-        const Particle<T> p{mass[i], inv_mass[i], M ? charge[i] : T(0)};
-        const Vec3<T> x0 = y.pos(i), v0 = y.vel(i);
-        Vec3<T> f, x1, v1;
-        if constexpr (I == Integrator::Euler) {
-            const Vec3<T> a0 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
-            x1 = x0 + h * v0;
-            v1 = v0 + h * a0;
-        } else if constexpr (I == Integrator::Midpoint) {
-            const Vec3<T> a0 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
-            const Vec3<T> xm = x0 + half * v0, vm = v0 + half * a0;
-            const Vec3<T> am = acceleration<G, D, M, F>(fs, p, xm, vm, none, f);
-            x1 = x0 + h * vm;
-            v1 = v0 + h * am;
-        } else {
-            // k_s = (v_s, a_s): the position part of each k is the stage velocity.
-            const Vec3<T> a1 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
-            const Vec3<T> x2 = x0 + half * v0, v2 = v0 + half * a1;
-            const Vec3<T> a2 = acceleration<G, D, M, F>(fs, p, x2, v2, none, f);
-            const Vec3<T> x3 = x0 + half * v2, v3 = v0 + half * a2;
-            const Vec3<T> a3 = acceleration<G, D, M, F>(fs, p, x3, v3, none, f);
-            const Vec3<T> x4 = x0 + h * v3, v4 = v0 + h * a3;
-            const Vec3<T> a4 = acceleration<G, D, M, F>(fs, p, x4, v4, none, f);
-            x1 = x0 + sixth * (v0 + T(2) * v2 + T(2) * v3 + v4);
-            v1 = v0 + sixth * (a1 + T(2) * a2 + T(2) * a3 + a4);
+    const std::size_t block = Walls ? kBlock : n;
+    for (std::size_t b = 0; b < n; b += block) {
+        const std::size_t e = std::min(n, b + block);
+        [[maybe_unused]] T start[Walls ? 6 : 1][Walls ? kBlock : 1];  // x0, v0 of the block
+        GUST_IVDEP
+        for (std::size_t i = b; i < e; ++i) {
+            const Particle<T> p{mass[i], inv_mass[i], M ? charge[i] : T(0)};
+            const Vec3<T> x0 = y.pos(i), v0 = y.vel(i);
+            Vec3<T> f, x1, v1;
+            if constexpr (I == Integrator::Euler) {
+                const Vec3<T> a0 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
+                x1 = x0 + h * v0;
+                v1 = v0 + h * a0;
+            } else if constexpr (I == Integrator::Midpoint) {
+                const Vec3<T> a0 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
+                const Vec3<T> xm = x0 + half * v0, vm = v0 + half * a0;
+                const Vec3<T> am = acceleration<G, D, M, F>(fs, p, xm, vm, none, f);
+                x1 = x0 + h * vm;
+                v1 = v0 + h * am;
+            } else {
+                // k_s = (v_s, a_s): the position part of each k is the stage velocity.
+                const Vec3<T> a1 = acceleration<G, D, M, F>(fs, p, x0, v0, none, f);
+                const Vec3<T> x2 = x0 + half * v0, v2 = v0 + half * a1;
+                const Vec3<T> a2 = acceleration<G, D, M, F>(fs, p, x2, v2, none, f);
+                const Vec3<T> x3 = x0 + half * v2, v3 = v0 + half * a2;
+                const Vec3<T> a3 = acceleration<G, D, M, F>(fs, p, x3, v3, none, f);
+                const Vec3<T> x4 = x0 + h * v3, v4 = v0 + h * a3;
+                const Vec3<T> a4 = acceleration<G, D, M, F>(fs, p, x4, v4, none, f);
+                x1 = x0 + sixth * (v0 + T(2) * v2 + T(2) * v3 + v4);
+                v1 = v0 + sixth * (a1 + T(2) * a2 + T(2) * a3 + a4);
+            }
+            if constexpr (Walls) {
+                const std::size_t j = i - b;
+                start[0][j] = x0.x, start[1][j] = x0.y, start[2][j] = x0.z;
+                start[3][j] = v0.x, start[4][j] = v0.y, start[5][j] = v0.z;
+            }
+            y.set(i, x1, v1);
+            fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
         }
-        if constexpr (Walls)
-            collide_one(im, h, p.inv_m, x0, v0, x1, v1);
-        y.set(i, x1, v1);
-        fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+        if constexpr (Walls) {
+            for (std::size_t i = b; i < e; ++i) {
+                const std::size_t j = i - b;
+                const Vec3<T> x0{start[0][j], start[1][j], start[2][j]};
+                const Vec3<T> v0{start[3][j], start[4][j], start[5][j]};
+                Vec3<T> x1 = y.pos(i), v1 = y.vel(i);
+                collide_one(im, h, inv_mass[i], x0, v0, x1, v1);
+                y.set(i, x1, v1);
+            }
+        }
     }
 }
 
@@ -191,12 +215,13 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
     const StateArrays<T> yt = blocks(im.yt, n);
     const T* inv_mass = s.inv_mass.data();
     const T half = h / T(2);
-    // The last stage: y1 = y0 + c k element by element, then the walls, into the store.
-    auto finish = [&](std::size_t i, const Vec3<T>& x1_in, const Vec3<T>& v1_in) {
-        Vec3<T> x1 = x1_in, v1 = v1_in;
+    // The last stage: y1 = y0 + c k element by element, into the store; with walls into im.yt
+    // (particle i's stage state is read by then), and the walls take it from y0 to the store.
+    auto finish = [&](std::size_t i, const Vec3<T>& x1, const Vec3<T>& v1) {
         if constexpr (Walls)
-            collide_one(im, h, inv_mass[i], y.pos(i), y.vel(i), x1, v1);
-        y.set(i, x1, v1);
+            yt.set(i, x1, v1);
+        else
+            y.set(i, x1, v1);
     };
     if constexpr (I == Integrator::Euler) {
         spring_stage<true, true, G, D, M, F>(
@@ -236,6 +261,13 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
                 finish(i, y.pos(i) + sixth * (sum.pos(i) + v4),
                        y.vel(i) + sixth * (sum.vel(i) + a4));
             });
+    }
+    if constexpr (Walls) {
+        for (std::size_t i = 0; i < n; ++i) {
+            Vec3<T> x1 = yt.pos(i), v1 = yt.vel(i);
+            collide_one(im, h, inv_mass[i], y.pos(i), y.vel(i), x1, v1);
+            y.set(i, x1, v1);
+        }
     }
 }
 
