@@ -79,7 +79,9 @@ Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
     const Vec3<T> d = x - f.center;
     const Vec3<T> r = d - dot(d, f.axis) * f.axis;  // offset from the axis
     const T r2 = dot(r, r);
-    const T w = f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
+    // pow(s, 0) is exactly 1: a rigid swirl (tightness 0) skips the pow, with the same bits.
+    const T w =
+        f.half_tightness == T(0) ? f.magnitude : f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
     Vec3<T> u = w * cross(f.axis, r);
     if (f.lift != T(0))
         u += (f.lift / (T(1) + r2 * f.inv_lift_radius2)) * f.axis;

@@ -26,8 +26,10 @@ struct SpringSet {
 
     /// Adds every spring's force into f, evaluated at positions p and velocities v
     /// (arrays of the store, indexed by slot).
-    void accumulate(const T* px, const T* py, const T* pz, const T* vx, const T* vy, const T* vz,
-                    T* fx, T* fy, T* fz) const {
+    /// No array may alias another (restrict: the loads need not be repeated after each store).
+    void accumulate(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
+                    const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
+                    T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
         for (std::size_t s = 0; s < a.size(); ++s) {
             const std::uint32_t i = a[s];
             const std::uint32_t j = b[s];

@@ -151,9 +151,7 @@ World<T>::World(const WorldDesc& desc)
     const bool generic =
         integ == Integrator::Euler || integ == Integrator::Midpoint || integ == Integrator::Rk4;
     if (generic) {
-        resize_all<T>(6 * cap, {&im.y0, &im.k1, &im.yt});
-        if (integ == Integrator::Rk4)
-            resize_all<T>(6 * cap, {&im.k2, &im.k3, &im.k4});
+        resize_all<T>(6 * cap, {&im.k1, &im.yt});
     } else if (integ == Integrator::ImplicitEuler) {
         resize_all<T>(3 * cap,
                       {&im.cg_r, &im.cg_z, &im.cg_p, &im.cg_q, &im.cg_x, &im.cg_b, &im.cg_diag});

@@ -194,30 +194,16 @@ struct BlockStart {
     }
 };
 
-/// The top bit of special(v) is set when v is infinite or NaN: with the sign cleared, adding
-/// one to the exponent field carries into the top bit only from the all-ones exponent. Three
-/// integer operations a value (and, add, or into the accumulator), quiet (no floating-point
-/// comparison, which would raise FE_INVALID on a NaN), and they vectorise.
+/// special_bits (world_impl.h) of a value, and of a particle's state.
 template <typename T>
 inline auto special(T v) {
-    using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    constexpr Bits kAbs = ~Bits(0) >> 1;
-    constexpr Bits kExponentOne = sizeof(T) == 4 ? Bits(1) << 23 : Bits(1) << 52;
-    Bits b;
-    std::memcpy(&b, &v, sizeof b);
-    return (b & kAbs) + kExponentOne;
+    return special_bits(v);
 }
 
 template <typename T>
 inline auto special(const Vec3<T>& x, const Vec3<T>& v) {
     return special(x.x) | special(x.y) | special(x.z) | special(v.x) | special(v.y) |
            special(v.z);
-}
-
-/// True when the accumulated special() bits saw no infinite or NaN value.
-template <typename Bits>
-inline bool none_special(Bits acc) {
-    return (acc >> (8 * sizeof(Bits) - 1)) == 0;
 }
 
 /// A particle's state at the end of its update. Scalars, not two Vec3: GCC does not split a

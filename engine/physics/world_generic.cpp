@@ -87,7 +87,7 @@ inline Vec3<T> acceleration(const ForceSet<T>& fs, const Particle<T>& p, const V
     return {f.x * p.inv_m, f.y * p.inv_m, f.z * p.inv_m};
 }
 
-/// The walls on one particle's step from (x0, v0) to (x1, v1), as collide_after_step does it:
+/// The walls on one particle's step from (x0, v0) to (x1, v1):
 /// pinned particles are skipped, and the collided state is kept only when collide() says it
 /// changed something.
 template <typename T>
@@ -293,20 +293,6 @@ void step_scheme(Impl<T>& im, ParticleStore<T>& s, T h) {
 }  // namespace
 
 template <typename T>
-void collide_after_step(typename World<T>::Impl& im, ParticleStore<T>& s, T h,
-                        const std::vector<T>& y0) {
-    const std::size_t n = s.count;
-    const StateArrays<T> y = store_arrays(s);
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3<T> x0{y0[i], y0[n + i], y0[2 * n + i]};
-        const Vec3<T> v0{y0[3 * n + i], y0[4 * n + i], y0[5 * n + i]};
-        Vec3<T> x = y.pos(i), v = y.vel(i);
-        collide_one(im, h, s.inv_mass[i], x0, v0, x, v);
-        y.set(i, x, v);
-    }
-}
-
-template <typename T>
 void integrate_generic(World<T>& world, typename World<T>::Impl& im, ParticleStore<T>& store,
                        Integrator integrator, double t) {
     const T h = T(im.dt);
@@ -335,9 +321,5 @@ template void integrate_generic<float>(World<float>&, World<float>::Impl&, Parti
                                        Integrator, double);
 template void integrate_generic<double>(World<double>&, World<double>::Impl&,
                                         ParticleStore<double>&, Integrator, double);
-template void collide_after_step<float>(World<float>::Impl&, ParticleStore<float>&, float,
-                                        const std::vector<float>&);
-template void collide_after_step<double>(World<double>::Impl&, ParticleStore<double>&, double,
-                                         const std::vector<double>&);
 
 }  // namespace gust::detail

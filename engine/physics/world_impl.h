@@ -45,7 +45,7 @@ struct World<T>::Impl {
     std::unique_ptr<ThreadPool> pool;
 
     // Scratch, sized to capacity when built, only for the plans that use it.
-    std::vector<T> y0, k1, k2, k3, k4, yt;  // generic integrators: 6 * capacity each
+    std::vector<T> k1, yt;  // generic integrators: 6 * capacity each (RK4's k sum, stage state)
     std::vector<T> sx, sy, sz;              // spring force of the fused kernels
     std::vector<T> hx, hy, hz;              // half-step velocities (Verlet with damped springs)
     std::vector<T> px0, py0, pz0, pvx0, pvy0, pvz0;  // step-start state (multi-pass + walls)
@@ -56,20 +56,34 @@ struct World<T>::Impl {
 
 namespace detail {
 
-/// True when no element of p[0, n) is infinite or NaN. It tests the exponent bits: branch-free
-/// (it vectorises) and quiet (an ordered comparison with a NaN raises FE_INVALID, which the
-/// tests trap).
+/// The top bit of special_bits(v) is set when v is infinite or NaN: with the sign cleared,
+/// adding one to the exponent field carries into the top bit only from the all-ones exponent.
+/// Integer and, add and or: branch-free, vectorised with SSE2 in float and double alike (a
+/// 64-bit compare is not in SSE2), and quiet (a floating-point comparison with a NaN raises
+/// FE_INVALID, which the tests trap).
+template <typename T>
+inline auto special_bits(T v) {
+    using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+    constexpr Bits kAbs = ~Bits(0) >> 1;
+    constexpr Bits kExponentOne = sizeof(T) == 4 ? Bits(1) << 23 : Bits(1) << 52;
+    Bits b;
+    std::memcpy(&b, &v, sizeof b);
+    return (b & kAbs) + kExponentOne;
+}
+
+/// True when the or of special_bits() values saw no infinite or NaN value.
+template <typename Bits>
+inline bool none_special(Bits acc) {
+    return (acc >> (8 * sizeof(Bits) - 1)) == 0;
+}
+
+/// True when no element of p[0, n) is infinite or NaN.
 template <typename T>
 bool all_finite(const T* p, std::size_t n) {
-    using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    constexpr Bits kExponent = sizeof(T) == 4 ? Bits(0x7f800000u) : Bits(0x7ff0000000000000ull);
-    Bits any_special = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        Bits b;
-        std::memcpy(&b, p + i, sizeof b);
-        any_special |= Bits((b & kExponent) == kExponent);
-    }
-    return any_special == 0;
+    decltype(special_bits(T(0))) acc = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        acc |= special_bits(p[i]);
+    return none_special(acc);
 }
 
 /// Fused kernels (world_fused.cpp). Returns true when the kernel checked every particle's
@@ -86,10 +100,7 @@ void integrate_generic(World<T>& world, typename World<T>::Impl& impl, ParticleS
 template <typename T>
 void integrate_implicit(typename World<T>::Impl& impl, ParticleStore<T>& store,
                         const WorldSettings& settings, double t);
-/// Walls applied after a generic step, from the step-start state in the 6-block vector y0.
-template <typename T>
-void collide_after_step(typename World<T>::Impl& impl, ParticleStore<T>& store, T h,
-                        const std::vector<T>& y0);
+
 
 }  // namespace detail
 }  // namespace gust

@@ -7,6 +7,7 @@ gust_add_test_executable(gust_physics_tests physics
   diagnostics_test.cpp
   emitter_test.cpp
   force_test.cpp
+  kernel_paths_test.cpp
   order_test.cpp
   recurrence_test.cpp
   stability_test.cpp

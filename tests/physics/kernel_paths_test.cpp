@@ -1,0 +1,247 @@
+// The fused kernels' special paths against the general ones: the constant-acceleration kernel
+// against each scheme's recurrence with a = g, the uniform-mass kernels against the
+// per-particle-mass ones, the in-kernel finiteness check, and the step split between threads
+// against one thread (bit for bit, whatever the count).
+#include <cmath>
+#include <limits>
+
+#include "tests/physics/physics_test_support.h"
+
+namespace gust::test {
+namespace {
+
+/// n particles from one burst of a box emitter, moving every way, over a floor and a wall.
+WorldDesc crowd(std::size_t n, Integrator integrator) {
+    WorldDesc d;
+    d.settings.dt = 1.0 / 240.0;
+    d.settings.integrator = integrator;
+    d.settings.max_particles = std::uint32_t(n);
+    EmitterDesc e;
+    e.shape = EmitterShape::Box;
+    e.position = {0.0, 0.6, 0.0};
+    e.half_extents = {1.0, 0.55, 1.0};
+    e.spread = 3.14159;
+    e.speed = {0.0, 8.0};
+    e.mass = {0.002, 0.002};
+    e.charge = {-0.01, 0.01};
+    e.bursts = {Burst{0.0, std::uint32_t(n)}};
+    d.emitters = {e};
+    d.planes = {PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.5, 0.4},
+                PlaneDesc{{0.9, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 0.7, 0.1}};
+    return d;
+}
+
+TornadoDesc tornado() {
+    TornadoDesc t;
+    t.vortex.magnitude = 6.0;
+    t.vortex.tightness = 1.3;
+    t.vortex.core_radius = 0.3;
+    t.vortex.coupling = 2.0;
+    t.lift = 5.0;
+    t.inflow = 1.0;
+    return t;
+}
+
+/// Force sets that select different kernels: constant, drag, magnetic, fields, all of them.
+std::vector<std::pair<const char*, std::vector<ForceDesc>>> force_sets() {
+    return {
+        {"gravity", {GravityDesc{}}},
+        {"gravity+drag", {GravityDesc{}, DragDesc{0.0004}}},
+        {"gravity+drag+magnetic", {GravityDesc{}, DragDesc{0.0004}, MagneticDesc{{0.0, 0.3, 2.0}}}},
+        {"tornado", {GravityDesc{}, tornado()}},
+        {"everything",
+         {GravityDesc{}, DragDesc{0.0004}, MagneticDesc{{0.5, 0.0, 1.0}}, tornado(),
+          AttractorDesc{{0.0, 1.0, 0.0}, 0.5, 0.2}}},
+    };
+}
+
+template <typename T>
+bool same_particles(const World<T>& a, const World<T>& b, std::size_t n) {
+    const ParticleStore<T>& p = a.particles();
+    const ParticleStore<T>& q = b.particles();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p.x[i] != q.x[i] || p.y[i] != q.y[i] || p.z[i] != q.z[i] || p.vx[i] != q.vx[i] ||
+            p.vy[i] != q.vy[i] || p.vz[i] != q.vz[i]) {
+            return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("constant acceleration follows each scheme's recurrence with a = g, bit for bit",
+                   "[recurrence][kernel]", float, double) {
+    const FpTrapGuard traps;
+    using V = Vec3<TestType>;
+    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+        INFO(name_of(integ));
+        WorldDesc d;
+        d.settings.dt = 1.0 / 60.0;
+        d.settings.integrator = integ;
+        const Vec3d g{0.3, -kG, 0.1};
+        d.forces.push_back(GravityDesc{g});
+        // Masses whose m g / m rounds away from g: the kernel must not go through the mass.
+        d.particles.push_back({{0.0, 10.0, 0.0}, {1.0, 2.0, -3.0}, 0.3, 0.0, false});
+        d.particles.push_back({{1.0, -4.0, 2.0}, {-0.7, 0.2, 0.9}, 7.1, 0.0, false});
+        World<TestType> world(d);
+        REQUIRE(world.plan().constant_acceleration);
+        const TestType h = TestType(d.settings.dt), hh = h / TestType(2);
+        const V ga(g);
+        std::vector<V> x, v;
+        for (const ParticleDesc& p : d.particles)
+            x.push_back(V(p.position)), v.push_back(V(p.velocity));
+        for (int k = 0; k < 400; ++k) {
+            REQUIRE(world.step() == StepStatus::Ok);
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                if (integ == Integrator::SymplecticEuler) {
+                    v[i] = v[i] + h * ga;
+                    x[i] = x[i] + h * v[i];
+                } else if (integ == Integrator::Verlet) {
+                    const V half = v[i] + hh * ga;
+                    x[i] = x[i] + h * half;
+                    v[i] = half + hh * ga;
+                } else {
+                    const V x_half = x[i] + hh * v[i];
+                    v[i] = (v[i] + hh * ga) + hh * ga;
+                    x[i] = x_half + hh * v[i];
+                }
+                const ParticleStore<TestType>& s = world.particles();
+                REQUIRE((V{s.x[i], s.y[i], s.z[i]} == x[i]));
+                REQUIRE((V{s.vx[i], s.vy[i], s.vz[i]} == v[i]));
+            }
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("the uniform-mass kernels give the bits of the per-particle-mass kernels",
+                   "[kernel]", float, double) {
+    const FpTrapGuard traps;
+    // The same particles, with and without a far-away pinned one, which makes the plan read the
+    // mass arrays (a pinned particle has inverse mass 0); nothing couples it to the others.
+    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+        for (const auto& [name, forces] : force_sets()) {
+            if (std::string(name) == "gravity")
+                continue;  // the constant-acceleration kernel (a = g), tested above
+            INFO(name_of(integ) << ", " << name);
+            WorldDesc uniform = crowd(2000, integ);
+            uniform.forces = forces;
+            WorldDesc general = uniform;
+            general.particles.push_back({{50.0, 50.0, 50.0}, {}, 1.0, 0.0, true});
+            general.settings.max_particles += 1;
+            World<TestType> a(uniform), b(general);
+            REQUIRE(a.plan().uniform_mass);
+            REQUIRE_FALSE(b.plan().uniform_mass);
+            REQUIRE(b.plan().pinned);
+            for (int k = 0; k < 240; ++k) {
+                REQUIRE(a.step() != StepStatus::NonFinite);
+                REQUIRE(b.step() != StepStatus::NonFinite);
+            }
+            // b's explicit pinned particle is slot 0; the emitted ones follow in both.
+            const ParticleStore<TestType>& p = a.particles();
+            const ParticleStore<TestType>& q = b.particles();
+            REQUIRE(p.size() + 1 == q.size());
+            bool same = true;
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                same &= p.x[i] == q.x[i + 1] && p.y[i] == q.y[i + 1] && p.z[i] == q.z[i + 1] &&
+                        p.vx[i] == q.vx[i + 1] && p.vy[i] == q.vy[i + 1] && p.vz[i] == q.vz[i + 1];
+            }
+            CHECK(same);
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread",
+                   "[kernel][threads]", float, double) {
+    const FpTrapGuard traps;
+    // 20 000 particles: above the size at which World starts splitting a step.
+    for (Integrator integ : all_integrators()) {
+        for (const auto& [name, forces] : force_sets()) {
+            if (integ == Integrator::ImplicitEuler && std::string(name) != "gravity+drag")
+                continue;  // single-threaded, and slow: one case shows it is unaffected
+            INFO(name_of(integ) << ", " << name);
+            WorldDesc d = crowd(20000, integ);
+            d.forces = forces;
+            for (unsigned threads : {2u, 3u, 8u}) {
+                INFO(threads << " threads");
+                WorldDesc dt = d;
+                dt.settings.threads = threads;
+                World<TestType> many(dt);
+                World<TestType> reference(d);
+                for (int k = 0; k < 20; ++k) {
+                    REQUIRE(reference.step() != StepStatus::NonFinite);
+                    REQUIRE(many.step() != StepStatus::NonFinite);
+                }
+                CHECK(many.state_hash() == reference.state_hash());
+            }
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
+                   "[kernel][threads]", float, double) {
+    const FpTrapGuard traps;
+    // 150 x 150 particles and their structural springs, two corners pinned, over a floor.
+    constexpr std::size_t kSide = 150;
+    WorldDesc d;
+    d.settings.dt = 1.0 / 240.0;
+    for (std::size_t j = 0; j < kSide; ++j) {
+        for (std::size_t i = 0; i < kSide; ++i) {
+            const bool pinned = j == 0 && (i == 0 || i == kSide - 1);
+            d.particles.push_back({{0.01 * double(i), 0.05, 0.01 * double(j)}, {}, 0.01, 0.0, pinned});
+            const auto at = std::uint32_t(j * kSide + i);
+            if (i + 1 < kSide)
+                d.springs.push_back({at, at + 1, 50.0, 0.02, 0.01});
+            if (j + 1 < kSide)
+                d.springs.push_back({at, std::uint32_t(at + kSide), 50.0, 0.02, 0.01});
+        }
+    }
+    d.forces = {GravityDesc{}, DragDesc{0.002}};
+    d.planes = {PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.3, 0.5}};
+    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+        INFO(name_of(integ));
+        d.settings.integrator = integ;
+        d.settings.threads = 1;
+        World<TestType> one(d);
+        d.settings.threads = 3;
+        World<TestType> three(d);
+        for (int k = 0; k < 40; ++k) {
+            REQUIRE(one.step() != StepStatus::NonFinite);
+            REQUIRE(three.step() != StepStatus::NonFinite);
+        }
+        CHECK(one.state_hash() == three.state_hash());
+        CHECK(same_particles(one, three, one.size()));
+    }
+}
+
+TEST_CASE("the kernels without springs find a non-finite state as they write it",
+          "[diagnostics][kernel]") {
+    // No FP traps: the state overflows on purpose. One particle among 20 000 (so that the step
+    // is split between threads) at x = 3.4e38 m flies at 3e38 m/s; its first step overflows
+    // its position (the float maximum is 3.403e38).
+    for (const auto& [name, forces] : force_sets()) {
+        for (Integrator integ :
+             {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+            for (unsigned threads : {1u, 2u}) {
+                INFO(name << ", " << name_of(integ) << ", " << threads << " threads");
+                WorldDesc d = crowd(20000, integ);
+                d.forces = forces;
+                d.settings.threads = threads;
+                d.settings.max_particles += 1;
+                d.particles.push_back({{3.4e38, 0.5, 0.0}, {3e38, 0.0, 0.0}, 0.002, 0.0, false});
+                World<float> world(d);
+                REQUIRE(world.step() == StepStatus::NonFinite);
+                CHECK(world.failure().step == 1);
+                CHECK(world.failure().particle_id == 0);
+                CHECK(world.failure().quantity == "position.x");
+
+                d.settings.check_finite = false;
+                World<float> unchecked(d);
+                CHECK(unchecked.step() == StepStatus::Ok);
+                CHECK_FALSE(std::isfinite(unchecked.particles().x[0]));
+            }
+        }
+    }
+}
+
+}  // namespace gust::test
