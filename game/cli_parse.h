@@ -19,4 +19,20 @@ inline std::optional<std::uint64_t> parse_count(const std::string& text) {
     return value;
 }
 
+/// The largest --threads a command takes (0 means one per hardware thread).
+inline constexpr std::uint64_t kMaxThreads = 256;
+
+/// --threads N: a whole number in [0, kMaxThreads]; nullopt for anything else.
+inline std::optional<unsigned> parse_threads(const std::string& text) {
+    const std::optional<std::uint64_t> n = parse_count(text);
+    if (!n || *n > kMaxThreads)
+        return std::nullopt;
+    return unsigned(*n);
+}
+
+inline std::string threads_error(const std::string& text) {
+    return "--threads must be a whole number from 0 (one per hardware thread) to " +
+           std::to_string(kMaxThreads) + " (got '" + text + "')";
+}
+
 }  // namespace gust::game

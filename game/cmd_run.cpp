@@ -2,7 +2,7 @@
 //
 //   gust run SCENE.toml|--demo NAME [--frames N] [--fps F] [--out DIR] [--size WxH]
 //            [--backend egl|osmesa|sdl] [--realtime] [--seed S] [--precision double|float]
-//            [--stats FILE] [--quiet]
+//            [--stats FILE] [--quiet] [--threads N]
 //
 // Offline (the default) every frame advances simulated time by exactly 1/fps, as fast as the
 // machine allows; --realtime paces frames to the wall clock and renders them when due. Frames
@@ -45,7 +45,8 @@ struct RunOptions {
     std::string size = "1280x720";
     std::string backend = "auto";
     bool realtime = false;
-    std::string seed;  // parsed here, like frames
+    std::string seed;     // parsed here, like frames
+    std::string threads;  // parsed here, like frames
     std::string precision = "double";
     std::string stats;
     bool quiet = false;
@@ -367,6 +368,13 @@ int run(const RunOptions& o) {
             return kExitBadInput;
         }
     }
+    if (!o.threads.empty()) {
+        load_options.threads = parse_threads(o.threads);
+        if (!load_options.threads) {
+            error(threads_error(o.threads));
+            return kExitBadInput;
+        }
+    }
     scene::LoadResult loaded;
     std::string name;
     if (!o.demo.empty()) {
@@ -417,6 +425,9 @@ void register_run(CLI::App& app, std::function<int()>& run_command) {
     sub->add_option("--precision", options->precision, "double (default) or float");
     sub->add_option("--stats", options->stats, "Write the run's telemetry as JSON");
     sub->add_flag("--quiet", options->quiet, "No progress bar or summary");
+    sub->add_option("--threads", options->threads,
+                    "Threads a physics step runs on (default 1; 0: one per hardware thread); "
+                    "the frames are the same for every count");
     sub->callback([options, &run_command] { run_command = [options] { return run(*options); }; });
 }
 

@@ -2,7 +2,7 @@
 //
 //   gust simulate SCENE.toml [--steps N | --duration T] [--dt H] [--integrator NAME]
 //                [--precision double|float] [--dump FILE.csv] [--energy FILE.csv] [--verbose]
-//                [--save-state FILE] [--load-state FILE] [--hash]
+//                [--save-state FILE] [--load-state FILE] [--hash] [--threads N]
 //
 // --load-state resumes from a World::save_state snapshot of the same scene and precision (then
 // --steps counts the steps after it); --save-state writes the final state as one; --hash
@@ -49,6 +49,7 @@ struct SimulateOptions {
     std::string energy;
     std::string save_state;
     std::string load_state;
+    std::string threads;  // parsed here, like steps
     bool hash = false;
     bool verbose = false;
     // Which of the optional ones were given.
@@ -298,6 +299,13 @@ int simulate(const SimulateOptions& o) {
             return kExitBadInput;
         }
     }
+    if (!o.threads.empty()) {
+        load.threads = parse_threads(o.threads);
+        if (!load.threads) {
+            error(threads_error(o.threads));
+            return kExitBadInput;
+        }
+    }
     if (o.has_duration && !(o.duration >= 0.0 && std::isfinite(o.duration))) {
         error("--duration must be a finite number of seconds >= 0, got " + shortest(o.duration));
         return kExitBadInput;
@@ -360,6 +368,9 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
     sub->add_flag("--hash", options->hash,
                   "Print the final state hash on stdout (0x0123456789abcdef)");
     sub->add_flag("--verbose", options->verbose, "Print the step plan to stderr");
+    sub->add_option("--threads", options->threads,
+                    "Threads a step runs on (default 1; 0: one per hardware thread); every count "
+                    "gives the same bits");
     sub->callback([options, steps, duration, dt, integrator, &run] {
         options->has_steps = steps->count() > 0;
         options->has_duration = duration->count() > 0;

@@ -238,6 +238,8 @@ private:
             s.integrator = *options_.integrator;
         if (options_.seed)
             s.seed = *options_.seed;
+        if (options_.threads)
+            s.threads = *options_.threads;
     }
 
     // --- [[particles]] ----------------------------------------------------------------------

@@ -30,6 +30,7 @@ struct LoadOptions {
     std::optional<double> dt;              // s, replaces [simulation] dt
     std::optional<Integrator> integrator;  // replaces [simulation] integrator
     std::optional<std::uint64_t> seed;     // replaces [simulation] seed
+    std::optional<unsigned> threads;       // WorldSettings::threads (not a scene key)
 };
 
 struct LoadResult {

@@ -86,6 +86,7 @@ TEST_CASE("run usage errors exit 2 and write nothing", "[run]") {
                                                {"--demo", "fountain", "--frames", "-3"},
                                                {"--demo", "fountain", "--backend", "vulkan"},
              {"--demo", "fountain", "--seed", "-4"},
+                                               {"--demo", "fountain", "--threads", "x"},
                                                {}}) {
         std::vector<std::string> argv = {kGust, "run", "--out", out.string()};
         argv.insert(argv.end(), args.begin(), args.end());

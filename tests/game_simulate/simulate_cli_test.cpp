@@ -389,6 +389,8 @@ TEST_CASE("usage errors exit 2 and write nothing", "[game][simulate]") {
         {{"simulate", scene, "--steps", "-1"}, "--steps must be a whole number >= 0, got '-1'"},
         {{"simulate", scene, "--steps", "1e3"}, "--steps must be a whole number"},
         {{"simulate", scene, "--duration", "-2"}, "--duration must be a finite number"},
+        {{"simulate", scene, "--threads", "-1"}, "--threads must be a whole number from 0"},
+        {{"simulate", scene, "--threads", "257"}, "to 256 (got '257')"},
         {{"simulate", scene, "--frobnicate"}, "frobnicate"},
         {{"simulate", (dir / "missing.toml").string()},
          (dir / "missing.toml").string() + ":1:1: error: cannot read the scene file"},
@@ -451,4 +453,41 @@ lifetime = [0.1, 0.3]
                                         "--load-state", snapshot});
     CHECK(other.exit_code == 2);
     CHECK_THAT(other.err, Catch::Contains("is not a snapshot of this scene at float precision"));
+}
+
+TEST_CASE("the hash of a run is the same on any number of threads", "[game][simulate]") {
+    TempDir dir;
+    // 30 000 particles in one burst over a floor, with drag: enough for World to split a step.
+    const std::string scene = dir.write("crowd.toml", R"([simulation]
+dt = 0.005
+max_particles = 30000
+[[forces]]
+type = "gravity"
+[[forces]]
+type = "drag"
+coefficient = 0.001
+[[planes]]
+normal = [0, 1, 0]
+restitution = 0.5
+friction = 0.2
+[[emitters]]
+shape = "box"
+position = [0, 1, 0]
+half_extents = [1, 0.9, 1]
+spread = 3.1
+speed = [0, 6]
+mass = [0.01, 0.01]
+bursts = [{ time = 0.0, count = 30000 }]
+)");
+    const Result one = run_gust(dir, {"simulate", scene, "--steps", "100", "--hash"});
+    REQUIRE(one.exit_code == 0);
+    CHECK_THAT(one.out, Catch::Matches("0x[0-9a-f]{16}\n"));
+    for (const char* threads : {"2", "3", "0"}) {
+        INFO(threads << " threads");
+        const Result many = run_gust(
+            dir, {"simulate", scene, "--steps", "100", "--hash", "--threads", threads});
+        INFO(many.err);
+        REQUIRE(many.exit_code == 0);
+        CHECK(many.out == one.out);
+    }
 }
