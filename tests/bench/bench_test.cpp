@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bench/accuracy_bench.h"
@@ -240,9 +241,11 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
         load(dir + "/throughput.csv", {"scene", "n", "threads", "ns_per_particle_step",
                                        "ratio_vs_handwritten", "ratio_vs_probe"});
     std::set<std::string> scenes;
+    std::set<std::tuple<std::string, std::string, std::string>> measured;  // scene, n, threads
     for (const auto& r : rows) {
         scenes.insert(r.at("scene"));
-        CHECK(r.at("threads") == "1");
+        measured.insert({r.at("scene"), r.at("n"), r.at("threads")});
+        CHECK((r.at("threads") == "1" || r.at("threads") == "2"));
         CHECK(number(r.at("n")) >= 900);
         for (const char* c : {"ns_per_particle_step", "ratio_vs_handwritten", "ratio_vs_probe"}) {
             const double v = number(r.at(c));
@@ -250,12 +253,15 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
             CHECK(v > 0.0);
         }
     }
-    CHECK(rows.size() == 10);
-    CHECK(scenes == std::set<std::string>{"gravity_only", "gravity_zero_forces", "fountain",
-                                          "tornado", "cloth"});
-    load(dir + "/zero_forces.csv", {"n", "ns_without", "ns_with", "ratio"});
-    load(dir + "/throughput_reference.csv", {"scene", "n", "handwritten_ns_per_particle_step",
-                                             "probe_ns_per_particle_step", "probe_gb_per_s"});
+    // Six worlds, two sizes, one and two threads: every combination once.
+    CHECK(rows.size() == 24);
+    CHECK(measured.size() == 24);
+    CHECK(scenes == std::set<std::string>{"gravity_only", "gravity_zero_forces",
+                                          "gravity_unchecked", "fountain", "tornado", "cloth"});
+    load(dir + "/zero_forces.csv", {"n", "threads", "ns_without", "ns_with", "ratio"});
+    load(dir + "/throughput_reference.csv",
+         {"scene", "n", "threads", "handwritten_ns_per_particle_step",
+          "probe_ns_per_particle_step", "probe_gb_per_s"});
 }
 
 }  // namespace gust::bench
