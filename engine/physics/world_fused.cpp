@@ -136,9 +136,12 @@ inline Vec3<T> implicit_half_kick(T half_h, T inv_m, T c, T q, const Vec3<T>& fi
 }
 
 /// Walls for the particles [begin, end) against their step-start state (indexed from begin).
-/// The rejection test (far from every wall at both ends of the step) runs branch-free over
-/// sub-blocks, so it vectorises; the rare particle near a wall goes through collide(). Each
-/// changed particle is passed to `on_change`, so a kernel can refresh its caches.
+/// collide() changes a particle only if, for some wall, it starts in contact (d(x0) below the
+/// contact distance) or ends behind it (d(x1) < 0); every other particle would come back
+/// unchanged. That test runs first, branch-free over sub-blocks, so it vectorises, and only the
+/// rare particle that passes it goes through collide(): the same bits as calling collide() on
+/// every particle. Each changed particle is passed to `on_change`, so a kernel can refresh its
+/// caches.
 template <typename T, bool U, typename OnChange>
 void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::size_t begin,
            std::size_t end, const StartState<T>& s0, OnChange&& on_change) {
@@ -155,10 +158,15 @@ void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::s
             for (std::size_t k = 0; k < len; ++k) {
                 const Vec3<T> x1 = a.pos(first + k);
                 const Vec3<T> x0{s0.x[at + k], s0.y[at + k], s0.z[at + k]};
-                near[k] |= Mask(signed_distance(p, x1) < contact_distance(p, x1, distance)) |
+                near[k] |= Mask(signed_distance(p, x1) < T(0)) |
                            Mask(signed_distance(p, x0) < contact_distance(p, x0, distance));
             }
         }
+        Mask any = 0;
+        for (std::size_t k = 0; k < len; ++k)
+            any |= near[k];
+        if (any == 0)
+            continue;  // the common case: nothing in this sub-block is at a wall
         for (std::size_t k = 0; k < len; ++k) {
             const std::size_t i = first + k;
             if (near[k] == 0 || a.pinned(i))
