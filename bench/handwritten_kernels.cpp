@@ -74,22 +74,26 @@ void gravity_loop(std::size_t n, float* __restrict x, float* __restrict y, float
 template <typename Fn>
 void split(ThreadPool* pool, SoaState& s, Fn&& fn) {
     parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
-        fn(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
-           s.vy.data() + b, s.vz.data() + b);
+        fn(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b, s.vy.data() + b,
+           s.vz.data() + b);
     });
 }
 
 }  // namespace
 
 void probe_pass(SoaState& s, float h, float s_scale, ThreadPool* pool) {
-    split(pool, s, [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy,
-                       float* vz) { probe_loop(n, x, y, z, vx, vy, vz, h, s_scale); });
+    split(pool, s,
+          [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy, float* vz) {
+              probe_loop(n, x, y, z, vx, vy, vz, h, s_scale);
+          });
 }
 
 void gravity_step(SoaState& s, float h, Vec3<float> g, ThreadPool* pool) {
     const float hh = 0.5f * h * h;
-    split(pool, s, [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy,
-                       float* vz) { gravity_loop(n, x, y, z, vx, vy, vz, h, hh * g, h * g); });
+    split(pool, s,
+          [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy, float* vz) {
+              gravity_loop(n, x, y, z, vx, vy, vz, h, hh * g, h * g);
+          });
 }
 
 namespace {
@@ -117,12 +121,12 @@ void fountain_loop(std::size_t n, float* __restrict x, float* __restrict y, floa
 
 }  // namespace
 
-void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restitution,
-                   float friction, ThreadPool* pool) {
-    split(pool, s, [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy,
-                       float* vz) {
-        fountain_loop(n, x, y, z, vx, vy, vz, h, g, c, restitution, friction);
-    });
+void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restitution, float friction,
+                   ThreadPool* pool) {
+    split(pool, s,
+          [&](std::size_t n, float* x, float* y, float* z, float* vx, float* vy, float* vz) {
+              fountain_loop(n, x, y, z, vx, vy, vz, h, g, c, restitution, friction);
+          });
 }
 
 void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
@@ -175,8 +179,8 @@ void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                   float restitution, float friction, ThreadPool* pool) {
     parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
         tornado_loop(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
-                     s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b,
-                     az.data() + b, h, g, field, restitution, friction);
+                     s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b, az.data() + b,
+                     h, g, field, restitution, friction);
     });
 }
 

@@ -286,164 +286,165 @@ int run_throughput(const BenchOptions& o) {
     std::vector<Reference> references;
     std::vector<std::array<double, 5>> zero_forces;  // n, threads, ns without, ns with, ratio
 
-    const std::vector<std::string> scenes =
-        o.scenes.empty() ? throughput_scenes() : o.scenes;
+    const std::vector<std::string> scenes = o.scenes.empty() ? throughput_scenes() : o.scenes;
     const std::vector<unsigned> thread_counts =
         o.threads.empty() ? std::vector<unsigned>{1, 2} : o.threads;
     for (const std::string& name : scenes) {
         for (std::size_t n : sizes) {
-          for (unsigned threads : thread_counts) {
-            // The gust worlds of this measurement.
-            auto world = [threads](WorldDesc d) {
-                d.settings.threads = threads;
-                return std::make_unique<World<float>>(d);
-            };
-            std::vector<Subject> subjects;
-            if (name == "gravity_only") {
-                subjects.push_back({"gravity_only", world(gravity_scene(n, false)), {}});
-                subjects.push_back({"gravity_zero_forces", world(gravity_scene(n, true)), {}});
-                WorldDesc unchecked = gravity_scene(n, false);
-                unchecked.settings.check_finite = false;
-                subjects.push_back({"gravity_unchecked", world(unchecked), {}});
-            } else if (name == "fountain") {
-                subjects.push_back({name, world(fountain_scene(n)), {}});
-            } else if (name == "tornado") {
-                subjects.push_back({name, world(tornado_scene(n)), {}});
-            } else {
-                subjects.push_back({name, world(cloth_scene(n)), {}});
-            }
-            for (Subject& s : subjects) {
-                if (!warm_up(s))
-                    return kBenchIoFailure;
-            }
-            // The references split their particles between as many threads.
-            std::unique_ptr<ThreadPool> pool;
-            if (threads > 1)
-                pool = std::make_unique<ThreadPool>(threads);
-            const std::size_t count = subjects.front().world->size();
-            if (o.verbose) {
-                std::printf("gust bench throughput: %-12s n = %-9zu threads %u  integrator %s\n",
-                            name.c_str(), count, threads,
-                            std::string(integrator_name(subjects.front().world->plan().integrator))
-                                .c_str());
-                std::fflush(stdout);
-            }
-
-            // The hand-written loop for the same physics, from the same state.
-            const SoaState start = copy_state(subjects.front().world->particles());
-            SoaState hand = start;
-            std::vector<float> ax(count), ay(count), az(count);
-            std::vector<float> ax0, ay0, az0;
-            TornadoField field;
-            ClothGrid cloth;
-            if (name == "tornado") {
-                const TornadoDesc t = tornado_desc();
-                field = {float(t.vortex.magnitude),
-                         float(t.vortex.tightness / 2.0),
-                         float(t.vortex.core_radius * t.vortex.core_radius),
-                         float(t.vortex.core_radius),
-                         float(t.vortex.coupling),
-                         float(t.lift),
-                         float(1.0 / (t.lift_radius * t.lift_radius)),
-                         float(t.inflow)};
-                tornado_acceleration(start, ax, ay, az, g, field);
-            } else if (name == "cloth") {
-                cloth.side = cloth_side(n);
-                cloth.stiffness = float(kClothStiffness);
-                cloth.rest = float(kClothSpacing);
-                cloth.inv_mass = float(1.0 / kClothMass);
-                cloth.drag_rate = float(kClothDrag / kClothMass);
-                cloth.fx.assign(count, 0.0f), cloth.fy.assign(count, 0.0f);
-                cloth.fz.assign(count, 0.0f);
-                cloth_acceleration(start, ax, ay, az, cloth, g);
-            }
-            ax0 = ax, ay0 = ay, az0 = az;
-            Kernel handwritten{
-                "handwritten",
-                [&] {
-                    std::copy(start.x.begin(), start.x.end(), hand.x.begin());
-                    std::copy(start.y.begin(), start.y.end(), hand.y.begin());
-                    std::copy(start.z.begin(), start.z.end(), hand.z.begin());
-                    std::copy(start.vx.begin(), start.vx.end(), hand.vx.begin());
-                    std::copy(start.vy.begin(), start.vy.end(), hand.vy.begin());
-                    std::copy(start.vz.begin(), start.vz.end(), hand.vz.begin());
-                    std::copy(ax0.begin(), ax0.end(), ax.begin());
-                    std::copy(ay0.begin(), ay0.end(), ay.begin());
-                    std::copy(az0.begin(), az0.end(), az.begin());
-                    return true;
-                },
-                [&] {
-                    if (name == "gravity_only")
-                        gravity_step(hand, h, g, pool.get());
-                    else if (name == "fountain")
-                        fountain_step(hand, h, g, float(kFountainDrag / kFountainMass),
-                                      float(kFountainRestitution), float(kFountainFriction),
-                                      pool.get());
-                    else if (name == "tornado")
-                        tornado_step(hand, ax, ay, az, h, g, field, float(kTornadoRestitution),
-                                     float(kTornadoFriction), pool.get());
-                    else
-                        cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
-                    return true;
-                }};
-            SoaState probe;
-            probe.resize(count);
-            for (std::size_t i = 0; i < count; ++i)
-                probe.x[i] = float(i % 1024), probe.vx[i] = 1.0f;
-            Kernel probe_kernel{"probe", [] { return true; },
-                                [&] {
-                                    probe_pass(probe, h, 1.0f, pool.get());
-                                    return true;
-                                }};
-
-            std::vector<Kernel> kernels;
-            for (Subject& s : subjects)
-                kernels.push_back(gust_kernel(s));
-            kernels.push_back(handwritten);
-            kernels.push_back(probe_kernel);
-
-            // The least of three single-step times, so that one preempted step does not cut
-            // the repeats short.
-            std::vector<std::vector<double>> once;
-            std::vector<Kernel> first = {kernels.front()};
-            if (!interleave(first, 3, 1, once))
-                return kBenchIoFailure;
-            const double one = *std::min_element(once[0].begin(), once[0].end());
-            const int repeats = std::clamp(int(std::ceil(least_seconds / (steps * one))),
-                                           least_repeats, std::max(least_repeats, 101));
-            std::vector<std::vector<double>> seconds;
-            if (!interleave(kernels, repeats, steps, seconds))
-                return kBenchIoFailure;
-            const double per = 1e9 / (double(steps) * double(count));
-            const std::size_t hand_k = subjects.size(), probe_k = subjects.size() + 1;
-            for (std::size_t k = 0; k < subjects.size(); ++k) {
-                rows.push_back({subjects[k].scene, count, threads, median(seconds[k]) * per,
-                                least(seconds[k]) * per, median_ratio(seconds[k], seconds[hand_k]),
-                                median_ratio(seconds[k], seconds[probe_k])});
-            }
-            references.push_back({name, count, threads, median(seconds[hand_k]) * per,
-                                  median(seconds[probe_k]) * per, least(seconds[hand_k]) * per,
-                                  least(seconds[probe_k]) * per});
-            if (name == "gravity_only") {
-                zero_forces.push_back({double(count), double(threads), median(seconds[0]) * per,
-                                       median(seconds[1]) * per,
-                                       median_ratio(seconds[1], seconds[0])});
-            }
-            if (o.verbose) {
-                for (std::size_t k = 0; k < subjects.size(); ++k) {
-                    const Row& r = rows[rows.size() - subjects.size() + k];
-                    std::printf(
-                        "  %-20s %8.3f ns/particle-step  x%.3f hand-written  x%.3f probe  "
-                        "(%d steps x %d repeats, %.1f s)\n",
-                        r.scene.c_str(), r.ns, r.ratio_hand, r.ratio_probe, steps, repeats,
-                        total.seconds());
+            for (unsigned threads : thread_counts) {
+                // The gust worlds of this measurement.
+                auto world = [threads](WorldDesc d) {
+                    d.settings.threads = threads;
+                    return std::make_unique<World<float>>(d);
+                };
+                std::vector<Subject> subjects;
+                if (name == "gravity_only") {
+                    subjects.push_back({"gravity_only", world(gravity_scene(n, false)), {}});
+                    subjects.push_back({"gravity_zero_forces", world(gravity_scene(n, true)), {}});
+                    WorldDesc unchecked = gravity_scene(n, false);
+                    unchecked.settings.check_finite = false;
+                    subjects.push_back({"gravity_unchecked", world(unchecked), {}});
+                } else if (name == "fountain") {
+                    subjects.push_back({name, world(fountain_scene(n)), {}});
+                } else if (name == "tornado") {
+                    subjects.push_back({name, world(tornado_scene(n)), {}});
+                } else {
+                    subjects.push_back({name, world(cloth_scene(n)), {}});
                 }
-                std::printf("  %-20s %8.3f ns   probe %.3f ns (%.1f GB/s)\n", "hand-written",
-                            references.back().hand_ns, references.back().probe_ns,
-                            48.0 / references.back().probe_ns);
-                std::fflush(stdout);
+                for (Subject& s : subjects) {
+                    if (!warm_up(s))
+                        return kBenchIoFailure;
+                }
+                // The references split their particles between as many threads.
+                std::unique_ptr<ThreadPool> pool;
+                if (threads > 1)
+                    pool = std::make_unique<ThreadPool>(threads);
+                const std::size_t count = subjects.front().world->size();
+                if (o.verbose) {
+                    std::printf(
+                        "gust bench throughput: %-12s n = %-9zu threads %u  integrator %s\n",
+                        name.c_str(), count, threads,
+                        std::string(integrator_name(subjects.front().world->plan().integrator))
+                            .c_str());
+                    std::fflush(stdout);
+                }
+
+                // The hand-written loop for the same physics, from the same state.
+                const SoaState start = copy_state(subjects.front().world->particles());
+                SoaState hand = start;
+                std::vector<float> ax(count), ay(count), az(count);
+                std::vector<float> ax0, ay0, az0;
+                TornadoField field;
+                ClothGrid cloth;
+                if (name == "tornado") {
+                    const TornadoDesc t = tornado_desc();
+                    field = {float(t.vortex.magnitude),
+                             float(t.vortex.tightness / 2.0),
+                             float(t.vortex.core_radius * t.vortex.core_radius),
+                             float(t.vortex.core_radius),
+                             float(t.vortex.coupling),
+                             float(t.lift),
+                             float(1.0 / (t.lift_radius * t.lift_radius)),
+                             float(t.inflow)};
+                    tornado_acceleration(start, ax, ay, az, g, field);
+                } else if (name == "cloth") {
+                    cloth.side = cloth_side(n);
+                    cloth.stiffness = float(kClothStiffness);
+                    cloth.rest = float(kClothSpacing);
+                    cloth.inv_mass = float(1.0 / kClothMass);
+                    cloth.drag_rate = float(kClothDrag / kClothMass);
+                    cloth.fx.assign(count, 0.0f), cloth.fy.assign(count, 0.0f);
+                    cloth.fz.assign(count, 0.0f);
+                    cloth_acceleration(start, ax, ay, az, cloth, g);
+                }
+                ax0 = ax, ay0 = ay, az0 = az;
+                Kernel handwritten{
+                    "handwritten",
+                    [&] {
+                        std::copy(start.x.begin(), start.x.end(), hand.x.begin());
+                        std::copy(start.y.begin(), start.y.end(), hand.y.begin());
+                        std::copy(start.z.begin(), start.z.end(), hand.z.begin());
+                        std::copy(start.vx.begin(), start.vx.end(), hand.vx.begin());
+                        std::copy(start.vy.begin(), start.vy.end(), hand.vy.begin());
+                        std::copy(start.vz.begin(), start.vz.end(), hand.vz.begin());
+                        std::copy(ax0.begin(), ax0.end(), ax.begin());
+                        std::copy(ay0.begin(), ay0.end(), ay.begin());
+                        std::copy(az0.begin(), az0.end(), az.begin());
+                        return true;
+                    },
+                    [&] {
+                        if (name == "gravity_only")
+                            gravity_step(hand, h, g, pool.get());
+                        else if (name == "fountain")
+                            fountain_step(hand, h, g, float(kFountainDrag / kFountainMass),
+                                          float(kFountainRestitution), float(kFountainFriction),
+                                          pool.get());
+                        else if (name == "tornado")
+                            tornado_step(hand, ax, ay, az, h, g, field, float(kTornadoRestitution),
+                                         float(kTornadoFriction), pool.get());
+                        else
+                            cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
+                        return true;
+                    }};
+                SoaState probe;
+                probe.resize(count);
+                for (std::size_t i = 0; i < count; ++i)
+                    probe.x[i] = float(i % 1024), probe.vx[i] = 1.0f;
+                Kernel probe_kernel{"probe", [] { return true; },
+                                    [&] {
+                                        probe_pass(probe, h, 1.0f, pool.get());
+                                        return true;
+                                    }};
+
+                std::vector<Kernel> kernels;
+                for (Subject& s : subjects)
+                    kernels.push_back(gust_kernel(s));
+                kernels.push_back(handwritten);
+                kernels.push_back(probe_kernel);
+
+                // The least of three single-step times, so that one preempted step does not cut
+                // the repeats short.
+                std::vector<std::vector<double>> once;
+                std::vector<Kernel> first = {kernels.front()};
+                if (!interleave(first, 3, 1, once))
+                    return kBenchIoFailure;
+                const double one = *std::min_element(once[0].begin(), once[0].end());
+                const int repeats = std::clamp(int(std::ceil(least_seconds / (steps * one))),
+                                               least_repeats, std::max(least_repeats, 101));
+                std::vector<std::vector<double>> seconds;
+                if (!interleave(kernels, repeats, steps, seconds))
+                    return kBenchIoFailure;
+                const double per = 1e9 / (double(steps) * double(count));
+                const std::size_t hand_k = subjects.size(), probe_k = subjects.size() + 1;
+                for (std::size_t k = 0; k < subjects.size(); ++k) {
+                    rows.push_back({subjects[k].scene, count, threads, median(seconds[k]) * per,
+                                    least(seconds[k]) * per,
+                                    median_ratio(seconds[k], seconds[hand_k]),
+                                    median_ratio(seconds[k], seconds[probe_k])});
+                }
+                references.push_back({name, count, threads, median(seconds[hand_k]) * per,
+                                      median(seconds[probe_k]) * per, least(seconds[hand_k]) * per,
+                                      least(seconds[probe_k]) * per});
+                if (name == "gravity_only") {
+                    zero_forces.push_back({double(count), double(threads), median(seconds[0]) * per,
+                                           median(seconds[1]) * per,
+                                           median_ratio(seconds[1], seconds[0])});
+                }
+                if (o.verbose) {
+                    for (std::size_t k = 0; k < subjects.size(); ++k) {
+                        const Row& r = rows[rows.size() - subjects.size() + k];
+                        std::printf(
+                            "  %-20s %8.3f ns/particle-step  x%.3f hand-written  x%.3f probe  "
+                            "(%d steps x %d repeats, %.1f s)\n",
+                            r.scene.c_str(), r.ns, r.ratio_hand, r.ratio_probe, steps, repeats,
+                            total.seconds());
+                    }
+                    std::printf("  %-20s %8.3f ns   probe %.3f ns (%.1f GB/s)\n", "hand-written",
+                                references.back().hand_ns, references.back().probe_ns,
+                                48.0 / references.back().probe_ns);
+                    std::fflush(stdout);
+                }
             }
-          }
         }
     }
 
@@ -492,9 +493,8 @@ int run_throughput(const BenchOptions& o) {
     md << "\n## Zero-strength forces\n\n| n | threads | gravity_only ns | with five zero forces "
           "ns | ratio |\n|---|---|---|---|---|\n";
     for (const auto& z : zero_forces) {
-        md << "| " << std::size_t(z[0]) << " | " << std::size_t(z[1]) << " | "
-           << fmt("%.3f", z[2]) << " | " << fmt("%.3f", z[3]) << " | " << fmt("%.3f", z[4])
-           << " |\n";
+        md << "| " << std::size_t(z[0]) << " | " << std::size_t(z[1]) << " | " << fmt("%.3f", z[2])
+           << " | " << fmt("%.3f", z[3]) << " | " << fmt("%.3f", z[4]) << " |\n";
     }
     md << "\n## Targets (1 thread)\n\n";
     auto verdict = [](double v, double limit) {

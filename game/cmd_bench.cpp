@@ -49,8 +49,7 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
                     "Throughput scenes (default gravity_only,fountain,tornado,cloth)")
         ->delimiter(',')
         ->check(CLI::IsMember(bench::throughput_scenes()));
-    sub->add_option("--threads", command->options.threads,
-                    "Throughput thread counts (default 1,2)")
+    sub->add_option("--threads", command->options.threads, "Throughput thread counts (default 1,2)")
         ->delimiter(',')
         ->check(CLI::Range(1u, 256u));
     sub->add_flag("--no-plots", command->no_plots, "Write the CSV files only");

@@ -35,8 +35,9 @@ public:
     template <typename Fn>
     void run(unsigned parts, Fn&& fn) {
         using F = std::remove_reference_t<Fn>;
-        run_erased(parts, [](void* f, unsigned p) { (*static_cast<F*>(f))(p); },
-                   const_cast<void*>(static_cast<const void*>(&fn)));
+        run_erased(
+            parts, [](void* f, unsigned p) { (*static_cast<F*>(f))(p); },
+            const_cast<void*>(static_cast<const void*>(&fn)));
     }
 
 private:

@@ -62,7 +62,9 @@ struct ForceSet {
     std::vector<Field<T>> fields;
     std::vector<Attractor<T>> attractors;
 
-    ForceView<T> view() const { return {gravity, drag, magnetic, coupling_sum, fields, attractors}; }
+    ForceView<T> view() const {
+        return {gravity, drag, magnetic, coupling_sum, fields, attractors};
+    }
 };
 
 /// Which terms a kernel evaluates: template flags, so an absent force costs nothing.
@@ -80,8 +82,8 @@ Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
     const Vec3<T> r = d - dot(d, f.axis) * f.axis;  // offset from the axis
     const T r2 = dot(r, r);
     // pow(s, 0) is exactly 1: a rigid swirl (tightness 0) skips the pow, with the same bits.
-    const T w =
-        f.half_tightness == T(0) ? f.magnitude : f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
+    const T w = f.half_tightness == T(0) ? f.magnitude
+                                         : f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
     Vec3<T> u = w * cross(f.axis, r);
     if (f.lift != T(0))
         u += (f.lift / (T(1) + r2 * f.inv_lift_radius2)) * f.axis;

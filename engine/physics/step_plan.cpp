@@ -323,9 +323,9 @@ StepPlan make_step_plan(const WorldDesc& desc) {
         fixed &= e.mass.min == e.mass.max;
         masses.push_back(e.mass.min);
     }
-    plan.uniform_mass = fixed && !plan.pinned && !masses.empty() &&
-                        std::all_of(masses.begin(), masses.end(),
-                                    [&](double m) { return m == masses.front(); });
+    plan.uniform_mass =
+        fixed && !plan.pinned && !masses.empty() &&
+        std::all_of(masses.begin(), masses.end(), [&](double m) { return m == masses.front(); });
     plan.mass = plan.uniform_mass ? masses.front() : 0.0;
     plan.spring_omega_bound = spring_frequency_bound(desc);
 

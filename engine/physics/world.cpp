@@ -141,8 +141,9 @@ World<T>::World(const WorldDesc& desc)
     im.inv_mass0 = plan_.uniform_mass ? T(1.0 / plan_.mass) : T(0);
     im.constant_kernel = plan_.constant_acceleration && !plan_.pinned;
     im.check_finite = settings_.check_finite;
-    const unsigned threads =
-        settings_.threads != 0 ? settings_.threads : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = settings_.threads != 0
+                                 ? settings_.threads
+                                 : std::max(1u, std::thread::hardware_concurrency());
     if (threads > 1)
         im.pool = std::make_unique<ThreadPool>(threads);
 

@@ -2,9 +2,10 @@
 // in place, particle by particle, and never build 6n-vectors.
 //
 // Without springs every particle's update reads only its own state, so a kernel is one pass
-// over the particles in blocks of kBlock (for_each_block): the block's update loop, then its
-// walls from the block's step-start state kept in a small stack buffer, then the finiteness
-// check, all while the block is in L1, so walls and validation cost no extra pass over memory.
+// over the particles in blocks of kBlock (for_each_block): the block's update loop, which also
+// checks the values it writes for non-finite ones, then the block's walls from its step-start
+// state kept in a small stack buffer, while the block is in L1: walls and validation cost no
+// extra pass over memory.
 // The pass is split between the pool's threads by particle ranges; since no particle reads
 // another's state, the bits do not depend on the split. Three variants keep the memory
 // traffic to what the scene needs:
@@ -75,12 +76,10 @@ struct Arrays {
 
 template <typename T, bool Uniform>
 Arrays<T, Uniform> arrays_of(const typename World<T>::Impl& im, ParticleStore<T>& s) {
-    return {s.x.data(),        s.y.data(),
-            s.z.data(),        s.vx.data(),
-            s.vy.data(),       s.vz.data(),
-            s.fx.data(),       s.fy.data(),
-            s.fz.data(),       s.inv_mass.data(),
-            s.mass.data(),     s.has_charge() ? s.charge.data() : nullptr,
+    return {s.x.data(),        s.y.data(),    s.z.data(),
+            s.vx.data(),       s.vy.data(),   s.vz.data(),
+            s.fx.data(),       s.fy.data(),   s.fz.data(),
+            s.inv_mass.data(), s.mass.data(), s.has_charge() ? s.charge.data() : nullptr,
             im.mass0,          im.inv_mass0};
 }
 
@@ -210,8 +209,7 @@ inline auto special(T v) {
 
 template <typename T>
 inline auto special(const Vec3<T>& x, const Vec3<T>& v) {
-    return special(x.x) | special(x.y) | special(x.z) | special(v.x) | special(v.y) |
-           special(v.z);
+    return special(x.x) | special(x.y) | special(x.z) | special(v.x) | special(v.y) | special(v.z);
 }
 
 /// A particle's state at the end of its update. Scalars, not two Vec3: GCC does not split a
@@ -220,8 +218,6 @@ template <typename T>
 struct Moved {
     T x, y, z, vx, vy, vz;
     Moved(const Vec3<T>& p, const Vec3<T>& v) : x(p.x), y(p.y), z(p.z), vx(v.x), vy(v.y), vz(v.z) {}
-    Vec3<T> pos() const { return {x, y, z}; }
-    Vec3<T> vel() const { return {vx, vy, vz}; }
 };
 
 template <typename T>
@@ -258,7 +254,8 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                 const std::size_t end = std::min(last, begin + kBlock);
                 if (walls_on)
                     start.save(a, begin, end);
-                GUST_IVDEP  // the arrays never alias: lets GCC vectorise despite the struct of pointers
+                // The arrays never alias: lets GCC vectorise despite the struct of pointers.
+                GUST_IVDEP
                 for (std::size_t i = begin; i < end; ++i) {
                     const Moved<T> m = up(i);
                     a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
@@ -614,8 +611,8 @@ void verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     if (!im.planes.empty()) {
         walls_after_passes(im, a, n, h, [&](std::size_t i) {
             const T q = M ? a.charge[i] : T(0);
-            const Vec3<T> f = total_force<G, D, M, F>(fs, a.pos(i), a.vel(i), a.mass[i], q,
-                                                      spring_at<T>(im, i));
+            const Vec3<T> f =
+                total_force<G, D, M, F>(fs, a.pos(i), a.vel(i), a.mass[i], q, spring_at<T>(im, i));
             a.set_force(i, f * a.inv_mass[i]);
         });
     }
@@ -634,7 +631,8 @@ void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
         GUST_IVDEP
-        for (std::size_t i = b; i < e; ++i) a.set_pos(i, a.pos(i) + half_h * a.vel(i));
+        for (std::size_t i = b; i < e; ++i)
+            a.set_pos(i, a.pos(i) + half_h * a.vel(i));
     });
     spring_forces<T>(im, s, a.vx, a.vy, a.vz);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {

@@ -45,9 +45,9 @@ struct World<T>::Impl {
     std::unique_ptr<ThreadPool> pool;
 
     // Scratch, sized to capacity when built, only for the plans that use it.
-    std::vector<T> k1, yt;  // generic integrators: 6 * capacity each (RK4's k sum, stage state)
-    std::vector<T> sx, sy, sz;              // spring force of the fused kernels
-    std::vector<T> hx, hy, hz;              // half-step velocities (Verlet with damped springs)
+    std::vector<T> k1, yt;      // generic integrators: 6 * capacity each (RK4's k sum, stage state)
+    std::vector<T> sx, sy, sz;  // spring force of the fused kernels
+    std::vector<T> hx, hy, hz;  // half-step velocities (Verlet with damped springs)
     std::vector<T> px0, py0, pz0, pvx0, pvy0, pvz0;  // step-start state (multi-pass + walls)
     std::vector<T> cg_r, cg_z, cg_p, cg_q, cg_x, cg_b, cg_diag;  // implicit Euler: 3 * capacity
     std::vector<T> cg_damping;                                   // implicit Euler: capacity
@@ -100,7 +100,6 @@ void integrate_generic(World<T>& world, typename World<T>::Impl& impl, ParticleS
 template <typename T>
 void integrate_implicit(typename World<T>::Impl& impl, ParticleStore<T>& store,
                         const WorldSettings& settings, double t);
-
 
 }  // namespace detail
 }  // namespace gust

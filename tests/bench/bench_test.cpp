@@ -260,8 +260,8 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
                                           "gravity_unchecked", "fountain", "tornado", "cloth"});
     load(dir + "/zero_forces.csv", {"n", "threads", "ns_without", "ns_with", "ratio"});
     load(dir + "/throughput_reference.csv",
-         {"scene", "n", "threads", "handwritten_ns_per_particle_step",
-          "probe_ns_per_particle_step", "probe_gb_per_s"});
+         {"scene", "n", "threads", "handwritten_ns_per_particle_step", "probe_ns_per_particle_step",
+          "probe_gb_per_s"});
 }
 
 }  // namespace gust::bench

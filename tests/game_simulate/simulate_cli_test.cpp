@@ -484,8 +484,8 @@ bursts = [{ time = 0.0, count = 30000 }]
     CHECK_THAT(one.out, Catch::Matches("0x[0-9a-f]{16}\n"));
     for (const char* threads : {"2", "3", "0"}) {
         INFO(threads << " threads");
-        const Result many = run_gust(
-            dir, {"simulate", scene, "--steps", "100", "--hash", "--threads", threads});
+        const Result many =
+            run_gust(dir, {"simulate", scene, "--steps", "100", "--hash", "--threads", threads});
         INFO(many.err);
         REQUIRE(many.exit_code == 0);
         CHECK(many.out == one.out);

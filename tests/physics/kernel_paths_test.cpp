@@ -151,8 +151,8 @@ TEMPLATE_TEST_CASE("the uniform-mass kernels give the bits of the per-particle-m
     }
 }
 
-TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread",
-                   "[kernel][threads]", float, double) {
+TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread", "[kernel][threads]",
+                   float, double) {
     const FpTrapGuard traps;
     // 20 000 particles: above the size at which World starts splitting a step.
     for (Integrator integ : all_integrators()) {
@@ -188,7 +188,8 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
     for (std::size_t j = 0; j < kSide; ++j) {
         for (std::size_t i = 0; i < kSide; ++i) {
             const bool pinned = j == 0 && (i == 0 || i == kSide - 1);
-            d.particles.push_back({{0.01 * double(i), 0.05, 0.01 * double(j)}, {}, 0.01, 0.0, pinned});
+            d.particles.push_back(
+                {{0.01 * double(i), 0.05, 0.01 * double(j)}, {}, 0.01, 0.0, pinned});
             const auto at = std::uint32_t(j * kSide + i);
             if (i + 1 < kSide)
                 d.springs.push_back({at, at + 1, 50.0, 0.02, 0.01});
