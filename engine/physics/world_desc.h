@@ -141,8 +141,9 @@ struct WorldSettings {
     /// 0: one per hardware thread. Every count gives bit-identical results.
     unsigned threads = 1;
     /// The Validate stage: every step checks that positions and velocities are finite and stops
-    /// with StepStatus::NonFinite naming the step and particle. false skips the check (a game
-    /// that trusts its scene saves 25-35% of the cheapest kernel); a blow-up then goes unseen.
+    /// with StepStatus::NonFinite naming the step and particle. false skips the check, for a
+    /// game that trusts its scene (on the cheapest kernel, gravity alone, it is 26-44% of the
+    /// step in cache, 3% at 10M particles); a blow-up then goes unseen.
     bool check_finite = true;
     double contact_distance = 1e-6;   // m: |(x - p) . n| below this counts as touching a wall
     double contact_speed = 1e-3;      // m/s: |n . v| below this counts as resting on a wall
