@@ -10,6 +10,7 @@ gust_add_test_executable(gust_physics_tests physics
   kernel_paths_test.cpp
   order_test.cpp
   recurrence_test.cpp
+  solver_loop_test.cpp
   stability_test.cpp
   step_plan_test.cpp
   wall_test.cpp
