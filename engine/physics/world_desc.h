@@ -145,10 +145,10 @@ struct WorldSettings {
     /// game that trusts its scene (on the cheapest kernel, gravity alone, it is 26-44% of the
     /// step in cache, 3% at 10M particles); a blow-up then goes unseen.
     bool check_finite = true;
-    double contact_distance = 1e-6;   // m: |(x - p) . n| below this counts as touching a wall
-    double contact_speed = 1e-3;      // m/s: |n . v| below this counts as resting on a wall
-    int cg_max_iterations = 500;      // implicit Euler: conjugate-gradient iteration cap
-    double cg_tolerance = 1e-12;      // implicit Euler: relative residual at which CG stops
+    double contact_distance = 1e-6;  // m: |(x - p) . n| below this counts as touching a wall
+    double contact_speed = 1e-3;     // m/s: |n . v| below this counts as resting on a wall
+    int cg_max_iterations = 500;     // implicit Euler: conjugate-gradient iteration cap
+    double cg_tolerance = 1e-12;     // implicit Euler: relative residual at which CG stops
 };
 
 struct WorldDesc {

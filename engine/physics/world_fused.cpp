@@ -34,17 +34,6 @@ constexpr std::size_t kBlock = 128;
 /// microseconds, the work of about this many particles.
 constexpr std::size_t kParallelMin = 16384;
 
-// GCC does not honour __restrict on the members of Arrays<T>, so it assumes the arrays may
-// alias and keeps the kernels scalar; the pragma asserts that iterations are independent
-// (each writes only its own particle). Element-wise, so the results are the same bits.
-#if defined(__GNUC__) && !defined(__clang__)
-#define GUST_IVDEP _Pragma("GCC ivdep")
-#elif defined(__clang__)
-#define GUST_IVDEP _Pragma("clang loop vectorize(assume_safety)")
-#else
-#define GUST_IVDEP
-#endif
-
 /// The particle arrays of a kernel. Uniform: every particle has mass m0, and the mass arrays
 /// are not read.
 template <typename T, bool Uniform>

@@ -27,17 +27,6 @@
 namespace gust::detail {
 namespace {
 
-// Each iteration reads and writes only its own particle's elements (the stage arrays may be
-// the store's own arrays); the pragma lets GCC vectorise despite the possible aliasing.
-// Element-wise, so the results are the same bits.
-#if defined(__GNUC__) && !defined(__clang__)
-#define GUST_IVDEP _Pragma("GCC ivdep")
-#elif defined(__clang__)
-#define GUST_IVDEP _Pragma("clang loop vectorize(assume_safety)")
-#else
-#define GUST_IVDEP
-#endif
-
 template <typename T>
 using Impl = typename World<T>::Impl;
 
