@@ -5,8 +5,9 @@
 // part a disjoint slice of the work whose result does not depend on which thread computes it
 // (World splits particles into ranges and every particle's update reads only its own state), so
 // results are bit-identical for any thread count. The workers sleep on a futex between jobs
-// (std::atomic wait/notify), so an idle pool costs nothing; waking them costs a few
-// microseconds, which is why World only splits steps with enough particles to pay for it.
+// (std::atomic wait/notify), so an idle pool costs nothing; a job costs about 2 us back to back
+// and 14 us when the workers have gone to sleep (medians, 2-core VM; docs/physics.md), which is
+// why World only splits steps with enough particles to pay for it.
 #pragma once
 
 #include <algorithm>

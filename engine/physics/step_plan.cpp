@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <type_traits>
 #include <variant>
 
@@ -313,20 +314,23 @@ StepPlan make_step_plan(const WorldDesc& desc) {
         !plan.drag && !plan.magnetic && !plan.fields && !plan.attractors && !plan.springs;
 
     // One mass for every particle that can exist: the explicit ones and each emitter's range.
-    std::vector<double> masses;
+    std::optional<double> mass;
+    bool uniform = true;
+    auto see = [&](double m) {
+        if (!mass)
+            mass = m;
+        uniform &= m == *mass;
+    };
     for (const ParticleDesc& p : desc.particles) {
         plan.pinned |= p.pinned;
-        masses.push_back(p.mass);
+        see(p.mass);
     }
-    bool fixed = true;
     for (const EmitterDesc& e : desc.emitters) {
-        fixed &= e.mass.min == e.mass.max;
-        masses.push_back(e.mass.min);
+        uniform &= e.mass.min == e.mass.max;
+        see(e.mass.min);
     }
-    plan.uniform_mass =
-        fixed && !plan.pinned && !masses.empty() &&
-        std::all_of(masses.begin(), masses.end(), [&](double m) { return m == masses.front(); });
-    plan.mass = plan.uniform_mass ? masses.front() : 0.0;
+    plan.uniform_mass = uniform && mass && !plan.pinned;
+    plan.mass = plan.uniform_mass ? *mass : 0.0;
     plan.spring_omega_bound = spring_frequency_bound(desc);
 
     double capacity = double(desc.particles.size());

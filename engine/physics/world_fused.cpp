@@ -30,8 +30,8 @@ namespace gust::detail {
 namespace {
 
 constexpr std::size_t kBlock = 128;
-/// Worlds with fewer particles step on the calling thread: waking the pool costs a few
-/// microseconds, the work of about this many particles.
+/// Worlds with fewer particles step on the calling thread: a pool job costs 2-14 us (measured,
+/// docs/physics.md), the work of about this many particles in the cheapest kernel.
 constexpr std::size_t kParallelMin = 16384;
 
 /// The particle arrays of a kernel. Uniform: every particle has mass m0, and the mass arrays
@@ -71,17 +71,6 @@ Arrays<T, Uniform> arrays_of(const typename World<T>::Impl& im, ParticleStore<T>
             s.inv_mass.data(), s.mass.data(), s.has_charge() ? s.charge.data() : nullptr,
             im.mass0,          im.inv_mass0};
 }
-
-/// The step-start state of a range of particles, for the wall stage.
-template <typename T>
-struct StartState {
-    const T* x;
-    const T* y;
-    const T* z;
-    const T* vx;
-    const T* vy;
-    const T* vz;
-};
 
 /// Spring forces of the current positions and the given velocities, into (sx, sy, sz).
 template <typename T>
@@ -123,54 +112,14 @@ inline Vec3<T> implicit_half_kick(T half_h, T inv_m, T c, T q, const Vec3<T>& fi
     }
 }
 
-/// Walls for the particles [begin, end) against their step-start state (indexed from begin).
-/// collide() changes a particle only if, for some wall, it starts in contact (d(x0) below the
-/// contact distance) or ends behind it (d(x1) < 0); every other particle would come back
-/// unchanged. That test runs first, branch-free over sub-blocks, so it vectorises, and only the
-/// rare particle that passes it goes through collide(): the same bits as calling collide() on
-/// every particle. Each changed particle is passed to `on_change`, so a kernel can refresh its
-/// caches.
+/// The wall stage (collide_range, world_impl.h) for the particles [begin, end), from their
+/// step-start state s0 (indexed from begin); pinned particles never move.
 template <typename T, bool U, typename OnChange>
 void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::size_t begin,
            std::size_t end, const StartState<T>& s0, OnChange&& on_change) {
-    using Mask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    const std::span<const Plane<T>> planes(im.planes);
-    const T distance = im.tolerances.distance;
-    std::array<Mask, kBlock> near;
-    for (std::size_t first = begin; first < end; first += kBlock) {
-        const std::size_t len = std::min(kBlock, end - first);
-        const std::size_t at = first - begin;  // index of `first` in s0
-        std::fill_n(near.begin(), len, Mask(0));
-        for (const Plane<T>& p : planes) {
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x1 = a.pos(first + k);
-                const Vec3<T> x0{s0.x[at + k], s0.y[at + k], s0.z[at + k]};
-                near[k] |= Mask(signed_distance(p, x1) < T(0)) |
-                           Mask(signed_distance(p, x0) < contact_distance(p, x0, distance));
-            }
-        }
-        Mask any = 0;
-        for (std::size_t k = 0; k < len; ++k)
-            any |= near[k];
-        if (any == 0)
-            continue;  // the common case: nothing in this sub-block is at a wall
-        for (std::size_t k = 0; k < len; ++k) {
-            const std::size_t i = first + k;
-            if (near[k] == 0 || a.pinned(i))
-                continue;
-            const std::size_t j = at + k;
-            Vec3<T> x = a.pos(i);
-            Vec3<T> v = a.vel(i);
-            const Vec3<T> x0{s0.x[j], s0.y[j], s0.z[j]};
-            const Vec3<T> v0{s0.vx[j], s0.vy[j], s0.vz[j]};
-            if (collide(planes, im.tolerances, h, x0, v0, x, v)) {
-                a.set_pos(i, x);
-                a.set_vel(i, v);
-                on_change(i);
-            }
-        }
-    }
+    collide_range<T>(
+        im.planes, im.tolerances, h, StateRef<T>{a.x, a.y, a.z, a.vx, a.vy, a.vz}, begin, end, s0,
+        [&](std::size_t i) { return a.pinned(i); }, on_change);
 }
 
 /// A block-local copy of the step-start state.
@@ -190,15 +139,11 @@ struct BlockStart {
     }
 };
 
-/// special_bits (world_impl.h) of a value, and of a particle's state.
-template <typename T>
-inline auto special(T v) {
-    return special_bits(v);
-}
-
+/// special_bits (world_impl.h) of a particle's state.
 template <typename T>
 inline auto special(const Vec3<T>& x, const Vec3<T>& v) {
-    return special(x.x) | special(x.y) | special(x.z) | special(v.x) | special(v.y) | special(v.z);
+    return special_bits(x.x) | special_bits(x.y) | special_bits(x.z) | special_bits(v.x) |
+           special_bits(v.y) | special_bits(v.z);
 }
 
 /// A particle's state at the end of its update. Scalars, not two Vec3: GCC does not split a
@@ -232,7 +177,7 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
         parallel_ranges(pool_for<T>(im, n), n, kBlock, [&](std::size_t first, std::size_t last) {
             const Arrays<T, U> a = arrays;
             const Update up = update;
-            decltype(special(T(0))) bad = 0, bad_after_wall = 0;
+            decltype(special_bits(T(0))) bad = 0, bad_after_wall = 0;
             const auto wall = [&](std::size_t i) {
                 on_wall(i);
                 if constexpr (Check)
@@ -250,8 +195,8 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
                     a.vx[i] = m.vx, a.vy[i] = m.vy, a.vz[i] = m.vz;
                     if constexpr (Check) {
-                        bad |= special(m.x) | special(m.y) | special(m.z) | special(m.vx) |
-                               special(m.vy) | special(m.vz);
+                        bad |= special_bits(m.x) | special_bits(m.y) | special_bits(m.z) |
+                               special_bits(m.vx) | special_bits(m.vy) | special_bits(m.vz);
                     }
                 }
                 if (walls_on)

@@ -4,7 +4,7 @@
 //   rk4       k1 = f(t, y0), k2 = f(t + h/2, y0 + h/2 k1),
 //             k3 = f(t + h/2, y0 + h/2 k2), k4 = f(t + h, y0 + h k3),
 //             y1 = y0 + h/6 (k1 + 2 k2 + 2 k3 + k4)                   order 4
-// Walls are applied after the step (plane_collision.h) from y0.
+// Walls are applied after the step from y0 (collide_range, world_impl.h).
 //
 // The result is the one of the Witkin-Baraff solver loop over World's interface (get_state,
 // then per stage set_state and derivative into a 6n-vector k, y_s = y0 + c h k element by
@@ -52,6 +52,11 @@ StateArrays<T> store_arrays(ParticleStore<T>& s) {
     return {{s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data()}};
 }
 
+template <typename T>
+StateRef<T> state_ref(const StateArrays<T>& s) {
+    return {s.a[0], s.a[1], s.a[2], s.a[3], s.a[4], s.a[5]};
+}
+
 /// The blocks of a 6n-vector of scratch.
 template <typename T>
 StateArrays<T> blocks(std::vector<T>& y, std::size_t n) {
@@ -74,19 +79,6 @@ inline Vec3<T> acceleration(const ForceSet<T>& fs, const Particle<T>& p, const V
                             const Vec3<T>& v, const Vec3<T>& f_spring, Vec3<T>& f) {
     f = total_force<G, D, M, F>(fs, x, v, p.m, p.q, f_spring);
     return {f.x * p.inv_m, f.y * p.inv_m, f.z * p.inv_m};
-}
-
-/// The walls on one particle's step from (x0, v0) to (x1, v1):
-/// pinned particles are skipped, and the collided state is kept only when collide() says it
-/// changed something.
-template <typename T>
-inline void collide_one(const Impl<T>& im, T h, T inv_m, const Vec3<T>& x0, const Vec3<T>& v0,
-                        Vec3<T>& x1, Vec3<T>& v1) {
-    if (inv_m == T(0))
-        return;
-    Vec3<T> x = x1, v = v1;
-    if (collide(std::span<const Plane<T>>(im.planes), im.tolerances, h, x0, v0, x, v))
-        x1 = x, v1 = v;
 }
 
 /// No springs: one pass, each particle's stages in registers. The spring force is +0, as
@@ -148,14 +140,10 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
             fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
         }
         if constexpr (Walls) {
-            for (std::size_t i = b; i < e; ++i) {
-                const std::size_t j = i - b;
-                const Vec3<T> x0{start[0][j], start[1][j], start[2][j]};
-                const Vec3<T> v0{start[3][j], start[4][j], start[5][j]};
-                Vec3<T> x1 = y.pos(i), v1 = y.vel(i);
-                collide_one(im, h, inv_mass[i], x0, v0, x1, v1);
-                y.set(i, x1, v1);
-            }
+            collide_range<T>(
+                im.planes, im.tolerances, h, state_ref(y), b, e,
+                StartState<T>{start[0], start[1], start[2], start[3], start[4], start[5]},
+                [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {});
         }
     }
 }
@@ -252,11 +240,13 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
             });
     }
     if constexpr (Walls) {
-        for (std::size_t i = 0; i < n; ++i) {
-            Vec3<T> x1 = yt.pos(i), v1 = yt.vel(i);
-            collide_one(im, h, inv_mass[i], y.pos(i), y.vel(i), x1, v1);
-            y.set(i, x1, v1);
-        }
+        // y1 is in im.yt, y0 still in the store: the walls take it from y0, then y1 goes in.
+        collide_range<T>(
+            im.planes, im.tolerances, h, state_ref(yt), 0, n,
+            StartState<T>{y.a[0], y.a[1], y.a[2], y.a[3], y.a[4], y.a[5]},
+            [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {});
+        for (int k = 0; k < 6; ++k)
+            std::copy_n(yt.a[k], n, y.a[k]);
     }
 }
 

@@ -1,9 +1,12 @@
 // World<T>'s private parts, shared by the files that implement its stages. Internal.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -96,6 +99,81 @@ bool all_finite(const T* p, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i)
         acc |= special_bits(p[i]);
     return none_special(acc);
+}
+
+/// Six SoA arrays of particle state: positions x, y, z and velocities vx, vy, vz.
+template <typename T>
+struct StateRef {
+    T* x;
+    T* y;
+    T* z;
+    T* vx;
+    T* vy;
+    T* vz;
+    Vec3<T> pos(std::size_t i) const { return {x[i], y[i], z[i]}; }
+    Vec3<T> vel(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+};
+
+/// The same, read only: the step-start state of the wall stage.
+template <typename T>
+struct StartState {
+    const T* x;
+    const T* y;
+    const T* z;
+    const T* vx;
+    const T* vy;
+    const T* vz;
+};
+
+/// The wall stage of every integrator: the particles [begin, end) of `now` (their end-of-step
+/// state, indexed by slot) against their step-start state `s0` (indexed from begin), skipping
+/// those for which skip(i) holds (the pinned ones). collide() changes a particle only if, for
+/// some wall, it starts in contact (d(x0) below the contact distance) or ends behind it
+/// (d(x1) < 0); every other particle would come back unchanged. That test runs first,
+/// branch-free over sub-blocks, so it vectorises, and only the rare particle that passes it
+/// goes through collide(): the same bits as calling collide() on every particle. Each changed
+/// particle is passed to on_change(i), so a kernel can refresh its caches.
+template <typename T, typename Skip, typename OnChange>
+void collide_range(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h,
+                   const StateRef<T>& now, std::size_t begin, std::size_t end,
+                   const StartState<T>& s0, const Skip& skip, OnChange&& on_change) {
+    using Mask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+    constexpr std::size_t kSub = 128;
+    std::array<Mask, kSub> near;
+    for (std::size_t first = begin; first < end; first += kSub) {
+        const std::size_t len = std::min(kSub, end - first);
+        const std::size_t at = first - begin;  // index of `first` in s0
+        std::fill_n(near.begin(), len, Mask(0));
+        for (const Plane<T>& p : planes) {
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x1 = now.pos(first + k);
+                const Vec3<T> x0{s0.x[at + k], s0.y[at + k], s0.z[at + k]};
+                near[k] |= Mask(signed_distance(p, x1) < T(0)) |
+                           Mask(signed_distance(p, x0) < contact_distance(p, x0, tol.distance));
+            }
+        }
+        Mask any = 0;
+        for (std::size_t k = 0; k < len; ++k)
+            any |= near[k];
+        if (any == 0)
+            continue;  // the common case: nothing in this sub-block is at a wall
+        for (std::size_t k = 0; k < len; ++k) {
+            const std::size_t i = first + k;
+            if (near[k] == 0 || skip(i))
+                continue;
+            const std::size_t j = at + k;
+            Vec3<T> x = now.pos(i);
+            Vec3<T> v = now.vel(i);
+            const Vec3<T> x0{s0.x[j], s0.y[j], s0.z[j]};
+            const Vec3<T> v0{s0.vx[j], s0.vy[j], s0.vz[j]};
+            if (collide(planes, tol, h, x0, v0, x, v)) {
+                now.x[i] = x.x, now.y[i] = x.y, now.z[i] = x.z;
+                now.vx[i] = v.x, now.vy[i] = v.y, now.vz[i] = v.z;
+                on_change(i);
+            }
+        }
+    }
 }
 
 /// Fused kernels (world_fused.cpp). Returns true when the kernel checked every particle's

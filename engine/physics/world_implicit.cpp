@@ -198,19 +198,13 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     }
 
     if (!im.planes.empty()) {
-        const std::span<const Plane<T>> planes(im.planes);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!free(i))
-                continue;
-            const Vec3<T> x0{im.px0[i], im.py0[i], im.pz0[i]};
-            const Vec3<T> vs{im.pvx0[i], im.pvy0[i], im.pvz0[i]};
-            Vec3<T> x{s.x[i], s.y[i], s.z[i]};
-            Vec3<T> v{s.vx[i], s.vy[i], s.vz[i]};
-            if (collide(planes, im.tolerances, h, x0, vs, x, v)) {
-                s.x[i] = x.x, s.y[i] = x.y, s.z[i] = x.z;
-                s.vx[i] = v.x, s.vy[i] = v.y, s.vz[i] = v.z;
-            }
-        }
+        collide_range<T>(
+            im.planes, im.tolerances, h,
+            StateRef<T>{s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data()},
+            0, n,
+            StartState<T>{im.px0.data(), im.py0.data(), im.pz0.data(), im.pvx0.data(),
+                          im.pvy0.data(), im.pvz0.data()},
+            [&](std::size_t i) { return !free(i); }, [](std::size_t) {});
     }
     im.accel_valid = 0;
 }
