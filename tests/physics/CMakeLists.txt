@@ -13,6 +13,7 @@ gust_add_test_executable(gust_physics_tests physics
   solver_loop_test.cpp
   stability_test.cpp
   step_plan_test.cpp
+  validate_test.cpp
   wall_test.cpp
 )
 target_link_libraries(gust_physics_tests PRIVATE gust::physics)
