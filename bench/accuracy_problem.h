@@ -27,8 +27,8 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/world_desc.h"
+#include "gust/vec3.h"
+#include "gust/world_desc.h"
 
 namespace gust::bench {
 

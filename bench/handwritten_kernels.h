@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "engine/core/thread_pool.h"
-#include "engine/core/vec3.h"
+#include "gust/vec3.h"
 
 namespace gust::bench {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "bench/stopwatch.h"
-#include "engine/physics/world.h"
+#include "gust/world.h"
 
 namespace gust::bench {
 namespace {
@@ -20,7 +20,7 @@ MethodRun run(const AccuracyProblem& problem, const WorldDesc& base, Integrator 
     WorldDesc desc = base;
     desc.settings.dt = dt;
     desc.settings.integrator = integrator;
-    World<T> world(desc);
+    World<T> world = World<T>::create(desc).value();
     MethodRun result;
     result.steps = steps_for(problem.duration(), dt);
     if (mode == RunMode::Timing) {

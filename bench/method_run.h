@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "bench/accuracy_problem.h"
-#include "engine/physics/integrator.h"
+#include "gust/integrator.h"
 
 namespace gust::bench {
 

@@ -14,9 +14,9 @@
 #include "bench/csv_writer.h"
 #include "bench/stopwatch.h"
 #include "engine/core/hash.h"
-#include "engine/physics/step_plan.h"
-#include "engine/physics/world.h"
-#include "engine/scene/scene_loader.h"
+#include "gust/step_plan.h"
+#include "gust/world.h"
+#include "gust/scene_loader.h"
 
 namespace gust::bench {
 namespace {
@@ -64,7 +64,7 @@ bool stable(Integrator integrator, double zeta, double h, std::uint64_t base, st
     constexpr double kPeriods = 50.0;
     const std::uint64_t steps = std::clamp<std::uint64_t>(
         std::uint64_t(std::ceil(kPeriods * 2.0 * std::numbers::pi / h)), base, cap);
-    World<double> world(oscillator(integrator, zeta, h, kStretch));
+    World<double> world = World<double>::create(oscillator(integrator, zeta, h, kStretch)).value();
     const ParticleStore<double>& p = world.particles();
     const std::uint64_t quarter = std::max<std::uint64_t>(1, steps / 4);
     double early = 0.0, late = 0.0;
@@ -263,7 +263,7 @@ WorldDesc stiff_cloth() {
 template <typename T>
 void check_implicit(const std::string& name, const WorldDesc& desc, std::uint64_t steps,
                     std::vector<Check>& out) {
-    World<T> world(desc);
+    World<T> world = World<T>::create(desc).value();
     double previous = world.energy().total();
     double scale = std::abs(world.energy().kinetic) + std::abs(world.energy().potential);
     double worst_rise = 0.0;
@@ -307,7 +307,7 @@ void check_box(Integrator integrator, std::uint32_t count, std::uint64_t steps,
     e.speed = {0.0, 1000.0};
     e.bursts = {Burst{0.0, count}};
     d.emitters = {e};
-    World<T> world(d);
+    World<T> world = World<T>::create(d).value();
     const T tolerance = T(d.settings.contact_distance) + T(8) * std::numeric_limits<T>::epsilon();
     std::vector<bool> escaped(count, false);
     bool finite = true;
@@ -332,7 +332,7 @@ void check_box(Integrator integrator, std::uint32_t count, std::uint64_t steps,
 template <typename T>
 void check_past_limit(Integrator integrator, std::vector<Check>& out) {
     const double limit = theory(integrator, 0.0);
-    World<T> world(oscillator(integrator, 0.0, limit > 0.0 ? 1.5 * limit : 0.5, 0.01));
+    World<T> world = World<T>::create(oscillator(integrator, 0.0, limit > 0.0 ? 1.5 * limit : 0.5, 0.01)).value();
     constexpr std::uint64_t kMaxSteps = 1000000;
     bool reported = false, silent_nan = false;
     for (std::uint64_t n = 0; n < kMaxSteps && !reported && !silent_nan; ++n) {
@@ -467,7 +467,7 @@ int run_stability(const BenchOptions& o) {
        << " steps\n\n| h w | max abs(dE/E) | (h w)^2/4 | ratio | first tenth | last tenth |\n"
           "|---|---|---|---|---|---|\n";
     for (double hw : {0.05, 0.1, 0.3, 0.7, 1.3}) {
-        World<double> world(oscillator(Integrator::Verlet, 0.0, hw, 0.01));
+        World<double> world = World<double>::create(oscillator(Integrator::Verlet, 0.0, hw, 0.01)).value();
         const double e0 = world.energy().total();
         const std::uint64_t window = energy_steps / 10;
         double worst = 0.0, early = 0.0, late = 0.0;

@@ -18,7 +18,7 @@
 #include "bench/stopwatch.h"
 #include "engine/core/fp_env.h"
 #include "engine/core/thread_pool.h"
-#include "engine/physics/world.h"
+#include "gust/world.h"
 
 namespace gust::bench {
 namespace {
@@ -295,7 +295,7 @@ int run_throughput(const BenchOptions& o) {
                 // The gust worlds of this measurement.
                 auto world = [threads](WorldDesc d) {
                     d.settings.threads = threads;
-                    return std::make_unique<World<float>>(d);
+                    return std::make_unique<World<float>>(World<float>::create(d).value());
                 };
                 std::vector<Subject> subjects;
                 if (name == "gravity_only") {

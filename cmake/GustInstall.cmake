@@ -6,10 +6,10 @@ set(gust_install_targets gust_core gust_physics gust_scene)
 install(TARGETS ${gust_install_targets} EXPORT gustTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY engine/core engine/physics engine/scene
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gust/engine
-  FILES_MATCHING PATTERN "*.h"
-  PATTERN "toml_reader.h" EXCLUDE)  # internal to gust::scene: it includes toml++
+# Only the public headers, <gust/...>: the kernels, world_impl.h and the loader's toml++ reader
+# stay internal, and nothing installed can clash with a game's own engine/ folder.
+install(DIRECTORY engine/core/include/gust engine/physics/include/gust engine/scene/include/gust
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT gustTargets NAMESPACE gust:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gust)
 configure_package_config_file(cmake/gustConfig.cmake.in
   ${PROJECT_BINARY_DIR}/gustConfig.cmake

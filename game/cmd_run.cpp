@@ -22,12 +22,12 @@
 #include <optional>
 #include <string>
 
-#include "engine/core/fixed_step_loop.h"
-#include "engine/physics/world.h"
+#include "gust/fixed_step_loop.h"
+#include "gust/physics.h"
 #include "engine/render/frame_writer.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/renderer.h"
-#include "engine/scene/scene_loader.h"
+#include "gust/scene_loader.h"
 #include "game/cli_parse.h"
 #include "game/commands.h"
 #include "game/demo_scenes.h"
@@ -161,7 +161,7 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     if (!o.quiet)
         std::fprintf(stderr, "gust run: %s\n", gl.description().c_str());
 
-    World<T> world(sc.world);
+    World<T> world = World<T>::create(sc.world).value();
     ParticleView<T> view(sc.look);
     ParticleDraw draw;
     std::vector<float> spring_ends(6 * sc.world.springs.size());

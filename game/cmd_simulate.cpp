@@ -30,8 +30,8 @@
 #include <vector>
 
 #include "engine/core/fp_env.h"
-#include "engine/physics/world.h"
-#include "engine/scene/scene_loader.h"
+#include "gust/physics.h"
+#include "gust/scene_loader.h"
 #include "game/cli_parse.h"
 #include "game/commands.h"
 
@@ -183,7 +183,7 @@ std::optional<std::vector<std::uint8_t>> read_bytes(const std::string& path) {
 
 template <typename T>
 int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const SimulateOptions& o) {
-    World<T> world(scene.world);
+    World<T> world = World<T>::create(scene.world).value();
     if (o.verbose)
         std::fputs(world.plan().describe().c_str(), stderr);
     if (!o.load_state.empty()) {

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/world.h"
+#include "gust/vec3.h"
+#include "gust/physics.h"
 #include "engine/render/image.h"
-#include "engine/scene/scene_desc.h"
+#include "gust/scene_desc.h"
 
 namespace gust::game {
 

@@ -59,20 +59,28 @@ private:
 
 /// Splits [0, n) into at most `parts` contiguous ranges whose bounds are multiples of `align`
 /// (the last one ends at n), and calls fn(begin, end) for each on the pool; with no pool, one
-/// call for the whole range on the caller.
+/// call for the whole range on the caller. fn may take a third argument, the range's index
+/// p (ranges are in order of p), to write into a buffer of its own: concatenated in order of
+/// p, such buffers hold their items in particle order whatever the thread count.
 template <typename Fn>
 void parallel_ranges(ThreadPool* pool, std::size_t n, std::size_t align, Fn&& fn) {
+    auto call = [&](std::size_t begin, std::size_t end, unsigned p) {
+        if constexpr (std::is_invocable_v<Fn&, std::size_t, std::size_t, unsigned>)
+            fn(begin, end, p);
+        else
+            fn(begin, end);
+    };
     const unsigned threads = pool != nullptr ? pool->size() : 1;
     const std::size_t blocks = (n + align - 1) / align;
     if (threads <= 1 || blocks <= 1) {
-        fn(std::size_t{0}, n);
+        call(std::size_t{0}, n, 0u);
         return;
     }
     const unsigned parts = unsigned(std::min<std::size_t>(threads, blocks));
     pool->run(parts, [&](unsigned p) {
         const std::size_t begin = std::min(n, blocks * p / parts * align);
         const std::size_t end = std::min(n, blocks * (p + 1) / parts * align);
-        fn(begin, end);
+        call(begin, end, p);
     });
 }
 

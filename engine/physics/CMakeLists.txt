@@ -7,7 +7,12 @@ add_library(gust_physics STATIC
   world_fused.cpp
   world_implicit.cpp
   emitter.cpp
+  world_emit.cpp
+  world_snapshot.cpp
+  events.cpp
+  world_validate.cpp
 )
 add_library(gust::physics ALIAS gust_physics)
 set_target_properties(gust_physics PROPERTIES EXPORT_NAME physics)
+target_include_directories(gust_physics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gust_physics PUBLIC gust::core PRIVATE $<BUILD_INTERFACE:gust_flags>)

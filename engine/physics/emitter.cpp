@@ -48,9 +48,14 @@ double lerp(const Range& r, double u) {
 
 Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint64_t emitter,
                          std::uint64_t spawn_index) {
+    return sample_emission(desc, desc.position, desc.direction, seed, emitter, spawn_index);
+}
+
+Emission sample_emission(const EmitterDesc& desc, const Vec3d& position, const Vec3d& direction,
+                         std::uint64_t seed, std::uint64_t emitter, std::uint64_t spawn_index) {
     auto draw = [&](Draw k) { return unit_double(counter_hash(seed, emitter, spawn_index, k)); };
     constexpr double kTwoPi = 2.0 * std::numbers::pi;
-    const Basis basis = basis_around(desc.direction);
+    const Basis basis = basis_around(direction);
 
     // Direction: uniform over the spherical cap of half-angle `spread` about the axis.
     const double cos_theta = 1.0 - draw(kDirCos) * (1.0 - std::cos(desc.spread));
@@ -90,7 +95,7 @@ Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint6
     }
 
     Emission out;
-    out.position = desc.position + offset;
+    out.position = position + offset;
     out.velocity = lerp(desc.speed, draw(kSpeed)) * dir;
     out.lifetime = lerp(desc.lifetime, draw(kLifetime));
     out.mass = lerp(desc.mass, draw(kMass));
@@ -98,15 +103,36 @@ Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint6
     return out;
 }
 
+// The relative 1e-12 absorbs the rounding of k * dt, so that e.g. 240 steps of 1/240 s at 100
+// per second give exactly 100.
+constexpr double kRateSlack = 1.0 + 1e-12;
+
+std::uint64_t rate_emitted(const EmitterDesc& desc, double clock) {
+    if (!(desc.rate > 0.0) || !(clock > 0.0))
+        return 0;
+    return std::uint64_t(std::floor(desc.rate * clock * kRateSlack));
+}
+
+double rate_release_clock(const EmitterDesc& desc, std::uint64_t j) {
+    return double(j + 1) / (desc.rate * kRateSlack);
+}
+
+Vec3d path_position(std::span<const PathKey> path, double t) {
+    if (t <= path.front().time)
+        return path.front().position;
+    if (t >= path.back().time)
+        return path.back().position;
+    const auto hi = std::upper_bound(path.begin(), path.end(), t,
+                                     [](double v, const PathKey& k) { return v < k.time; });
+    const PathKey& a = *(hi - 1);
+    const PathKey& b = *hi;
+    const double w = (t - a.time) / (b.time - a.time);
+    return a.position + w * (b.position - a.position);
+}
+
 std::uint64_t emitted_by(const EmitterDesc& desc, double t) {
-    std::uint64_t n = 0;
-    if (desc.rate > 0.0) {
-        const double window = std::max(0.0, desc.stop - desc.start);
-        const double elapsed = std::clamp(t - desc.start, 0.0, window);
-        // The relative 1e-12 absorbs the rounding of k * dt, so that e.g. 240 steps of 1/240 s
-        // at 100 per second give exactly 100.
-        n = std::uint64_t(std::floor(desc.rate * elapsed * (1.0 + 1e-12)));
-    }
+    const double window = std::max(0.0, desc.stop - desc.start);
+    std::uint64_t n = rate_emitted(desc, std::clamp(t - desc.start, 0.0, window));
     for (const Burst& b : desc.bursts) {
         if (b.time < t)
             n += b.count;

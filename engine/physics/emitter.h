@@ -2,9 +2,10 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/world_desc.h"
+#include "gust/vec3.h"
+#include "gust/world_desc.h"
 
 namespace gust {
 
@@ -23,10 +24,28 @@ struct Emission {
 Emission sample_emission(const EmitterDesc& desc, std::uint64_t seed, std::uint64_t emitter,
                          std::uint64_t spawn_index);
 
+/// The same with the emitter at `position` facing `direction` (a unit vector) instead of where
+/// its description puts it: a moving emitter, or a sub-emitter at its parent's event.
+Emission sample_emission(const EmitterDesc& desc, const Vec3d& position, const Vec3d& direction,
+                         std::uint64_t seed, std::uint64_t emitter, std::uint64_t spawn_index);
+
+/// The position on a keyframed path at time t (s): linear between keys, clamped outside them.
+/// `path` is non-empty, in increasing time.
+Vec3d path_position(std::span<const PathKey> path, double t);
+
 /// How many particles a continuous emitter has released by simulated time t (s):
 /// floor(rate * elapsed), elapsed = clamp(t - start, 0, stop - start), plus every burst with
 /// time < t. A step from t0 to t1 spawns emitted_by(t1) - emitted_by(t0), so the fraction of a
 /// particle carries from step to step and the count never drifts.
 std::uint64_t emitted_by(const EmitterDesc& desc, double t);
+
+/// The rate part of emitted_by for an emitter whose rate clock reads `clock` seconds (the time
+/// it has been on inside its [start, stop] window): floor(rate * clock), with the relative 1e-12
+/// that absorbs the rounding of k * dt.
+std::uint64_t rate_emitted(const EmitterDesc& desc, double clock);
+
+/// The clock reading at which the rate releases particle j (counted from 0): the smallest
+/// clock with rate_emitted(desc, clock) > j, up to rounding. desc.rate > 0.
+double rate_release_clock(const EmitterDesc& desc, std::uint64_t j);
 
 }  // namespace gust

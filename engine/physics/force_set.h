@@ -14,8 +14,8 @@
 #include <span>
 #include <vector>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/world_desc.h"
+#include "gust/vec3.h"
+#include "gust/world_desc.h"
 
 namespace gust::detail {
 
@@ -143,6 +143,29 @@ inline Vec3<T> solve_damped_rotation(T a, const Vec3<T>& w, const Vec3<T>& r) {
     const T ww = dot(w, w);
     const Vec3<T> num = (a * a) * r - a * cross(w, r) + dot(w, r) * w;
     return num * (T(1) / (a * (a * a + ww)));
+}
+
+/// f_lin(v) added to the position (and spring) part, in total_force's order of operations.
+template <bool D, bool M, bool F, typename T>
+inline Vec3<T> add_linear(Vec3<T> f, T c, const Vec3<T>& v, T q, const Vec3<T>& field) {
+    if constexpr (D || F)
+        f -= c * v;
+    if constexpr (M)
+        f += q * cross(v, field);
+    return f;
+}
+
+/// The implicit half-kick v1 = r + (h/2) (c' v1 + v1 x W) with c' = -c/m: exact 3x3 solve.
+template <bool D, bool M, bool F, typename T>
+inline Vec3<T> implicit_half_kick(T half_h, T inv_m, T c, T q, const Vec3<T>& field,
+                                  const Vec3<T>& r) {
+    if constexpr (M) {
+        return solve_damped_rotation(T(1) + half_h * inv_m * c, (half_h * inv_m * q) * field, r);
+    } else if constexpr (D || F) {
+        return r * (T(1) / (T(1) + half_h * inv_m * c));
+    } else {
+        return r;
+    }
 }
 
 /// Calls fn.template operator()<G, D, M, F>() with the terms as template arguments.

@@ -1,4 +1,4 @@
-#include "engine/physics/integrator.h"
+#include "gust/integrator.h"
 
 #include <array>
 

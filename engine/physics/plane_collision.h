@@ -16,23 +16,31 @@
 //    of d(s) = 0 in [0, h]); there V' = V_T - k_r V_N, and the rest of the step h - s* is flown
 //    on the same parabola from the bounce. Nothing tunnels at any speed. A bounce slower than
 //    eps_v comes to rest on the wall instead (no endless micro-bounces).
+//  * moving walls: a plane may move along its normal at `speed` (World::set_plane). Distances
+//    are measured to where it is at each moment, d(x, t) = (x - P).N - speed t, normal
+//    velocities are taken relative to it, and the bounce reverses the relative normal velocity:
+//    V' = V_T + (speed - k_r (V.N - speed)) N. A particle resting on it rides along. With
+//    speed 0 every expression is the static one, to the bit.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <span>
 
-#include "engine/core/vec3.h"
+#include "gust/vec3.h"
 
 namespace gust::detail {
 
 template <typename T>
 struct Plane {
-    Vec3<T> point;
+    Vec3<T> point;   // where it is at the start of the step
     Vec3<T> normal;  // unit
     T restitution = 0;
     T friction = 0;
+    T speed = 0;             // m/s along the normal (+0 for a wall that does not move)
+    std::uint32_t id = 0;    // PlaneId, for impact events
 };
 
 template <typename T>
@@ -41,9 +49,17 @@ struct ContactTolerances {
     T speed = T(1e-3);     // m/s
 };
 
+/// (x - P).N, the distance to the plane where it is at the start of the step.
 template <typename T>
 inline T signed_distance(const Plane<T>& p, const Vec3<T>& x) {
     return dot(x - p.point, p.normal);
+}
+
+/// The distance to the plane where it is t seconds into the step. With speed +0 the
+/// subtraction of +0 leaves every value, -0 included, as it was.
+template <typename T>
+inline T signed_distance(const Plane<T>& p, const Vec3<T>& x, T t) {
+    return dot(x - p.point, p.normal) - p.speed * t;
 }
 
 /// The contact distance for wall p at x: `distance` (WorldSettings::contact_distance), widened
@@ -59,10 +75,10 @@ inline T contact_distance(const Plane<T>& p, const Vec3<T>& x, T distance) {
     return std::max(distance, T(8) * std::numeric_limits<T>::epsilon() * scale);
 }
 
-/// Moves x onto the plane along its normal.
+/// Moves x onto the plane (where it is t seconds into the step) along its normal.
 template <typename T>
-inline Vec3<T> project_onto(const Plane<T>& p, const Vec3<T>& x) {
-    return x - signed_distance(p, x) * p.normal;
+inline Vec3<T> project_onto(const Plane<T>& p, const Vec3<T>& x, T t) {
+    return x - signed_distance(p, x, t) * p.normal;
 }
 
 /// Motion over [0, h] constrained to the walls a particle rests or slides on, from `start` (on
@@ -103,17 +119,20 @@ void slide(T h, const Vec3<T>& start, const Vec3<T>& vt, const Vec3<T>& at, T li
     v1 = vt + h * acc;
 }
 
-/// Contact with one wall over [0, h] from (x0, v0) under the mean acceleration a. Returns false
-/// when a pulls away from the wall (no contact).
+/// Contact with one wall over [t0, t0 + h] of the step from (x0, v0) under the mean
+/// acceleration a; a moving wall carries the particle along. Returns false when a pulls away
+/// from the wall (no contact).
 template <typename T>
 bool contact_motion(const Plane<T>& p, T h, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a,
-                    Vec3<T>& x1, Vec3<T>& v1) {
+                    Vec3<T>& x1, Vec3<T>& v1, T t0) {
     const T an = dot(a, p.normal);
     if (an >= T(0))
         return false;
     const Vec3<T> vt = v0 - dot(v0, p.normal) * p.normal;
-    slide(h, project_onto(p, x0), vt, a - an * p.normal, p.friction * -an, x1, v1);
-    x1 = project_onto(p, x1);
+    slide(h, project_onto(p, x0, t0), vt, a - an * p.normal, p.friction * -an, x1, v1);
+    x1 = project_onto(p, x1, t0 + h);
+    if (p.speed != T(0))
+        v1 += p.speed * p.normal;
     return true;
 }
 
@@ -145,19 +164,28 @@ T time_of_impact(T d0, T vn, T an, T h, T d_end) {
     return std::clamp(s, T(0), h);
 }
 
+/// A collide() caller that does not record impacts.
+struct NoImpacts {
+    template <typename... Args>
+    void operator()(const Args&...) const {}
+};
+
 /// Applies every wall to one particle's step. (x0, v0) is the state at the start of the step,
-/// (x1, v1) the integrator's unconstrained result, replaced by the constrained one.
-/// Returns true when a wall changed the motion.
+/// (x1, v1) the integrator's unconstrained result, replaced by the constrained one; the step
+/// covers [tb, tb + h] of the world's step (tb = 0 but for a particle born inside it), which
+/// is where the moving walls are measured. Returns true when a wall changed the motion.
 ///
-/// Stage 1, contacts: every wall the particle touches (|d0| < eps, |N.v0| < eps_v) and the
-/// step's acceleration presses it into (N.a < 0), up to three, together: the normal parts of
-/// x0, v0 and a are removed for each (with two walls the motion left is along their common
-/// line, with three there is none), the friction bounds add up, and the particle slides or
-/// stays (slide()). Stage 2, impacts: the remaining path is swept against every wall, earliest
-/// impact first, bouncing and flying on as often as it takes (kMaxEvents).
-template <typename T>
+/// Stage 1, contacts: every wall the particle touches (|d0| < eps, |N.v0 - speed| < eps_v)
+/// and the step's acceleration presses it into (N.a < 0), up to three, together: the normal
+/// parts of x0, v0 and a are removed for each (with two walls the motion left is along their
+/// common line, with three there is none), the friction bounds add up, and the particle slides
+/// or stays (slide()). Stage 2, impacts: the remaining path is swept against every wall,
+/// earliest impact first, bouncing and flying on as often as it takes (kMaxEvents). Each
+/// impact faster than eps_v is passed to on_impact(time in the step, contact point, velocity
+/// before, velocity after, plane).
+template <typename T, typename OnImpact = NoImpacts>
 bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h, Vec3<T> x0,
-             Vec3<T> v0, Vec3<T>& x1, Vec3<T>& v1) {
+             Vec3<T> v0, Vec3<T>& x1, Vec3<T>& v1, T tb = T(0), OnImpact&& on_impact = {}) {
     constexpr int kMaxContacts = 3;
     // A particle at 1000 m/s in a 2 m box at 60 Hz meets about 25 walls a step.
     constexpr int kMaxEvents = 64;
@@ -171,10 +199,10 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
     for (const Plane<T>& p : planes) {
         if (contacts == kMaxContacts)
             break;
-        const T d0 = signed_distance(p, x0);
+        const T d0 = signed_distance(p, x0, tb);
         const T an = dot(a, p.normal);
         if (std::abs(d0) < contact_distance(p, x0, tol.distance) &&
-            std::abs(dot(p.normal, v0)) < tol.speed && an < T(0)) {
+            std::abs(dot(p.normal, v0) - p.speed) < tol.speed && an < T(0)) {
             touching[contacts++] = &p;
             limit += p.friction * -an;  // the contact force cancels -an: Coulomb bound k_f |f_N|
             a -= an * p.normal;
@@ -199,12 +227,18 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
         }
         for (int pass = 0; pass < (contacts > 1 ? 4 : 1); ++pass) {
             for (int k = 0; k < contacts; ++k)
-                x0 = project_onto(*touching[k], x0);
+                x0 = project_onto(*touching[k], x0, tb);
         }
         slide(h, x0, v0, a, limit, x1, v1);
         for (int pass = 0; pass < (contacts > 1 ? 4 : 1); ++pass) {
             for (int k = 0; k < contacts; ++k)
-                x1 = project_onto(*touching[k], x1);
+                x1 = project_onto(*touching[k], x1, tb + h);
+        }
+        for (int k = 0; k < contacts; ++k) {
+            if (touching[k]->speed != T(0)) {  // riding on a moving wall
+                v0 += touching[k]->speed * touching[k]->normal;
+                v1 += touching[k]->speed * touching[k]->normal;
+            }
         }
         a = (v1 - v0) * (T(1) / h);  // the constrained path, for the impact stage
         changed = true;
@@ -216,12 +250,12 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
         const Plane<T>* hit = nullptr;
         T hit_time = h;
         for (const Plane<T>& p : planes) {
-            const T d_end = signed_distance(p, x1);
+            const T d_end = signed_distance(p, x1, tb + h);
             if (d_end >= T(0))
                 continue;
             // Ending on the wall within the contact tolerances, slowly, is contact, not an
             // impact: the particle is put back on the wall and stops pressing into it.
-            const T vn_end = dot(p.normal, v1);
+            const T vn_end = dot(p.normal, v1) - p.speed;
             if (d_end > -contact_distance(p, x1, tol.distance) && vn_end > -tol.speed) {
                 x1 -= d_end * p.normal;
                 if (vn_end < T(0))
@@ -229,8 +263,8 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
                 changed = true;
                 continue;
             }
-            const T d0 = signed_distance(p, x0);
-            const T vn = dot(p.normal, v0);
+            const T d0 = signed_distance(p, x0, tb + start);
+            const T vn = dot(p.normal, v0) - p.speed;
             const T s = time_of_impact(d0, vn, dot(p.normal, a), h - start, d_end);
             if (hit == nullptr || s < hit_time) {
                 hit = &p;
@@ -241,17 +275,24 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
             return changed;
         changed = true;
         const Plane<T>& p = *hit;
-        const Vec3<T> xc = project_onto(p, x0 + hit_time * v0 + (hit_time * hit_time / T(2)) * a);
+        const T at = tb + start + hit_time;  // the time of impact in the step
+        const Vec3<T> xc =
+            project_onto(p, x0 + hit_time * v0 + (hit_time * hit_time / T(2)) * a, at);
         const Vec3<T> vc = v0 + hit_time * a;
         const T vn = dot(vc, p.normal);
+        const T approach = vn - p.speed;  // the normal velocity relative to the wall
         const Vec3<T> vt = vc - vn * p.normal;
-        Vec3<T> bounced = vn < T(0) ? vt - p.restitution * vn * p.normal : vc;
+        Vec3<T> bounced = vc;
+        if (approach < T(0)) {
+            bounced = p.speed == T(0) ? vt - p.restitution * vn * p.normal
+                                      : vt + (p.speed - p.restitution * approach) * p.normal;
+        }
         const T remaining = (h - start) - hit_time;
-        if (std::abs(dot(bounced, p.normal)) < tol.speed) {
+        if (std::abs(dot(bounced, p.normal) - p.speed) < tol.speed) {
             // Too slow to leave: it comes to rest on (or slides along) the wall instead of
             // bouncing ever smaller; the contact force cancels the push into the wall.
-            bounced = vt;
-            if (contact_motion(p, remaining, xc, bounced, a, x1, v1)) {
+            bounced = p.speed == T(0) ? vt : vt + p.speed * p.normal;
+            if (contact_motion(p, remaining, xc, bounced, a, x1, v1, at)) {
                 a -= dot(a, p.normal) * p.normal;
             } else {
                 x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
@@ -261,6 +302,8 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
             x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
             v1 = bounced + remaining * a;
         }
+        if (approach <= -tol.speed)
+            on_impact(at, xc, vc, bounced, p);
         x0 = xc;
         v0 = bounced;
         start += hit_time;
@@ -270,11 +313,11 @@ bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, 
     for (int pass = 0; pass < 4; ++pass) {
         bool outside = true;
         for (const Plane<T>& p : planes) {
-            const T d = signed_distance(p, x1);
+            const T d = signed_distance(p, x1, tb + h);
             if (d < T(0)) {
                 outside = false;
                 x1 -= d * p.normal;
-                const T vn = dot(v1, p.normal);
+                const T vn = dot(v1, p.normal) - p.speed;
                 if (vn < T(0))
                     v1 -= vn * p.normal;
             }

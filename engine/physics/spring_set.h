@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/core/vec3.h"
+#include "gust/vec3.h"
 
 namespace gust::detail {
 

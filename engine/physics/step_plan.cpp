@@ -1,4 +1,4 @@
-#include "engine/physics/step_plan.h"
+#include "gust/step_plan.h"
 
 #include <algorithm>
 #include <array>
@@ -235,7 +235,7 @@ double spring_frequency_bound(const WorldDesc& desc) {
     return std::sqrt(worst);
 }
 
-StepPlan make_step_plan(const WorldDesc& desc) {
+StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     StepPlan plan;
     plan.requested = desc.settings.integrator;
 
@@ -263,7 +263,7 @@ StepPlan make_step_plan(const WorldDesc& desc) {
                 plan.attractors = true;
         }
     }
-    bool any_charge = false;
+    bool any_charge = spawned.charge;
     for (const ParticleDesc& p : desc.particles)
         any_charge |= p.charge != 0.0;
     for (const EmitterDesc& e : desc.emitters)
@@ -329,6 +329,10 @@ StepPlan make_step_plan(const WorldDesc& desc) {
         uniform &= e.mass.min == e.mass.max;
         see(e.mass.min);
     }
+    plan.pinned |= spawned.pinned;
+    if (spawned.mass)
+        see(*spawned.mass);
+    uniform &= !spawned.mixed_mass;
     plan.uniform_mass = uniform && mass && !plan.pinned;
     plan.mass = plan.uniform_mass ? *mass : 0.0;
     plan.spring_omega_bound = spring_frequency_bound(desc);

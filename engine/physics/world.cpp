@@ -1,15 +1,18 @@
-#include "engine/physics/world.h"
+#include "gust/world.h"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <type_traits>
 
 #include "engine/core/fp_env.h"
 #include "engine/core/hash.h"
 #include "engine/physics/emitter.h"
+#include "engine/physics/validate_rules.h"
 #include "engine/physics/world_impl.h"
 
 namespace gust {
@@ -20,35 +23,70 @@ Vec3<T> cast(const Vec3d& v) {
     return Vec3<T>(v);
 }
 
-template <typename T>
-void resize_all(std::size_t n, std::initializer_list<std::vector<T>*> arrays) {
-    for (std::vector<T>* a : arrays)
-        a->assign(n, T(0));
+/// Grows every array to n elements, keeping the first ones.
+template <typename V>
+void grow_all(std::size_t n, std::initializer_list<std::vector<V>*> arrays) {
+    for (std::vector<V>* a : arrays) {
+        if (a->size() < n)
+            a->resize(n, V(0));
+    }
+}
+
+/// Throws std::invalid_argument for a run-time description that breaks a rule.
+void throw_if(const std::vector<DescError>& errors) {
+    if (!errors.empty())
+        throw std::invalid_argument(format_errors(errors));
+}
+
+/// The index of an id in a vector of ids, or throws std::out_of_range.
+std::size_t index_of(const std::vector<std::uint32_t>& ids, std::uint32_t id, const char* what) {
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    if (it == ids.end())
+        throw std::out_of_range(std::string("no ") + what + " with id " + std::to_string(id));
+    return std::size_t(it - ids.begin());
+}
+
+/// A plane's velocity: finite (the one run-time value that no description holds).
+void check_velocity(const Vec3d& v, const std::string& path, std::vector<DescError>& out) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        out.push_back({path, "'velocity' must be finite"});
+}
+
+bool any_charge(const WorldDesc& d, const SpawnedTraits& spawned) {
+    bool any = spawned.charge;
+    for (const ParticleDesc& p : d.particles)
+        any |= p.charge != 0.0;
+    for (const EmitterDesc& e : d.emitters)
+        any |= e.charge.min != 0.0 || e.charge.max != 0.0;
+    return any;
 }
 
 }  // namespace
 
 template <typename T>
-World<T>::World(const WorldDesc& desc)
-    : settings_(desc.settings), plan_(make_step_plan(desc)), impl_(std::make_unique<Impl>()) {
+Created<World<T>> World<T>::create(const WorldDesc& desc) {
+    std::vector<DescError> errors = gust::validate(desc);
+    if (!errors.empty())
+        return Created<World<T>>(std::move(errors));
+    return Created<World<T>>(World<T>(desc));
+}
+
+template <typename T>
+World<T>::World(const WorldDesc& desc) : settings_(desc.settings), impl_(std::make_unique<Impl>()) {
     assert(settings_.dt > 0.0 && "WorldSettings::dt must be positive");
     Impl& im = *impl_;
-    ParticleStore<T>& s = store_;
-    const std::size_t cap = plan_.capacity;
     im.dt = settings_.dt;
+    im.desc = desc;
+    im.origin = detail::fingerprint(desc);
+    for (std::size_t k = 0; k < desc.forces.size(); ++k)
+        im.force_ids.push_back(im.next_force_id++);
+    for (std::size_t k = 0; k < desc.planes.size(); ++k)
+        im.plane_state.push_back({im.next_plane_id++, {}, 0});
+    for (const EmitterDesc& e : desc.emitters)
+        im.emitter_state.push_back(detail::new_emitter_state(e));
 
-    resize_all<T>(
-        cap, {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass, &s.mass});
-    s.id.assign(cap, 0);
-    if (plan_.needs_charge)
-        s.charge.assign(cap, T(0));
-    if (plan_.needs_age) {
-        resize_all<T>(cap, {&s.age, &s.lifetime});
-        s.birth.assign(cap, 0);
-    }
-    if (plan_.emitters)
-        s.emitter.assign(cap, 0);
-
+    compile();
+    ParticleStore<T>& s = store_;
     for (const ParticleDesc& p : desc.particles) {
         const std::size_t i = s.count++;
         s.x[i] = T(p.position.x);
@@ -62,16 +100,42 @@ World<T>::World(const WorldDesc& desc)
         s.mass[i] = p.pinned ? T(0) : T(p.mass);
         s.inv_mass[i] = p.pinned ? T(0) : T(1.0 / p.mass);
         s.id[i] = std::uint32_t(i);
-        if (plan_.needs_charge)
+        if (s.has_charge())
             s.charge[i] = T(p.charge);
-        if (plan_.needs_age)
+        if (s.has_age())
             s.lifetime[i] = std::numeric_limits<T>::infinity();
+        im.id_map.set(std::uint32_t(i), std::uint32_t(i));
     }
     im.explicit_count = std::uint32_t(s.count);
     im.next_id = im.explicit_count;
+    compile_springs();
+}
+
+template <typename T>
+World<T>::~World() = default;
+template <typename T>
+World<T>::World(World&&) noexcept = default;
+template <typename T>
+World<T>& World<T>::operator=(World&&) noexcept = default;
+
+// --- Compiling the live description -------------------------------------------------------
+
+template <typename T>
+void World<T>::compile() {
+    Impl& im = *impl_;
+    const WorldDesc& desc = im.desc;
+    const std::size_t old_capacity = store_.capacity();
+    plan_ = make_step_plan(desc, im.spawned_traits);
+    // The capacity never shrinks (spans that game code holds stay valid); without
+    // max_particles it grows with what the emitters can keep alive.
+    if (desc.settings.max_particles == 0)
+        plan_.capacity = std::max(plan_.capacity, old_capacity);
+    plan_.capacity = std::max(plan_.capacity, store_.count);
+    allocate(plan_.capacity);
 
     // Forces: the uniform ones as the plan merged them, the fields and attractors one by one.
     detail::ForceSet<T>& fs = im.forces;
+    fs = {};
     for (const ForceDesc& force : desc.forces) {
         const VortexDesc* v = nullptr;
         detail::Field<T> f;
@@ -109,32 +173,14 @@ World<T>::World(const WorldDesc& desc)
     fs.magnetic = cast<T>(plan_.magnetic_field);
     im.terms = {plan_.gravity, plan_.drag, plan_.magnetic, plan_.fields || plan_.attractors};
 
-    // Springs.
-    for (const SpringDesc& sp : desc.springs) {
-        assert(sp.a < s.count && sp.b < s.count && "spring index out of range");
-        im.springs.a.push_back(sp.a);
-        im.springs.b.push_back(sp.b);
-        im.springs.stiffness.push_back(T(sp.stiffness));
-        im.springs.damping.push_back(T(sp.damping));
-        double rest = sp.rest_length;
-        if (rest < 0.0)
-            rest = length(desc.particles[sp.a].position - desc.particles[sp.b].position);
-        im.springs.rest.push_back(T(rest));
-        im.springs.damped |= sp.damping != 0.0;
-    }
-
-    for (const PlaneDesc& p : desc.planes) {
-        im.planes.push_back(
-            {cast<T>(p.point), cast<T>(normalized(p.normal)), T(p.restitution), T(p.friction)});
-    }
     im.tolerances = {T(settings_.contact_distance), T(settings_.contact_speed)};
+    place_planes();
 
-    for (const EmitterDesc& e : desc.emitters) {
-        EmitterDesc copy = e;
-        copy.direction = normalized(e.direction);
-        im.emitters.push_back(std::move(copy));
+    for (std::size_t e = 0; e < desc.emitters.size(); ++e) {
+        im.emitter_state[e].bursts = desc.emitters[e].bursts;
+        std::stable_sort(im.emitter_state[e].bursts.begin(), im.emitter_state[e].bursts.end(),
+                         [](const Burst& a, const Burst& b) { return a.time < b.time; });
     }
-    im.spawned.assign(im.emitters.size(), 0);
 
     im.uniform_mass = plan_.uniform_mass;
     im.mass0 = T(plan_.mass);
@@ -144,108 +190,211 @@ World<T>::World(const WorldDesc& desc)
     const unsigned threads = settings_.threads != 0
                                  ? settings_.threads
                                  : std::max(1u, std::thread::hardware_concurrency());
-    if (threads > 1)
+    if (threads > 1 && !im.pool)
         im.pool = std::make_unique<ThreadPool>(threads);
 
+    // Events: what the selection asks for, and what the sub-emitters need to see.
+    im.record = settings_.events;
+    for (const EmitterDesc& e : desc.emitters) {
+        im.record.death |= e.trigger == EmitterTrigger::Death;
+        im.record.impact |= e.trigger == EmitterTrigger::Impact;
+    }
+    const unsigned parts = im.pool ? im.pool->size() : 1;
+    im.part_events.resize(parts);
+    im.logs.resize(parts);
+
     // Scratch for the chosen scheme, so that step() never allocates.
+    const std::size_t cap = plan_.capacity;
     const Integrator integ = plan_.integrator;
     const bool generic =
         integ == Integrator::Euler || integ == Integrator::Midpoint || integ == Integrator::Rk4;
     if (generic) {
-        resize_all<T>(6 * cap, {&im.k1, &im.yt});
+        grow_all<T>(6 * cap, {&im.k1, &im.yt});
     } else if (integ == Integrator::ImplicitEuler) {
-        resize_all<T>(3 * cap,
-                      {&im.cg_r, &im.cg_z, &im.cg_p, &im.cg_q, &im.cg_x, &im.cg_b, &im.cg_diag});
-        im.cg_damping.assign(cap, T(0));
-        im.jacobians.resize(im.springs.size());
+        grow_all<T>(3 * cap,
+                    {&im.cg_r, &im.cg_z, &im.cg_p, &im.cg_q, &im.cg_x, &im.cg_b, &im.cg_diag});
+        grow_all<T>(cap, {&im.cg_damping});
         if (plan_.planes)
-            resize_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
+            grow_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
     } else if (plan_.springs) {
-        resize_all<T>(cap, {&im.sx, &im.sy, &im.sz});
-        if (im.springs.damped)
-            resize_all<T>(cap, {&im.hx, &im.hy, &im.hz});
+        grow_all<T>(cap, {&im.sx, &im.sy, &im.sz, &im.hx, &im.hy, &im.hz});
         if (plan_.planes)
-            resize_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
+            grow_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
     }
+    im.accel_valid = std::min(im.accel_valid, store_.count);
+    if (im.explicit_count > 0 || store_.count > 0)
+        compile_springs();
 }
 
 template <typename T>
-World<T>::~World() = default;
+void World<T>::allocate(std::size_t cap) {
+    Impl& im = *impl_;
+    ParticleStore<T>& s = store_;
+    grow_all<T>(cap, {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass,
+                      &s.mass});
+    grow_all<std::uint32_t>(cap, {&s.id});
+    // Optional arrays appear when something needs them, filled for the live particles with
+    // what they would have held: no charge, an endless life, no emitter.
+    if (any_charge(im.desc, im.spawned_traits) || plan_.needs_charge)
+        grow_all<T>(cap, {&s.charge});
+    if (plan_.needs_age) {
+        const bool fresh = s.age.empty();
+        grow_all<T>(cap, {&s.age, &s.lifetime});
+        grow_all<double>(cap, {&s.born});
+        if (fresh) {
+            std::fill(s.lifetime.begin(), s.lifetime.end(), std::numeric_limits<T>::infinity());
+            std::fill_n(s.born.begin(), s.count, time());
+        }
+    }
+    if (plan_.emitters)
+        grow_all<std::uint32_t>(cap, {&s.emitter});
+    im.id_map.reserve(cap);
+    for (std::vector<Event>& part : im.part_events)
+        part.reserve(64);
+}
+
 template <typename T>
-World<T>::World(World&&) noexcept = default;
+void World<T>::compile_springs() {
+    Impl& im = *impl_;
+    detail::SpringSet<T>& sp = im.springs;
+    sp = {};
+    for (const SpringDesc& d : im.desc.springs) {
+        // Springs join explicit particles, whose ids are their indices; a killed end drops it.
+        const auto a = im.id_map.find(d.a);
+        const auto b = im.id_map.find(d.b);
+        if (!a || !b)
+            continue;
+        sp.a.push_back(*a);
+        sp.b.push_back(*b);
+        sp.stiffness.push_back(T(d.stiffness));
+        sp.damping.push_back(T(d.damping));
+        double rest = d.rest_length;
+        if (rest < 0.0)
+            rest = length(im.desc.particles[d.a].position - im.desc.particles[d.b].position);
+        sp.rest.push_back(T(rest));
+        sp.damped |= d.damping != 0.0;
+    }
+    if (plan_.integrator == Integrator::ImplicitEuler)
+        im.jacobians.resize(sp.size());
+    im.springs_moved = false;
+}
+
 template <typename T>
-World<T>& World<T>::operator=(World&&) noexcept = default;
+void World<T>::place_planes() {
+    Impl& im = *impl_;
+    im.planes.clear();
+    for (std::size_t k = 0; k < im.desc.planes.size(); ++k) {
+        const PlaneDesc& p = im.desc.planes[k];
+        const detail::MovingPlane& m = im.plane_state[k];
+        const Vec3d n = normalized(p.normal);
+        // Where it is now: from the point where it was set, at its velocity since (in double,
+        // from the step count, so that a moving wall does not drift by a rounding a step).
+        const double moved = double(steps_ - m.since) * settings_.dt;
+        const Vec3d point = p.point + moved * m.velocity;
+        T speed = T(dot(m.velocity, n));
+        if (speed == T(0))
+            speed = T(0);  // +0: a static wall's distances keep their bits
+        im.planes.push_back({cast<T>(point), cast<T>(n), T(p.restitution), T(p.friction), speed,
+                             m.id});
+    }
+}
+
+// --- The step -------------------------------------------------------------------------------
 
 template <typename T>
 StepStatus World<T>::step() {
     if (!failure_.quantity.empty())
         return StepStatus::NonFinite;
     DenormalFlushGuard flush;
-    const StepStatus emitted = emit();
+    Impl& im = *impl_;
+    im.events.clear();
+    im.fresh_finite = true;
+    if (std::any_of(im.plane_state.begin(), im.plane_state.end(),
+                    [](const detail::MovingPlane& m) { return m.velocity != Vec3d{}; })) {
+        place_planes();
+    }
+    kill_pending();
     const bool checked = integrate();
+    const StepStatus emitted = emit();
     age();  // removes particles, so it keeps the kernel's check true
+    for (detail::EmitterState& e : im.emitter_state) {
+        if (e.moving) {
+            e.position = e.target_position;
+            e.direction = e.target_direction;
+            e.moving = false;
+        }
+    }
     ++steps_;
-    if (settings_.check_finite && !checked && !validate())
+    // Sub-emitters may have recorded kinds nobody selected.
+    const EventSelection& want = settings_.events;
+    if (want.birth != im.record.birth || want.death != im.record.death ||
+        want.impact != im.record.impact) {
+        std::erase_if(im.events, [&](const Event& e) {
+            return (e.kind == EventKind::Birth && !want.birth) ||
+                   (e.kind == EventKind::Death && !want.death) ||
+                   (e.kind == EventKind::Impact && !want.impact);
+        });
+    }
+    if (settings_.check_finite && !(checked && im.fresh_finite) && !validate())
         return StepStatus::NonFinite;
     return emitted;
 }
 
 template <typename T>
-StepStatus World<T>::emit() {
+void World<T>::kill_pending() {
     Impl& im = *impl_;
-    StepStatus status = StepStatus::Ok;
-    const double t0 = time();
-    const double t1 = double(steps_ + 1) * settings_.dt;
-    for (std::size_t e = 0; e < im.emitters.size(); ++e) {
-        const std::uint64_t due = emitted_by(im.emitters[e], t1) - emitted_by(im.emitters[e], t0);
-        for (std::uint64_t k = 0; k < due; ++k) {
-            const std::uint64_t index = im.spawned[e]++;
-            if (store_.count == store_.capacity()) {
-                ++dropped_spawns_;
-                status = StepStatus::CapacityReached;
-                continue;
-            }
-            spawn(e, index);
-        }
+    if (im.pending_kills.empty())
+        return;
+    ParticleStore<T>& s = store_;
+    for (const ParticleId id : im.pending_kills) {
+        const auto slot = im.id_map.find(id.value);
+        if (!slot)
+            continue;
+        if (im.record.death)
+            im.events.push_back(death_event(*slot, time()));
+        remove(*slot);
     }
-    return status;
+    im.pending_kills.clear();
+    im.accel_valid = std::min(im.accel_valid, s.count);
+    if (im.springs_moved)
+        compile_springs();
 }
 
 template <typename T>
-void World<T>::spawn(std::size_t emitter, std::uint64_t index) {
-    Impl& im = *impl_;
-    ParticleStore<T>& s = store_;
-    const Emission em = sample_emission(im.emitters[emitter], settings_.seed, emitter, index);
-    const std::size_t i = s.count++;
-    s.x[i] = T(em.position.x);
-    s.y[i] = T(em.position.y);
-    s.z[i] = T(em.position.z);
-    s.vx[i] = T(em.velocity.x);
-    s.vy[i] = T(em.velocity.y);
-    s.vz[i] = T(em.velocity.z);
-    s.fx[i] = s.fy[i] = s.fz[i] = T(0);
-    s.mass[i] = T(em.mass);
-    s.inv_mass[i] = T(1.0 / em.mass);
-    s.id[i] = im.next_id++;
-    if (s.has_charge())
-        s.charge[i] = T(em.charge);
-    if (s.has_age()) {
-        s.age[i] = T(0);
-        s.lifetime[i] = T(em.lifetime);
-        s.birth[i] = steps_;
-    }
-    s.emitter[i] = std::uint32_t(emitter + 1);
+Event World<T>::death_event(std::size_t slot, double t) const {
+    const ParticleStore<T>& s = store_;
+    Event e;
+    e.kind = EventKind::Death;
+    e.particle = ParticleId{s.id[slot]};
+    e.step = steps_ + 1;
+    e.time = t;
+    e.position = {double(s.x[slot]), double(s.y[slot]), double(s.z[slot])};
+    e.velocity = {double(s.vx[slot]), double(s.vy[slot]), double(s.vz[slot])};
+    if (s.has_emitter() && s.emitter[slot] != 0)
+        e.source = EmitterId{s.emitter[slot] - 1};
+    return e;
 }
 
 template <typename T>
 bool World<T>::integrate() {
     Impl& im = *impl_;
     const double t = time();
+    // One impact log per range of the kernel's split, each into a buffer of its own; merged
+    // in range order they list the impacts by slot, whatever the thread count.
+    const bool impacts = im.record.impact && !im.planes.empty();
+    for (std::size_t p = 0; p < im.logs.size(); ++p) {
+        im.part_events[p].clear();
+        im.logs[p] = {&im.part_events[p], store_.id.data(),
+                      store_.has_emitter() ? store_.emitter.data() : nullptr, steps_ + 1, t};
+    }
+    im.impact_logs = impacts ? im.logs.data() : nullptr;
+    bool checked = false;
     switch (plan_.integrator) {
         case Integrator::SymplecticEuler:
         case Integrator::Verlet:
         case Integrator::Boris:
-            return detail::integrate_fused(*this, im, store_, plan_.integrator, t);
+            checked = detail::integrate_fused(*this, im, store_, plan_.integrator, t);
+            break;
         case Integrator::Euler:
         case Integrator::Midpoint:
         case Integrator::Rk4:
@@ -258,13 +407,22 @@ bool World<T>::integrate() {
             assert(false && "the plan resolves auto");
             break;
     }
-    return false;
+    if (impacts) {
+        for (const std::vector<Event>& part : im.part_events)
+            im.events.insert(im.events.end(), part.begin(), part.end());
+    }
+    return checked;
 }
 
 template <typename T>
 void World<T>::remove(std::size_t slot) {
+    Impl& im = *impl_;
     ParticleStore<T>& s = store_;
     const std::size_t last = --s.count;
+    im.id_map.erase(s.id[slot]);
+    // Springs hold slots: a removal that takes or moves an explicit particle re-derives them.
+    if (!im.desc.springs.empty() && (s.id[slot] < im.explicit_count || s.id[last] < im.explicit_count))
+        im.springs_moved = true;
     if (slot == last)
         return;
     auto move = [&](auto& a) {
@@ -273,25 +431,35 @@ void World<T>::remove(std::size_t slot) {
     };
     move(s.x), move(s.y), move(s.z), move(s.vx), move(s.vy), move(s.vz);
     move(s.fx), move(s.fy), move(s.fz), move(s.inv_mass), move(s.mass), move(s.id);
-    move(s.charge), move(s.age), move(s.lifetime), move(s.birth), move(s.emitter);
+    move(s.charge), move(s.age), move(s.lifetime), move(s.born), move(s.emitter);
+    im.id_map.set(s.id[slot], std::uint32_t(slot));
+    // A particle without a cached acceleration moved into a slot that has one.
+    if (last >= im.accel_valid && slot < im.accel_valid)
+        im.accel_valid = slot;
 }
 
 template <typename T>
 void World<T>::age() {
     ParticleStore<T>& s = store_;
+    Impl& im = *impl_;
     if (!s.has_age())
         return;
-    // The age is k dt for a particle k steps old, rounded once (a running sum of dt would
-    // drift by a rounding a step and move deaths across step boundaries). A particle dies at
-    // the end of the step in which its age reaches its lifetime.
-    const std::uint64_t now = steps_ + 1;  // this step is being completed
-    const double dt = settings_.dt;
+    // The age is (k dt - born), k the steps completed, each rounded once (a running sum of dt
+    // would drift by a rounding a step and move deaths across step boundaries). A particle
+    // dies at the end of the step in which its age reaches its lifetime.
+    const double now = double(steps_ + 1) * settings_.dt;
+    const std::size_t deaths_from = im.events.size();
     for (std::size_t i = s.count; i-- > 0;) {
-        s.age[i] = T(double(now - s.birth[i]) * dt);
-        if (s.age[i] >= s.lifetime[i])
+        s.age[i] = T(now - s.born[i]);
+        if (s.age[i] >= s.lifetime[i]) {
+            if (im.record.death)
+                im.events.push_back(death_event(i, now));
             remove(i);
+        }
     }
-    impl_->accel_valid = std::min(impl_->accel_valid, s.count);
+    im.accel_valid = std::min(im.accel_valid, s.count);
+    if (im.record.death)
+        spawn_triggered(deaths_from);
 }
 
 template <typename T>
@@ -346,13 +514,229 @@ std::uint64_t World<T>::state_hash() const {
     h.add(steps_);
     h.add(std::uint64_t(s.count));
     h.add(impl_->next_id);
-    h.add_span(std::span<const std::uint64_t>(impl_->spawned));
+    for (const detail::EmitterState& e : impl_->emitter_state)
+        h.add(e.spawned);
     h.add_span(s.live(s.id));
     for (const std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz})
         h.add_span(s.live(*a));
     if (s.has_age())
         h.add_span(s.live(s.age));
     return h.value();
+}
+
+// --- Run-time control -------------------------------------------------------------------------
+
+template <typename T>
+ParticleId World<T>::spawn(const ParticleDesc& particle) {
+    Impl& im = *impl_;
+    std::vector<DescError> errors;
+    detail::check_particle(particle, "particle", errors);
+    throw_if(errors);
+    ParticleStore<T>& s = store_;
+    if (s.count == s.capacity()) {
+        if (settings_.max_particles != 0)
+            return ParticleId{};
+        allocate(std::max<std::size_t>(16, 2 * s.capacity()));
+        plan_.capacity = s.capacity();
+        compile();
+    }
+    // What the plan assumed of every particle may no longer hold.
+    SpawnedTraits& t = im.spawned_traits;
+    const SpawnedTraits before = t;
+    t.charge |= particle.charge != 0.0;
+    t.pinned |= particle.pinned;
+    if (!particle.pinned) {
+        if (!t.mass)
+            t.mass = particle.mass;
+        t.mixed_mass |= *t.mass != particle.mass;
+    }
+    const bool breaks_plan = t.charge != before.charge || t.pinned != before.pinned ||
+                             t.mixed_mass != before.mixed_mass ||
+                             (plan_.uniform_mass && !particle.pinned && particle.mass != plan_.mass);
+    if (breaks_plan)
+        compile();
+
+    const std::size_t i = s.count++;
+    s.x[i] = T(particle.position.x);
+    s.y[i] = T(particle.position.y);
+    s.z[i] = T(particle.position.z);
+    s.vx[i] = particle.pinned ? T(0) : T(particle.velocity.x);
+    s.vy[i] = particle.pinned ? T(0) : T(particle.velocity.y);
+    s.vz[i] = particle.pinned ? T(0) : T(particle.velocity.z);
+    s.fx[i] = s.fy[i] = s.fz[i] = T(0);
+    s.mass[i] = particle.pinned ? T(0) : T(particle.mass);
+    s.inv_mass[i] = particle.pinned ? T(0) : T(1.0 / particle.mass);
+    s.id[i] = im.next_id++;
+    if (s.has_charge())
+        s.charge[i] = T(particle.charge);
+    if (s.has_age()) {
+        s.age[i] = T(0);
+        s.lifetime[i] = std::numeric_limits<T>::infinity();
+        s.born[i] = time();
+    }
+    if (s.has_emitter())
+        s.emitter[i] = 0;
+    im.id_map.set(s.id[i], std::uint32_t(i));
+    return ParticleId{s.id[i]};
+}
+
+template <typename T>
+bool World<T>::kill(ParticleId id) {
+    Impl& im = *impl_;
+    if (!id.valid() || !im.id_map.find(id.value))
+        return false;
+    if (std::find(im.pending_kills.begin(), im.pending_kills.end(), id) != im.pending_kills.end())
+        return false;
+    im.pending_kills.push_back(id);
+    return true;
+}
+
+template <typename T>
+std::optional<std::size_t> World<T>::find(ParticleId id) const {
+    if (!id.valid())
+        return std::nullopt;
+    if (const auto slot = impl_->id_map.find(id.value))
+        return std::size_t(*slot);
+    return std::nullopt;
+}
+
+template <typename T>
+detail::EmitterState& World<T>::emitter_state(EmitterId id) {
+    Impl& im = *impl_;
+    if (id.value >= im.emitter_state.size())
+        throw std::out_of_range("no emitter with id " + std::to_string(id.value));
+    return im.emitter_state[id.value];
+}
+
+template <typename T>
+void World<T>::emit(EmitterId emitter, std::uint32_t count) {
+    emitter_state(emitter).pending += count;
+}
+
+template <typename T>
+void World<T>::set_emitter_transform(EmitterId emitter, const Vec3d& position,
+                                     const Vec3d& direction) {
+    detail::EmitterState& e = emitter_state(emitter);
+    EmitterDesc& d = impl_->desc.emitters[emitter.value];
+    std::vector<DescError> errors;
+    EmitterDesc moved = d;
+    moved.position = position;
+    moved.direction = direction;
+    moved.path.clear();
+    detail::check_emitter(moved, impl_->desc.emitters.size(),
+                          "emitters[" + std::to_string(emitter.value) + "]", errors);
+    throw_if(errors);
+    if (!d.path.empty()) {
+        // The path hands over where it has the emitter now.
+        e.position = path_position(d.path, time());
+        d.path.clear();
+    }
+    e.moving = true;
+    e.target_position = position;
+    e.target_direction = normalized(direction);
+}
+
+template <typename T>
+void World<T>::set_emitter_active(EmitterId emitter, bool active) {
+    emitter_state(emitter).active = active;
+}
+
+template <typename T>
+EmitterId World<T>::add_emitter(const EmitterDesc& emitter) {
+    Impl& im = *impl_;
+    std::vector<DescError> errors;
+    const std::size_t e = im.desc.emitters.size();
+    detail::check_emitter(emitter, e + 1, "emitters[" + std::to_string(e) + "]", errors);
+    throw_if(errors);
+    im.desc.emitters.push_back(emitter);
+    im.emitter_state.push_back(detail::new_emitter_state(emitter));
+    // Its rate clock starts now: an emitter added late does not release what it would have
+    // released since t = 0.
+    im.emitter_state.back().paused = std::clamp(time() - emitter.start, 0.0,
+                                                std::max(0.0, emitter.stop - emitter.start));
+    compile();
+    return EmitterId{std::uint32_t(e)};
+}
+
+template <typename T>
+ForceId World<T>::add_force(const ForceDesc& force) {
+    Impl& im = *impl_;
+    std::vector<DescError> errors;
+    detail::check_force(force, "forces[" + std::to_string(im.desc.forces.size()) + "]", errors);
+    throw_if(errors);
+    im.desc.forces.push_back(force);
+    im.force_ids.push_back(im.next_force_id++);
+    compile();
+    return ForceId{im.force_ids.back()};
+}
+
+template <typename T>
+void World<T>::set_force(ForceId id, const ForceDesc& force) {
+    Impl& im = *impl_;
+    const std::size_t k = index_of(im.force_ids, id.value, "force");
+    std::vector<DescError> errors;
+    detail::check_force(force, "forces[" + std::to_string(k) + "]", errors);
+    throw_if(errors);
+    im.desc.forces[k] = force;
+    compile();
+}
+
+template <typename T>
+void World<T>::remove_force(ForceId id) {
+    Impl& im = *impl_;
+    const std::size_t k = index_of(im.force_ids, id.value, "force");
+    im.desc.forces.erase(im.desc.forces.begin() + std::ptrdiff_t(k));
+    im.force_ids.erase(im.force_ids.begin() + std::ptrdiff_t(k));
+    compile();
+}
+
+template <typename T>
+PlaneId World<T>::add_plane(const PlaneDesc& plane, const Vec3d& velocity) {
+    Impl& im = *impl_;
+    std::vector<DescError> errors;
+    const std::string path = "planes[" + std::to_string(im.desc.planes.size()) + "]";
+    detail::check_plane(plane, path, errors);
+    check_velocity(velocity, path + ".velocity", errors);
+    throw_if(errors);
+    im.desc.planes.push_back(plane);
+    im.plane_state.push_back({im.next_plane_id++, velocity, steps_});
+    compile();
+    return PlaneId{im.plane_state.back().id};
+}
+
+template <typename T>
+void World<T>::set_plane(PlaneId id, const PlaneDesc& plane, const Vec3d& velocity) {
+    Impl& im = *impl_;
+    std::vector<std::uint32_t> ids;
+    for (const detail::MovingPlane& m : im.plane_state)
+        ids.push_back(m.id);
+    const std::size_t k = index_of(ids, id.value, "plane");
+    std::vector<DescError> errors;
+    const std::string path = "planes[" + std::to_string(k) + "]";
+    detail::check_plane(plane, path, errors);
+    check_velocity(velocity, path + ".velocity", errors);
+    throw_if(errors);
+    im.desc.planes[k] = plane;
+    im.plane_state[k].velocity = velocity;
+    im.plane_state[k].since = steps_;
+    compile();
+}
+
+template <typename T>
+void World<T>::remove_plane(PlaneId id) {
+    Impl& im = *impl_;
+    std::vector<std::uint32_t> ids;
+    for (const detail::MovingPlane& m : im.plane_state)
+        ids.push_back(m.id);
+    const std::size_t k = index_of(ids, id.value, "plane");
+    im.desc.planes.erase(im.desc.planes.begin() + std::ptrdiff_t(k));
+    im.plane_state.erase(im.plane_state.begin() + std::ptrdiff_t(k));
+    compile();
+}
+
+template <typename T>
+std::span<const Event> World<T>::events() const {
+    return impl_->events;
 }
 
 // --- Solver interface -----------------------------------------------------------------------
@@ -414,139 +798,6 @@ void World<T>::derivative(std::span<T> dydt) {
         out[5 * n + i] = s.fz[i] * s.inv_mass[i];
     }
     impl_->accel_valid = 0;  // f now holds forces, not the fused kernels' accelerations
-}
-
-// --- Snapshot ---------------------------------------------------------------------------------
-
-namespace {
-
-constexpr std::uint32_t kSnapshotMagic = 0x54535547;  // "GUST"
-constexpr std::uint32_t kSnapshotVersion = 2;
-
-class Writer {
-public:
-    explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
-    template <typename V>
-    void put(const V& v) {
-        append(&v, sizeof(V));
-    }
-    template <typename V>
-    void put_array(const std::vector<V>& a, std::size_t n) {
-        if (!a.empty())
-            append(a.data(), n * sizeof(V));
-    }
-
-private:
-    void append(const void* data, std::size_t size) {
-        const std::size_t at = out_.size();
-        out_.resize(at + size);
-        std::memcpy(out_.data() + at, data, size);
-    }
-    std::vector<std::uint8_t>& out_;
-};
-
-class Reader {
-public:
-    explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
-    template <typename V>
-    bool get(V& v) {
-        if (in_.size() - pos_ < sizeof(V))
-            return false;
-        std::memcpy(&v, in_.data() + pos_, sizeof(V));
-        pos_ += sizeof(V);
-        return true;
-    }
-    template <typename V>
-    bool get_array(std::vector<V>& a, std::size_t n) {
-        if (a.empty())
-            return true;
-        if (n > a.size() || (in_.size() - pos_) / sizeof(V) < n)
-            return false;
-        std::memcpy(a.data(), in_.data() + pos_, n * sizeof(V));
-        pos_ += n * sizeof(V);
-        return true;
-    }
-    bool done() const { return pos_ == in_.size(); }
-    std::size_t remaining() const { return in_.size() - pos_; }
-
-private:
-    std::span<const std::uint8_t> in_;
-    std::size_t pos_ = 0;
-};
-
-}  // namespace
-
-template <typename T>
-std::vector<std::uint8_t> World<T>::save_state() const {
-    const ParticleStore<T>& s = store_;
-    const Impl& im = *impl_;
-    std::vector<std::uint8_t> out;
-    Writer w(out);
-    w.put(kSnapshotMagic);
-    w.put(kSnapshotVersion);
-    w.put(std::uint32_t(sizeof(T)));
-    w.put(std::uint64_t(s.capacity()));
-    w.put(std::uint64_t(im.spawned.size()));
-    w.put(steps_);
-    w.put(dropped_spawns_);
-    w.put(std::uint64_t(s.count));
-    w.put(im.next_id);
-    w.put(std::uint64_t(im.accel_valid));
-    w.put_array(im.spawned, im.spawned.size());
-    for (const std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
-                                    &s.inv_mass, &s.mass, &s.charge, &s.age, &s.lifetime}) {
-        w.put_array(*a, s.count);
-    }
-    w.put_array(s.id, s.count);
-    w.put_array(s.emitter, s.count);
-    w.put_array(s.birth, s.count);
-    return out;
-}
-
-template <typename T>
-bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
-    ParticleStore<T>& s = store_;
-    Impl& im = *impl_;
-    Reader r(bytes);
-    std::uint32_t magic = 0, version = 0, scalar = 0, next_id = 0;
-    std::uint64_t capacity = 0, emitters = 0, steps = 0, dropped = 0, count = 0, valid = 0;
-    if (!r.get(magic) || !r.get(version) || !r.get(scalar) || !r.get(capacity) ||
-        !r.get(emitters) || !r.get(steps) || !r.get(dropped) || !r.get(count) || !r.get(next_id) ||
-        !r.get(valid)) {
-        return false;
-    }
-    if (magic != kSnapshotMagic || version != kSnapshotVersion || scalar != sizeof(T) ||
-        capacity != s.capacity() || emitters != im.spawned.size() || count > capacity ||
-        valid > count) {
-        return false;
-    }
-    // Check the size of every array first, so that a short or long file leaves the world as it
-    // was, then read straight into the store (no allocation, no copy of the store).
-    std::size_t per_particle = 0;
-    for (const std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
-                                    &s.inv_mass, &s.mass, &s.charge, &s.age, &s.lifetime}) {
-        per_particle += a->empty() ? 0 : sizeof(T);
-    }
-    per_particle += s.id.empty() ? 0 : sizeof(std::uint32_t);
-    per_particle += s.emitter.empty() ? 0 : sizeof(std::uint32_t);
-    per_particle += s.birth.empty() ? 0 : sizeof(std::uint64_t);
-    if (r.remaining() != im.spawned.size() * sizeof(std::uint64_t) + count * per_particle)
-        return false;
-    [[maybe_unused]] bool ok = r.get_array(im.spawned, im.spawned.size());
-    for (std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
-                              &s.inv_mass, &s.mass, &s.charge, &s.age, &s.lifetime}) {
-        ok = ok && r.get_array(*a, count);
-    }
-    ok = ok && r.get_array(s.id, count) && r.get_array(s.emitter, count) &&
-         r.get_array(s.birth, count) && r.done();
-    assert(ok && "the sizes were checked");
-    s.count = count;
-    im.next_id = next_id;
-    im.accel_valid = valid;
-    steps_ = steps;
-    dropped_spawns_ = dropped;
-    failure_ = {};
-    return true;
 }
 
 template class World<float>;

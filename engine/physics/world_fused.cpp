@@ -89,37 +89,16 @@ Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
     return {im.sx[i], im.sy[i], im.sz[i]};
 }
 
-/// f_lin(v) added to the position (and spring) part, in total_force's order of operations.
-template <bool D, bool M, bool F, typename T>
-inline Vec3<T> add_linear(Vec3<T> f, T c, const Vec3<T>& v, T q, const Vec3<T>& field) {
-    if constexpr (D || F)
-        f -= c * v;
-    if constexpr (M)
-        f += q * cross(v, field);
-    return f;
-}
-
-/// The implicit half-kick v1 = r + (h/2) (c' v1 + v1 x W) with c' = -c/m: exact 3x3 solve.
-template <bool D, bool M, bool F, typename T>
-inline Vec3<T> implicit_half_kick(T half_h, T inv_m, T c, T q, const Vec3<T>& field,
-                                  const Vec3<T>& r) {
-    if constexpr (M) {
-        return solve_damped_rotation(T(1) + half_h * inv_m * c, (half_h * inv_m * q) * field, r);
-    } else if constexpr (D || F) {
-        return r * (T(1) / (T(1) + half_h * inv_m * c));
-    } else {
-        return r;
-    }
-}
-
 /// The wall stage (collide_range, world_impl.h) for the particles [begin, end), from their
 /// step-start state s0 (indexed from begin); pinned particles never move.
+/// Its impacts go to the log of range `part` when the step records them.
 template <typename T, bool U, typename OnChange>
 void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::size_t begin,
-           std::size_t end, const StartState<T>& s0, OnChange&& on_change) {
+           std::size_t end, const StartState<T>& s0, OnChange&& on_change, unsigned part) {
     collide_range<T>(
         im.planes, im.tolerances, h, StateRef<T>{a.x, a.y, a.z, a.vx, a.vy, a.vz}, begin, end, s0,
-        [&](std::size_t i) { return a.pinned(i); }, on_change);
+        [&](std::size_t i) { return a.pinned(i); }, on_change,
+        im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
 }
 
 /// A block-local copy of the step-start state.
@@ -174,7 +153,8 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
     const bool walls_on = !im.planes.empty();
     std::atomic<bool> finite{true};
     auto pass = [&]<bool Check>() {
-        parallel_ranges(pool_for<T>(im, n), n, kBlock, [&](std::size_t first, std::size_t last) {
+        parallel_ranges(pool_for<T>(im, n), n, kBlock, [&](std::size_t first, std::size_t last,
+                                                           unsigned part) {
             const Arrays<T, U> a = arrays;
             const Update up = update;
             decltype(special_bits(T(0))) bad = 0, bad_after_wall = 0;
@@ -200,7 +180,7 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     }
                 }
                 if (walls_on)
-                    walls<T>(im, a, h, begin, end, start.view(), wall);
+                    walls<T>(im, a, h, begin, end, start.view(), wall, part);
             }
             if (!none_special(bad | bad_after_wall))
                 finite.store(false, std::memory_order_relaxed);
@@ -465,10 +445,10 @@ void save_start(typename World<T>::Impl& im, const Arrays<T, false>& a, std::siz
 template <typename T, typename OnChange>
 void walls_after_passes(typename World<T>::Impl& im, const Arrays<T, false>& a, std::size_t n, T h,
                         OnChange&& on_change) {
-    for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
+    for_ranges<T>(im, n, [&](std::size_t b, std::size_t e, unsigned part) {
         const StartState<T> s0{im.px0.data() + b,  im.py0.data() + b,  im.pz0.data() + b,
                                im.pvx0.data() + b, im.pvy0.data() + b, im.pvz0.data() + b};
-        walls<T>(im, a, h, b, e, s0, on_change);
+        walls<T>(im, a, h, b, e, s0, on_change, part);
     });
 }
 

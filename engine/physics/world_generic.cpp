@@ -143,7 +143,7 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
             collide_range<T>(
                 im.planes, im.tolerances, h, state_ref(y), b, e,
                 StartState<T>{start[0], start[1], start[2], start[3], start[4], start[5]},
-                [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {});
+                [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {}, im.impact_logs);
         }
     }
 }
@@ -244,7 +244,7 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
         collide_range<T>(
             im.planes, im.tolerances, h, state_ref(yt), 0, n,
             StartState<T>{y.a[0], y.a[1], y.a[2], y.a[3], y.a[4], y.a[5]},
-            [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {});
+            [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {}, im.impact_logs);
         for (int k = 0; k < 6; ++k)
             std::copy_n(yt.a[k], n, y.a[k]);
     }

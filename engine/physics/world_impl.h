@@ -12,9 +12,10 @@
 
 #include "engine/core/thread_pool.h"
 #include "engine/physics/force_set.h"
+#include "engine/physics/id_map.h"
 #include "engine/physics/plane_collision.h"
 #include "engine/physics/spring_set.h"
-#include "engine/physics/world.h"
+#include "gust/world.h"
 
 // On a loop over particles whose iterations each read and write only their own particle's
 // elements: GCC does not honour __restrict on struct members (Arrays<T> in world_fused.cpp) and
@@ -30,6 +31,75 @@
 
 namespace gust {
 
+namespace detail {
+
+/// A plane of the live description as it moves: PlaneDesc::point is where it was at step
+/// `since`, and it moves at `velocity` from then on.
+struct MovingPlane {
+    std::uint32_t id = 0;
+    Vec3d velocity;  // m/s (only the part along the normal matters)
+    std::uint64_t since = 0;
+};
+
+/// An emitter as it is now: its pose, its rate clock, its counter and its pending burst.
+struct EmitterState {
+    bool active = true;
+    Vec3d position;   // m, at the start of the next step (from set_emitter_transform)
+    Vec3d direction;  // unit
+    bool moving = false;    // a target pose was set for the next step
+    Vec3d target_position;  // m, reached at the end of the next step
+    Vec3d target_direction;
+    double paused = 0.0;         // s of its [start, stop] window spent inactive
+    std::uint64_t spawned = 0;   // particles spawned so far (the random stream's counter)
+    std::uint64_t pending = 0;   // World::emit, spawned at the next step's start
+    std::vector<Burst> bursts;   // the description's, in time order
+};
+
+/// Where the wall stage writes the impacts of one range of particles (World::Impl::logs).
+/// Kernels get a null log when the world records no impacts: then nothing is written, and the
+/// only cost is a test of the pointer in the rare branch where a particle is at a wall.
+template <typename T>
+struct ImpactLog {
+    std::vector<Event>* out = nullptr;
+    const std::uint32_t* ids = nullptr;       // ParticleStore::id
+    const std::uint32_t* emitters = nullptr;  // ParticleStore::emitter, null without emitters
+    std::uint64_t step = 0;                   // the step being taken, counted from 1
+    double t0 = 0.0;                          // s, the time at its start
+
+    /// An impact of the particle in `slot` at `at` seconds into the step.
+    void record(std::size_t slot, T at, const Vec3<T>& x, const Vec3<T>& v_before,
+                const Vec3<T>& v_after, const Plane<T>& p) const {
+        Event e;
+        e.kind = EventKind::Impact;
+        e.particle = ParticleId{ids[slot]};
+        e.step = step;
+        e.time = t0 + double(at);
+        e.position = Vec3d(x);
+        e.velocity = Vec3d(v_before);
+        e.normal = Vec3d(p.normal);
+        e.collider = {ColliderRef::Kind::Plane, p.id};
+        e.velocity_after = Vec3d(v_after);
+        if (emitters != nullptr && emitters[slot] != 0)
+            e.source = EmitterId{emitters[slot] - 1};
+        out->push_back(e);
+    }
+};
+
+/// A hash of everything in a description (not WorldSettings::threads): snapshots carry the one
+/// of the description their world was created from, and a world created from another refuses
+/// them (world_snapshot.cpp).
+std::uint64_t fingerprint(const WorldDesc& desc);
+
+/// The state of an emitter when it is added: at its description's pose, with nothing spawned.
+inline EmitterState new_emitter_state(const EmitterDesc& desc) {
+    EmitterState e;
+    e.position = desc.path.empty() ? desc.position : desc.path.front().position;
+    e.direction = normalized(desc.direction);
+    return e;
+}
+
+}  // namespace detail
+
 template <typename T>
 struct World<T>::Impl {
     double dt = 0.0;  // s, the fixed step
@@ -39,10 +109,30 @@ struct World<T>::Impl {
     std::vector<detail::Plane<T>> planes;
     detail::ContactTolerances<T> tolerances;
 
-    std::vector<EmitterDesc> emitters;
-    std::vector<std::uint64_t> spawned;  // particles spawned so far, per emitter (the counter)
+    // --- The live description: what create() was given, with every run-time change ---------
+    WorldDesc desc;                     // settings, explicit particles, springs, and the rest
+    std::uint64_t origin = 0;           // fingerprint() of the description create() was given
+    std::vector<std::uint32_t> force_ids;  // ForceId of desc.forces[k]
+    std::vector<detail::MovingPlane> plane_state;  // of desc.planes[k]: id, velocity, when set
+    std::vector<detail::EmitterState> emitter_state;  // of desc.emitters[e] (EmitterId e)
+    std::uint32_t next_force_id = 0;
+    std::uint32_t next_plane_id = 0;
+    SpawnedTraits spawned_traits;  // what World::spawn brought in that the description had not
+
     std::uint32_t next_id = 0;
     std::uint32_t explicit_count = 0;
+    detail::IdMap id_map;                               // ParticleId -> slot
+    std::vector<ParticleId> pending_kills;      // World::kill, applied at the next step's start
+    bool springs_moved = false;                 // a removal moved a particle with springs
+
+    // --- Events ---------------------------------------------------------------------------
+    EventSelection record;               // what the step records: settings.events, and what
+                                         // the sub-emitters need
+    std::vector<Event> events;           // the step's, in order
+    std::vector<std::vector<Event>> part_events;  // the kernels' impacts, by range index
+    std::vector<detail::ImpactLog<T>> logs;               // one per range index, into part_events
+    const detail::ImpactLog<T>* impact_logs = nullptr;    // logs, or null: this step records none
+    bool fresh_finite = true;            // every particle born in the step is finite
 
     /// Slots [0, accel_valid) hold a valid acceleration cache in f (Verlet's a_n); particles
     /// spawned or set since are recomputed before the next kick. Only the kernels that keep
@@ -129,14 +219,16 @@ struct StartState {
 /// state, indexed by slot) against their step-start state `s0` (indexed from begin), skipping
 /// those for which skip(i) holds (the pinned ones). collide() changes a particle only if, for
 /// some wall, it starts in contact (d(x0) below the contact distance) or ends behind it
-/// (d(x1) < 0); every other particle would come back unchanged. That test runs first,
-/// branch-free over sub-blocks, so it vectorises, and only the rare particle that passes it
-/// goes through collide(): the same bits as calling collide() on every particle. Each changed
-/// particle is passed to on_change(i), so a kernel can refresh its caches.
+/// (d(x1) < 0, measured to where a moving wall is at the end); every other particle would come
+/// back unchanged. That test runs first, branch-free over sub-blocks, so it vectorises, and
+/// only the rare particle that passes it goes through collide(): the same bits as calling
+/// collide() on every particle. Each changed particle is passed to on_change(i), so a kernel
+/// can refresh its caches; its impacts go to `log` when there is one.
 template <typename T, typename Skip, typename OnChange>
 void collide_range(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h,
                    const StateRef<T>& now, std::size_t begin, std::size_t end,
-                   const StartState<T>& s0, const Skip& skip, OnChange&& on_change) {
+                   const StartState<T>& s0, const Skip& skip, OnChange&& on_change,
+                   const ImpactLog<T>* log) {
     using Mask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
     constexpr std::size_t kSub = 128;
     std::array<Mask, kSub> near;
@@ -145,11 +237,14 @@ void collide_range(std::span<const Plane<T>> planes, const ContactTolerances<T>&
         const std::size_t at = first - begin;  // index of `first` in s0
         std::fill_n(near.begin(), len, Mask(0));
         for (const Plane<T>& p : planes) {
+            // d(x1) - speed h < 0 as d(x1) < speed h: the same test but where the subtraction
+            // would flush a tiny difference to zero, where it only lets one more particle by.
+            const T moved = p.speed * h;
             GUST_IVDEP
             for (std::size_t k = 0; k < len; ++k) {
                 const Vec3<T> x1 = now.pos(first + k);
                 const Vec3<T> x0{s0.x[at + k], s0.y[at + k], s0.z[at + k]};
-                near[k] |= Mask(signed_distance(p, x1) < T(0)) |
+                near[k] |= Mask(signed_distance(p, x1) < moved) |
                            Mask(signed_distance(p, x0) < contact_distance(p, x0, tol.distance));
             }
         }
@@ -167,7 +262,12 @@ void collide_range(std::span<const Plane<T>> planes, const ContactTolerances<T>&
             Vec3<T> v = now.vel(i);
             const Vec3<T> x0{s0.x[j], s0.y[j], s0.z[j]};
             const Vec3<T> v0{s0.vx[j], s0.vy[j], s0.vz[j]};
-            if (collide(planes, tol, h, x0, v0, x, v)) {
+            const auto impact = [&](T t, const Vec3<T>& xc, const Vec3<T>& vb, const Vec3<T>& va,
+                                    const Plane<T>& p) {
+                if (log != nullptr)
+                    log->record(i, t, xc, vb, va, p);
+            };
+            if (collide(planes, tol, h, x0, v0, x, v, T(0), impact)) {
                 now.x[i] = x.x, now.y[i] = x.y, now.z[i] = x.z;
                 now.vx[i] = v.x, now.vy[i] = v.y, now.vz[i] = v.z;
                 on_change(i);

@@ -204,7 +204,7 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
             0, n,
             StartState<T>{im.px0.data(), im.py0.data(), im.pz0.data(), im.pvx0.data(),
                           im.pvy0.data(), im.pvz0.data()},
-            [&](std::size_t i) { return !free(i); }, [](std::size_t) {});
+            [&](std::size_t i) { return !free(i); }, [](std::size_t) {}, im.impact_logs);
     }
     im.accel_valid = 0;
 }

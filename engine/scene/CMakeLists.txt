@@ -14,6 +14,7 @@ add_library(gust_scene STATIC
 )
 add_library(gust::scene ALIAS gust_scene)
 set_target_properties(gust_scene PROPERTIES EXPORT_NAME scene)
+target_include_directories(gust_scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gust_scene
   PUBLIC gust::physics
   PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:gust_flags>)

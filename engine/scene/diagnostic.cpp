@@ -1,4 +1,4 @@
-#include "engine/scene/diagnostic.h"
+#include "gust/diagnostic.h"
 
 namespace gust::scene {
 

@@ -2,12 +2,17 @@
 //
 // Design note. Solution 1 was to map the TOML tree onto the descriptions with a generic
 // reflection table (key -> member pointer). It reads shorter, but the checks that make errors
-// useful (ranges that depend on other keys, per-shape keys, indices into the particle list) end
-// up as special cases beside it. Solution 2, used here: one function per table, each listing
-// its keys once and reading them with TableReader, whose reads check type, finiteness and
-// bounds at the value's own location. Parsing goes on after an error, so one run reports all
-// of a file's mistakes, in file order.
-#include "engine/scene/scene_loader.h"
+// useful (per-shape keys, keys of another force type, warnings) end up as special cases beside
+// it. Solution 2, used here: one function per table, each listing its keys once and reading
+// them with TableReader, whose reads check type and shape at the value's own location.
+//
+// The values of the physics tables are not checked here: gust::validate checks the WorldDesc
+// (finite numbers, bounds, non-zero vectors, indices in range, ...) and each of its errors,
+// named by a field path ("springs[2].b"), is reported at the place SceneSource recorded for
+// that path, so a file and a description filled in code keep the same rules. The camera and
+// the look are not physics and are checked here. Parsing goes on after an error, so one run
+// reports all of a file's mistakes, in file order.
+#include "gust/scene_loader.h"
 
 #include <toml++/toml.h>
 #include <algorithm>
@@ -17,10 +22,12 @@
 #include <cstdio>
 #include <cstring>
 #include <numbers>
+#include <set>
 
 #include "engine/scene/closest_match.h"
 #include "engine/scene/stiff_spring_check.h"
 #include "engine/scene/toml_reader.h"
+#include "gust/world.h"
 
 namespace gust::scene {
 namespace {
@@ -40,8 +47,10 @@ constexpr std::array kParticleKeys = {"position"sv, "velocity"sv, "mass"sv, "cha
 constexpr std::array kSpringKeys = {"a"sv, "b"sv, "stiffness"sv, "damping"sv, "rest_length"sv};
 constexpr std::array kPlaneKeys = {"point"sv, "normal"sv, "restitution"sv, "friction"sv};
 constexpr std::array kEmitterKeys = {
-    "shape"sv,  "position"sv, "direction"sv, "radius"sv, "half_extents"sv, "spread"sv, "rate"sv,
-    "bursts"sv, "start"sv,    "stop"sv,      "speed"sv,  "lifetime"sv,     "mass"sv,   "charge"sv};
+    "shape"sv, "position"sv, "direction"sv, "radius"sv, "half_extents"sv, "spread"sv,
+    "rate"sv,  "bursts"sv,   "start"sv,     "stop"sv,   "speed"sv,        "lifetime"sv,
+    "mass"sv,  "charge"sv,   "trigger"sv,   "parent"sv, "count"sv,        "inherit_velocity"sv,
+    "path"sv};
 constexpr std::array kBurstKeys = {"time"sv, "count"sv};
 constexpr std::array kCameraKeys = {"position"sv, "target"sv, "up"sv, "fov"sv,
                                     "orbit"sv,    "near"sv,   "far"sv};
@@ -65,6 +74,8 @@ constexpr std::array kAttractorKeys = {"type"sv, "center"sv, "strength"sv, "soft
 // Emitter shapes, in the order of EmitterShape.
 constexpr std::array kShapeNames = {"point"sv, "sphere"sv, "sphere_surface"sv,
                                     "disc"sv,  "cone"sv,   "box"sv};
+// Emitter triggers, in the order of EmitterTrigger.
+constexpr std::array kTriggerNames = {"continuous"sv, "death"sv, "impact"sv};
 constexpr std::array kBlendNames = {"additive"sv, "alpha"sv};
 constexpr std::array kColorByNames = {"age"sv, "speed"sv};
 
@@ -119,6 +130,20 @@ public:
 
 private:
     WorldDesc& world() { return scene_.world; }
+
+    /// A reader of a physics table: types and shapes only (values are validate()'s), failures
+    /// recorded under `path` ("particles[3]").
+    TableReader physics_reader(const toml::table& table, std::string name,
+                               std::span<const std::string_view> keys, TableSource* source,
+                               std::string path) {
+        TableReader r(sink_, table, std::move(name), keys, source, TableReader::Values::Raw);
+        r.track_failures(&failed_, std::move(path));
+        return r;
+    }
+
+    static std::string item_path(const char* section, std::size_t index) {
+        return std::string(section) + "[" + std::to_string(index) + "]";
+    }
 
     // --- Top level --------------------------------------------------------------------------
 
@@ -206,9 +231,10 @@ private:
     // --- [simulation] -----------------------------------------------------------------------
 
     void parse_simulation(const toml::table& table) {
-        TableReader r(sink_, table, "[simulation]", kSimulationKeys, &scene_.source.simulation);
+        TableReader r = physics_reader(table, "[simulation]", kSimulationKeys,
+                                       &scene_.source.simulation, "settings");
         WorldSettings& s = world().settings;
-        r.number("dt", s.dt, kPositive);
+        r.number("dt", s.dt);
         std::size_t integrator = 0;
         if (r.choice("integrator", integrator_names(), integrator)) {
             s.integrator = *parse_integrator(integrator_names()[integrator]);
@@ -220,14 +246,18 @@ private:
         if (r.integer("max_particles", max_particles, 0, kMaxU32)) {
             s.max_particles = static_cast<std::uint32_t>(max_particles);
         }
-        r.number("duration", scene_.duration, kPositive);
-        r.number("contact_distance", s.contact_distance, kPositive);
-        r.number("contact_speed", s.contact_speed, kPositive);
+        // Not physics: how long `gust simulate` runs, checked here.
+        double duration = 0.0;
+        if (r.number("duration", duration) && r.check("duration", duration, kPositive))
+            scene_.duration = duration;
+        r.number("contact_distance", s.contact_distance);
+        r.number("contact_speed", s.contact_speed);
         std::uint64_t iterations = 0;
-        if (r.integer("cg_max_iterations", iterations, 1, 1000000)) {
+        if (r.integer("cg_max_iterations", iterations, 0,
+                      std::uint64_t(std::numeric_limits<int>::max()))) {
             s.cg_max_iterations = static_cast<int>(iterations);
         }
-        r.number("cg_tolerance", s.cg_tolerance, kPositive);
+        r.number("cg_tolerance", s.cg_tolerance);
     }
 
     void apply_overrides() {
@@ -245,13 +275,14 @@ private:
     // --- [[particles]] ----------------------------------------------------------------------
 
     void parse_particle(const toml::table& table) {
+        const std::string path = item_path("particles", world().particles.size());
         TableSource& source = scene_.source.particles.emplace_back();
         ParticleDesc& p = world().particles.emplace_back();
-        TableReader r(sink_, table, "[[particles]]", kParticleKeys, &source);
+        TableReader r = physics_reader(table, "[[particles]]", kParticleKeys, &source, path);
         if (r.require("position"))
             r.vec3("position", p.position);
         r.vec3("velocity", p.velocity);
-        r.number("mass", p.mass, kPositive);
+        r.number("mass", p.mass);
         r.number("charge", p.charge);
         r.boolean("pinned", p.pinned);
         if (p.pinned && p.velocity != Vec3d{}) {
@@ -263,63 +294,42 @@ private:
     // --- [[springs]] ------------------------------------------------------------------------
 
     void parse_spring(const toml::table& table) {
+        const std::string path = item_path("springs", world().springs.size());
         TableSource& source = scene_.source.springs.emplace_back();
         SpringDesc& s = world().springs.emplace_back();
-        TableReader r(sink_, table, "[[springs]]", kSpringKeys, &source);
-        const bool has_a = r.require("a") && particle_index(r, "a", s.a);
-        const bool has_b = r.require("b") && particle_index(r, "b", s.b);
+        TableReader r = physics_reader(table, "[[springs]]", kSpringKeys, &source, path);
+        const bool has_a = r.require("a") && index(r, "a", s.a);
+        const bool has_b = r.require("b") && index(r, "b", s.b);
         if (r.require("stiffness"))
-            r.number("stiffness", s.stiffness, kNonNegative);
-        r.number("damping", s.damping, kNonNegative);
-        r.number("rest_length", s.rest_length, kNonNegative);
-        if (!has_a || !has_b)
-            return;
-        if (s.a == s.b) {
-            sink_.error(r.value_location("b"), "'b' must differ from 'a' (both are " +
-                                                   std::to_string(s.a) +
-                                                   "): a spring joins two particles");
-            return;
-        }
-        const ParticleDesc& pa = world().particles[s.a];
-        const ParticleDesc& pb = world().particles[s.b];
-        if (pa.position == pb.position) {
-            sink_.error(r.table_location(),
-                        "the ends of this spring (particles " + std::to_string(s.a) + " and " +
-                            std::to_string(s.b) +
-                            ") start at the same position: its direction is undefined");
-        } else if (pa.pinned && pb.pinned) {
-            sink_.warning(r.table_location(), "this spring joins two pinned particles (" +
-                                                  std::to_string(s.a) + " and " +
-                                                  std::to_string(s.b) + "): it does nothing");
+            r.number("stiffness", s.stiffness);
+        r.number("damping", s.damping);
+        r.number("rest_length", s.rest_length);
+        const std::size_t n = world().particles.size();
+        if (has_a && has_b && s.a != s.b && s.a < n && s.b < n) {
+            const ParticleDesc& pa = world().particles[s.a];
+            const ParticleDesc& pb = world().particles[s.b];
+            if (pa.pinned && pb.pinned) {
+                sink_.warning(r.table_location(), "this spring joins two pinned particles (" +
+                                                      std::to_string(s.a) + " and " +
+                                                      std::to_string(s.b) + "): it does nothing");
+            }
         }
     }
 
-    bool particle_index(TableReader& r, std::string_view key, std::uint32_t& out) {
-        std::uint64_t index = 0;
-        if (!r.integer(key, index, 0, std::numeric_limits<std::uint64_t>::max()))
+    /// An index into another list (a spring's particle, an emitter's parent): an integer that
+    /// fits the 32-bit field; whether it is in range is validate()'s rule.
+    static bool index(TableReader& r, std::string_view key, std::uint32_t& out) {
+        std::uint64_t value = 0;
+        if (!r.integer(key, value, 0, kMaxU32))
             return false;
-        const std::size_t count = world().particles.size();
-        if (index >= count) {
-            std::string message =
-                "'" + std::string(key) + "' = " + std::to_string(index) + " is out of range: ";
-            if (count == 0) {
-                message += "the scene has no [[particles]]";
-            } else {
-                message +=
-                    "the scene has " + std::to_string(count) +
-                    (count == 1 ? " particle (index 0)"
-                                : " particles (indices 0 to " + std::to_string(count - 1) + ")");
-            }
-            sink_.error(r.value_location(key), std::move(message));
-            return false;
-        }
-        out = static_cast<std::uint32_t>(index);
+        out = static_cast<std::uint32_t>(value);
         return true;
     }
 
     // --- [[forces]] -------------------------------------------------------------------------
 
     void parse_force(const toml::table& table) {
+        const std::string path = item_path("forces", world().forces.size());
         TableSource& source = scene_.source.forces.emplace_back();
         // A placeholder keeps forces[i] and source.forces[i] parallel when the type is bad.
         ForceDesc& force = world().forces.emplace_back(GravityDesc{});
@@ -334,28 +344,28 @@ private:
             known = read_force_type(table, type);
         }
         if (!known) {
-            record_keys(table, source);
+            record_source(table, source);
             return;
         }
         const std::string name = "[[forces]] of type '" + std::string(kForceTypes[type]) + "'";
         switch (type) {
             case 0: {
-                TableReader r(sink_, table, name, kGravityKeys, &source);
+                TableReader r = physics_reader(table, name, kGravityKeys, &source, path);
                 GravityDesc g;
                 r.vec3("acceleration", g.acceleration);
                 force = g;
                 break;
             }
             case 1: {
-                TableReader r(sink_, table, name, kDragKeys, &source);
+                TableReader r = physics_reader(table, name, kDragKeys, &source, path);
                 DragDesc d;
                 if (r.require("coefficient"))
-                    r.number("coefficient", d.coefficient, kNonNegative);
+                    r.number("coefficient", d.coefficient);
                 force = d;
                 break;
             }
             case 2: {
-                TableReader r(sink_, table, name, kMagneticKeys, &source);
+                TableReader r = physics_reader(table, name, kMagneticKeys, &source, path);
                 MagneticDesc m;
                 if (r.require("field"))
                     r.vec3("field", m.field);
@@ -363,29 +373,29 @@ private:
                 break;
             }
             case 3: {
-                TableReader r(sink_, table, name, kVortexKeys, &source);
+                TableReader r = physics_reader(table, name, kVortexKeys, &source, path);
                 VortexDesc v;
                 read_vortex(r, v);
                 force = v;
                 break;
             }
             case 4: {
-                TableReader r(sink_, table, name, kTornadoKeys, &source);
+                TableReader r = physics_reader(table, name, kTornadoKeys, &source, path);
                 TornadoDesc t;
                 read_vortex(r, t.vortex);
                 r.number("lift", t.lift);
-                r.number("lift_radius", t.lift_radius, kPositive);
+                r.number("lift_radius", t.lift_radius);
                 r.number("inflow", t.inflow);
                 force = t;
                 break;
             }
             case 5: {
-                TableReader r(sink_, table, name, kAttractorKeys, &source);
+                TableReader r = physics_reader(table, name, kAttractorKeys, &source, path);
                 AttractorDesc a;
                 r.vec3("center", a.center);
                 if (r.require("strength"))
                     r.number("strength", a.strength);
-                r.number("softening", a.softening, kPositive);
+                r.number("softening", a.softening);
                 force = a;
                 break;
             }
@@ -419,63 +429,57 @@ private:
         return false;
     }
 
-    static void record_keys(const toml::table& table, TableSource& source) {
-        source.table = location_of(table.source());
-        for (auto&& [key, value] : table) {
-            source.keys[std::string(key.str())] =
-                TableSource::Key{location_of(key.source()), location_of(value.source())};
-        }
-    }
-
     void read_vortex(TableReader& r, VortexDesc& v) {
         r.vec3("center", v.center);
-        r.vec3("axis", v.axis, true);
+        r.vec3("axis", v.axis);
         if (r.require("magnitude"))
             r.number("magnitude", v.magnitude);
-        r.number("tightness", v.tightness, kNonNegative);
-        r.number("core_radius", v.core_radius, kPositive);
-        r.number("coupling", v.coupling, kNonNegative);
+        r.number("tightness", v.tightness);
+        r.number("core_radius", v.core_radius);
+        r.number("coupling", v.coupling);
     }
 
     // --- [[planes]] -------------------------------------------------------------------------
 
     void parse_plane(const toml::table& table) {
+        const std::string path = item_path("planes", world().planes.size());
         TableSource& source = scene_.source.planes.emplace_back();
         PlaneDesc& p = world().planes.emplace_back();
-        TableReader r(sink_, table, "[[planes]]", kPlaneKeys, &source);
+        TableReader r = physics_reader(table, "[[planes]]", kPlaneKeys, &source, path);
         r.vec3("point", p.point);
         if (r.require("normal"))
-            r.vec3("normal", p.normal, true);
-        r.number("restitution", p.restitution, kUnitInterval);
-        r.number("friction", p.friction, kNonNegative);
+            r.vec3("normal", p.normal);
+        r.number("restitution", p.restitution);
+        r.number("friction", p.friction);
     }
 
     // --- [[emitters]] -----------------------------------------------------------------------
 
     void parse_emitter(const toml::table& table) {
+        const std::string path = item_path("emitters", world().emitters.size());
         TableSource& source = scene_.source.emitters.emplace_back();
         EmitterDesc& e = world().emitters.emplace_back();
-        TableReader r(sink_, table, "[[emitters]]", kEmitterKeys, &source);
+        TableReader r = physics_reader(table, "[[emitters]]", kEmitterKeys, &source, path);
         std::size_t shape = 0;
         if (r.choice("shape", kShapeNames, shape, "emitter shape")) {
             e.shape = static_cast<EmitterShape>(shape);
         }
         r.vec3("position", e.position);
-        r.vec3("direction", e.direction, true);
-        r.number("radius", e.radius, kNonNegative);
-        r.vec3("half_extents", e.half_extents, false, kNonNegative);
+        r.vec3("direction", e.direction);
+        r.number("radius", e.radius);
+        r.vec3("half_extents", e.half_extents);
         double spread_degrees = 0.0;
-        if (r.number("spread", spread_degrees, Bound{0.0, 180.0, false, false})) {
+        if (r.number("spread", spread_degrees))
             e.spread = spread_degrees * kDegree;
-        }
-        r.number("rate", e.rate, kNonNegative);
+        r.number("rate", e.rate);
         if (const toml::array* bursts = r.table_array("bursts")) {
             for (const toml::node& node : *bursts) {
-                TableReader b(sink_, *node.as_table(), "a burst of [[emitters]]", kBurstKeys,
-                              nullptr);
+                TableReader b =
+                    physics_reader(*node.as_table(), "a burst of [[emitters]]", kBurstKeys, nullptr,
+                                   path + ".bursts[" + std::to_string(e.bursts.size()) + "]");
                 Burst burst;
                 if (b.require("time"))
-                    b.number("time", burst.time, kNonNegative);
+                    b.number("time", burst.time);
                 std::uint64_t count = 0;
                 if (b.require("count") && b.integer("count", count, 0, kMaxU32)) {
                     burst.count = static_cast<std::uint32_t>(count);
@@ -483,16 +487,29 @@ private:
                 e.bursts.push_back(burst);
             }
         }
-        r.number("start", e.start, kNonNegative);
-        if (r.number("stop", e.stop, kNonNegative) && e.stop < e.start) {
-            sink_.error(r.value_location("stop"),
-                        "'stop' = " + format_number(e.stop) +
-                            " must be >= 'start' = " + format_number(e.start));
-        }
-        r.range("speed", e.speed, kNonNegative);
-        r.range("lifetime", e.lifetime, kPositive);
-        r.range("mass", e.mass, kPositive);
+        r.number("start", e.start);
+        r.number("stop", e.stop);
+        r.range("speed", e.speed, kAnyNumber);
+        r.range("lifetime", e.lifetime, kAnyNumber);
+        r.range("mass", e.mass, kAnyNumber);
         r.range("charge", e.charge, kAnyNumber);
+        std::size_t trigger = 0;
+        if (r.choice("trigger", kTriggerNames, trigger, "emitter trigger")) {
+            e.trigger = static_cast<EmitterTrigger>(trigger);
+        }
+        std::uint32_t parent = 0;
+        if (index(r, "parent", parent))
+            e.parent = EmitterId{parent};
+        std::uint64_t count = 0;
+        if (r.integer("count", count, 0, kMaxU32))
+            e.count = static_cast<std::uint32_t>(count);
+        r.number("inherit_velocity", e.inherit_velocity);
+        constexpr std::array kPathColumns{kAnyNumber, kAnyNumber, kAnyNumber, kAnyNumber};
+        std::vector<std::vector<double>> keys;
+        if (r.number_rows("path", kPathColumns, "[t, x, y, z]", keys)) {
+            for (const auto& k : keys)
+                e.path.push_back(PathKey{k[0], Vec3d{k[1], k[2], k[3]}});
+        }
 
         const bool uses_radius = e.shape == EmitterShape::Sphere ||
                                  e.shape == EmitterShape::SphereSurface ||
@@ -508,9 +525,19 @@ private:
                 r.key_location("half_extents"),
                 "'half_extents' has no effect on a '" + shape_name + "' emitter (it is for 'box')");
         }
-        if (e.rate == 0.0 && e.bursts.empty()) {
-            sink_.warning(r.table_location(),
-                          "this emitter emits nothing: give it a 'rate' > 0 or 'bursts'");
+        if (e.trigger == EmitterTrigger::Continuous) {
+            for (const std::string_view key : {"parent"sv, "count"sv, "inherit_velocity"sv}) {
+                if (r.has(key)) {
+                    sink_.warning(r.key_location(key),
+                                  "'" + std::string(key) +
+                                      "' has no effect on a continuous emitter (it is for "
+                                      "trigger 'death' and 'impact')");
+                }
+            }
+            if (e.rate == 0.0 && e.bursts.empty()) {
+                sink_.warning(r.table_location(),
+                              "this emitter emits nothing: give it a 'rate' > 0 or 'bursts'");
+            }
         }
     }
 
@@ -594,13 +621,11 @@ private:
     void check_whole_scene() {
         const WorldDesc& w = world();
         const SceneSource& src = scene_.source;
-        const std::uint32_t max_particles = w.settings.max_particles;
-        if (max_particles != 0 && max_particles < w.particles.size()) {
-            sink_.error(src.simulation.value("max_particles"),
-                        "'max_particles' = " + std::to_string(max_particles) +
-                            " is less than the " + std::to_string(w.particles.size()) +
-                            " explicit particles");
+        for (const DescError& e : validate(w)) {
+            if (!stands_for_a_failed_value(e.path))
+                sink_.error(locate(e.path), e.message);
         }
+        const std::uint32_t max_particles = w.settings.max_particles;
         for (std::size_t i = 0; i < w.emitters.size(); ++i) {
             const EmitterDesc& e = w.emitters[i];
             if (max_particles == 0 && e.rate > 0.0 && e.stop == kInfinity &&
@@ -636,9 +661,105 @@ private:
         }
     }
 
+    // --- From validate()'s paths back to the file ------------------------------------------
+
+    /// "emitters[0].bursts[2].time" -> section "emitters", item 0, key "bursts", element 2 (the
+    /// rest is not located more finely than its element).
+    struct FieldPath {
+        std::string section;
+        std::optional<std::size_t> item;
+        std::string key;
+        std::optional<std::size_t> element;
+    };
+
+    static FieldPath split(std::string_view path) {
+        FieldPath f;
+        std::size_t i = 0;
+        auto name = [&] {
+            const std::size_t end = std::min(path.find_first_of(".[", i), path.size());
+            std::string text(path.substr(i, end - i));
+            i = end;
+            return text;
+        };
+        auto subscript = [&]() -> std::optional<std::size_t> {
+            if (i >= path.size() || path[i] != '[')
+                return std::nullopt;
+            const std::size_t close = path.find(']', i);
+            if (close == std::string_view::npos)
+                return std::nullopt;
+            const std::size_t value = std::stoul(std::string(path.substr(i + 1, close - i - 1)));
+            i = close + 1;
+            return value;
+        };
+        f.section = name();
+        f.item = subscript();
+        if (i < path.size() && path[i] == '.') {
+            ++i;
+            f.key = name();
+            f.element = subscript();
+        }
+        return f;
+    }
+
+    /// Where the file wrote the field at `path`: its value, the element of an array value, or
+    /// the table when the file left the key out; unknown (printed as 1:1) for a value the
+    /// command line replaced.
+    Location locate(std::string_view path) const {
+        const FieldPath f = split(path);
+        const SceneSource& src = scene_.source;
+        const TableSource* table = nullptr;
+        if (f.section == "settings") {
+            if ((f.key == "dt" && options_.dt) || (f.key == "integrator" && options_.integrator) ||
+                (f.key == "seed" && options_.seed)) {
+                return Location{};
+            }
+            table = &src.simulation;
+        } else if (f.item) {
+            const std::vector<TableSource>* list = f.section == "particles"  ? &src.particles
+                                                   : f.section == "springs"  ? &src.springs
+                                                   : f.section == "forces"   ? &src.forces
+                                                   : f.section == "planes"   ? &src.planes
+                                                   : f.section == "emitters" ? &src.emitters
+                                                                             : nullptr;
+            if (list != nullptr && *f.item < list->size())
+                table = &(*list)[*f.item];
+        }
+        if (table == nullptr)
+            return Location{};
+        if (f.key.empty())
+            return table->table;
+        return f.element ? table->element(f.key, *f.element) : table->value(f.key);
+    }
+
+    /// True when the error is about a value the file gave wrong (a wrong type, a missing
+    /// required key): the field then holds its default, the read already reported the file's
+    /// mistake, and an error about the default would be noise. A spring's ends depend on more
+    /// than their own key: the other end, and the positions of both particles.
+    bool stands_for_a_failed_value(const std::string& path) const {
+        for (std::size_t i = 0; i <= path.size(); ++i) {
+            if ((i == path.size() || path[i] == '.' || path[i] == '[') &&
+                failed_.count(path.substr(0, i)) != 0) {
+                return true;
+            }
+        }
+        const FieldPath f = split(path);
+        if (f.section != "springs" || !f.item || !(f.key.empty() || f.key == "a" || f.key == "b"))
+            return false;
+        const std::string spring = item_path("springs", *f.item);
+        if (failed_.count(spring + ".a") != 0 || failed_.count(spring + ".b") != 0)
+            return true;
+        if (f.key.empty() && *f.item < scene_.world.springs.size()) {
+            const SpringDesc& s = scene_.world.springs[*f.item];
+            return failed_.count(item_path("particles", s.a) + ".position") != 0 ||
+                   failed_.count(item_path("particles", s.b) + ".position") != 0;
+        }
+        return false;
+    }
+
     DiagnosticSink& sink_;
     SceneDesc& scene_;
     const LoadOptions& options_;
+    std::set<std::string> failed_;  // "particles[2].position": keys whose read failed
 };
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "engine/scene/scene_writer.h"
+#include "gust/scene_writer.h"
 
 #include <initializer_list>
 #include <numbers>
@@ -10,6 +10,7 @@ namespace gust::scene {
 namespace {
 
 constexpr const char* kShapeNames[] = {"point", "sphere", "sphere_surface", "disc", "cone", "box"};
+constexpr const char* kTriggerNames[] = {"continuous", "death", "impact"};
 
 /// A TOML float: the shortest round-trip text, with ".0" where it would read as an integer.
 std::string number(double value) {
@@ -174,10 +175,32 @@ std::string format_scene(const SceneDesc& scene) {
         if (e.stop != kInfinity)
             w.key("stop", number(e.stop));
         w.key("speed", range(e.speed));
-        if (e.lifetime.max != kInfinity)
+        // Infinite ends are written as TOML's inf; both infinite is the default, left out.
+        if (e.lifetime.min != kInfinity || e.lifetime.max != kInfinity)
             w.key("lifetime", range(e.lifetime));
         w.key("mass", range(e.mass));
         w.key("charge", range(e.charge));
+        // A continuous emitter ignores parent, count and inherit_velocity: they are left out,
+        // so a written continuous emitter gives no "has no effect" warnings.
+        if (e.trigger != EmitterTrigger::Continuous) {
+            w.key("trigger", quoted(kTriggerNames[static_cast<int>(e.trigger)]));
+            if (e.parent)
+                w.key("parent", std::to_string(e.parent->value));
+            w.key("count", std::to_string(e.count));
+            w.key("inherit_velocity", number(e.inherit_velocity));
+        }
+        if (!e.path.empty()) {
+            std::string path(1, '[');
+            for (std::size_t i = 0; i < e.path.size(); ++i) {
+                const PathKey& k = e.path[i];
+                if (i > 0)
+                    path.append(", ");
+                path.append(list({number(k.time), number(k.position.x), number(k.position.y),
+                                  number(k.position.z)}));
+            }
+            path.push_back(']');
+            w.key("path", path);
+        }
     }
 
     const CameraDesc& c = scene.camera;

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/physics/step_plan.h"
 #include "engine/scene/toml_reader.h"
+#include "gust/step_plan.h"
 
 namespace gust::scene {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <optional>
 
-#include "engine/scene/diagnostic.h"
-#include "engine/scene/scene_desc.h"
+#include "gust/diagnostic.h"
+#include "gust/scene_desc.h"
 
 namespace gust::scene {
 

@@ -1,4 +1,4 @@
-#include "engine/scene/scene_desc.h"
+#include "gust/scene_desc.h"
 
 namespace gust::scene {
 
@@ -10,6 +10,14 @@ Location TableSource::key(std::string_view name) const {
 Location TableSource::value(std::string_view name) const {
     const auto it = keys.find(name);
     return it != keys.end() ? it->second.value : table;
+}
+
+Location TableSource::element(std::string_view name, std::size_t index) const {
+    const auto it = keys.find(name);
+    if (it == keys.end())
+        return table;
+    const std::vector<Location>& elements = it->second.elements;
+    return index < elements.size() ? elements[index] : it->second.value;
 }
 
 }  // namespace gust::scene

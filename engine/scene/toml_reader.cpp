@@ -1,7 +1,6 @@
 #include "engine/scene/toml_reader.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "engine/scene/closest_match.h"
@@ -38,26 +37,6 @@ std::vector<Diagnostic> DiagnosticSink::take_warnings() {
 
 // --- Helpers ----------------------------------------------------------------------------------
 
-bool Bound::contains(double v) const {
-    const bool above = lo_open ? v > lo : v >= lo;
-    const bool below = hi_open ? v < hi : v <= hi;
-    return above && below;
-}
-
-std::string Bound::describe() const {
-    const bool has_lo = std::isfinite(lo);
-    const bool has_hi = std::isfinite(hi);
-    if (has_lo && has_hi) {
-        return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
-               format_number(hi) + (hi_open ? ")" : "]");
-    }
-    if (has_lo)
-        return std::string(lo_open ? "> " : ">= ") + format_number(lo);
-    if (has_hi)
-        return std::string(hi_open ? "< " : "<= ") + format_number(hi);
-    return "finite";
-}
-
 Location location_of(const toml::source_region& region) {
     return Location{region.begin.line, region.begin.column};
 }
@@ -88,16 +67,6 @@ std::string describe_type(const toml::node& node) {
     return "nothing";
 }
 
-std::string format_number(double value) {
-    if (std::isnan(value))
-        return "nan";
-    if (std::isinf(value))
-        return value > 0 ? "inf" : "-inf";
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-    return std::string(buffer, result.ptr);
-}
-
 std::string quoted_list(std::span<const std::string_view> names) {
     std::string text;
     for (std::size_t i = 0; i < names.size(); ++i) {
@@ -110,19 +79,27 @@ std::string quoted_list(std::span<const std::string_view> names) {
     return text;
 }
 
+void record_source(const toml::table& table, TableSource& source) {
+    source.table = location_of(table.source());
+    for (auto&& [key, value] : table) {
+        TableSource::Key& k = source.keys[std::string(key.str())];
+        k = TableSource::Key{location_of(key.source()), location_of(value.source()), {}};
+        if (const toml::array* array = value.as_array()) {
+            for (const toml::node& element : *array)
+                k.elements.push_back(location_of(element.source()));
+        }
+    }
+}
+
 // --- TableReader ------------------------------------------------------------------------------
 
 TableReader::TableReader(DiagnosticSink& sink, const toml::table& table, std::string name,
-                         std::span<const std::string_view> keys, TableSource* source)
-    : sink_(sink), table_(table), name_(std::move(name)) {
+                         std::span<const std::string_view> keys, TableSource* source, Values values)
+    : sink_(sink), table_(table), name_(std::move(name)), values_(values) {
     if (source != nullptr)
-        source->table = table_location();
+        record_source(table_, *source);
     for (auto&& [key, value] : table_) {
         const std::string_view text = key.str();
-        if (source != nullptr) {
-            source->keys[std::string(text)] =
-                TableSource::Key{location_of(key.source()), location_of(value.source())};
-        }
         if (std::find(keys.begin(), keys.end(), text) != keys.end())
             continue;
         std::string message = "unknown key '" + std::string(text) + "' in " + name_;
@@ -133,6 +110,17 @@ TableReader::TableReader(DiagnosticSink& sink, const toml::table& table, std::st
         }
         sink_.error(location_of(key.source()), std::move(message));
     }
+}
+
+void TableReader::track_failures(std::set<std::string>* failed, std::string prefix) {
+    failed_ = failed;
+    prefix_ = std::move(prefix);
+}
+
+void TableReader::fail(std::string_view key, Location where, std::string message) {
+    if (failed_ != nullptr)
+        failed_->insert(prefix_ + "." + std::string(key));
+    sink_.error(where, std::move(message));
 }
 
 Location TableReader::key_location(std::string_view key) const {
@@ -151,36 +139,37 @@ Location TableReader::value_location(std::string_view key) const {
 bool TableReader::require(std::string_view key) {
     if (has(key))
         return true;
-    sink_.error(table_location(), "missing required key '" + std::string(key) + "' in " + name_);
+    fail(key, table_location(), "missing required key '" + std::string(key) + "' in " + name_);
     return false;
 }
 
-bool TableReader::read_number_node(const toml::node& node, const std::string& what, double& out) {
+bool TableReader::read_number_node(std::string_view key, const toml::node& node,
+                                   const std::string& what, double& out) {
     double value = 0.0;
     if (const auto* i = node.as_integer()) {
         value = static_cast<double>(i->get());
     } else if (const auto* f = node.as_floating_point()) {
         value = f->get();
     } else {
-        sink_.error(location_of(node.source()),
-                    "'" + what + "' must be a number, got " + describe_type(node));
+        fail(key, location_of(node.source()),
+             "'" + what + "' must be a number, got " + describe_type(node));
         return false;
     }
-    if (!std::isfinite(value)) {
-        sink_.error(location_of(node.source()),
-                    "'" + what + "' must be finite, got " + format_number(value));
+    if (values_ == Values::Checked && !std::isfinite(value)) {
+        fail(key, location_of(node.source()),
+             "'" + what + "' must be finite, got " + format_number(value));
         return false;
     }
     out = value;
     return true;
 }
 
-bool TableReader::check_bound(Location where, const std::string& what, double value,
-                              const Bound& bound) {
-    if (bound.contains(value))
+bool TableReader::check_bound(std::string_view key, Location where, const std::string& what,
+                              double value, const Bound& bound) {
+    if (values_ == Values::Raw || bound.contains(value))
         return true;
-    sink_.error(where,
-                "'" + what + "' must be " + bound.describe() + ", got " + format_number(value));
+    fail(key, where,
+         "'" + what + "' must be " + bound.describe() + ", got " + format_number(value));
     return false;
 }
 
@@ -190,11 +179,26 @@ bool TableReader::number(std::string_view key, double& out, const Bound& bound) 
         return false;
     const std::string what(key);
     double value = 0.0;
-    if (!read_number_node(*node, what, value))
+    if (!read_number_node(key, *node, what, value))
         return false;
-    if (!check_bound(location_of(node->source()), what, value, bound))
+    if (!check_bound(key, location_of(node->source()), what, value, bound))
         return false;
     out = value;
+    return true;
+}
+
+bool TableReader::check(std::string_view key, double value, const Bound& bound) {
+    const Location where = value_location(key);
+    const std::string what(key);
+    if (!std::isfinite(value)) {
+        fail(key, where, "'" + what + "' must be finite, got " + format_number(value));
+        return false;
+    }
+    if (!bound.contains(value)) {
+        fail(key, where,
+             "'" + what + "' must be " + bound.describe() + ", got " + format_number(value));
+        return false;
+    }
     return true;
 }
 
@@ -206,20 +210,25 @@ bool TableReader::integer(std::string_view key, std::uint64_t& out, std::uint64_
     const Location where = location_of(node->source());
     const auto* i = node->as_integer();
     if (i == nullptr) {
-        sink_.error(where,
-                    "'" + std::string(key) + "' must be an integer, got " + describe_type(*node));
+        fail(key, where,
+             "'" + std::string(key) + "' must be an integer, got " + describe_type(*node));
         return false;
     }
     const std::int64_t value = i->get();
     if (value < 0 || static_cast<std::uint64_t>(value) < lo ||
         static_cast<std::uint64_t>(value) > hi) {
         std::string message = "'" + std::string(key) + "' must be ";
-        if (hi == std::numeric_limits<std::uint64_t>::max()) {
+        // In a Raw table [lo, hi] is what the field's type holds, not a rule: say the side
+        // that was crossed.
+        const bool below = value < 0 || static_cast<std::uint64_t>(value) < lo;
+        if (hi == std::numeric_limits<std::uint64_t>::max() || (values_ == Values::Raw && below)) {
             message += ">= " + std::to_string(lo);
+        } else if (values_ == Values::Raw) {
+            message += "<= " + std::to_string(hi);
         } else {
             message += "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
         }
-        sink_.error(where, message + ", got " + std::to_string(value));
+        fail(key, where, message + ", got " + std::to_string(value));
         return false;
     }
     out = static_cast<std::uint64_t>(value);
@@ -232,9 +241,8 @@ bool TableReader::boolean(std::string_view key, bool& out) {
         return false;
     const auto* b = node->as_boolean();
     if (b == nullptr) {
-        sink_.error(
-            location_of(node->source()),
-            "'" + std::string(key) + "' must be true or false, got " + describe_type(*node));
+        fail(key, location_of(node->source()),
+             "'" + std::string(key) + "' must be true or false, got " + describe_type(*node));
         return false;
     }
     out = b->get();
@@ -247,8 +255,8 @@ bool TableReader::string(std::string_view key, std::string& out) {
         return false;
     const auto* s = node->as_string();
     if (s == nullptr) {
-        sink_.error(location_of(node->source()),
-                    "'" + std::string(key) + "' must be a string, got " + describe_type(*node));
+        fail(key, location_of(node->source()),
+             "'" + std::string(key) + "' must be a string, got " + describe_type(*node));
         return false;
     }
     out = s->get();
@@ -271,7 +279,7 @@ bool TableReader::choice(std::string_view key, std::span<const std::string_view>
         message += "; did you mean '" + std::string(*hint) + "'?";
     }
     message += " (valid: " + quoted_list(choices) + ")";
-    sink_.error(value_location(key), std::move(message));
+    fail(key, value_location(key), std::move(message));
     return false;
 }
 
@@ -283,11 +291,11 @@ bool TableReader::vec3(std::string_view key, Vec3d& out, bool nonzero,
     const Location where = location_of(node->source());
     const auto* array = node->as_array();
     if (array == nullptr || array->size() != 3) {
-        sink_.error(where,
-                    "'" + std::string(key) + "' must be an array of 3 numbers [x, y, z], got " +
-                        (array == nullptr ? describe_type(*node)
-                                          : std::to_string(array->size()) +
-                                                (array->size() == 1 ? " element" : " elements")));
+        fail(key, where,
+             "'" + std::string(key) + "' must be an array of 3 numbers [x, y, z], got " +
+                 (array == nullptr ? describe_type(*node)
+                                   : std::to_string(array->size()) +
+                                         (array->size() == 1 ? " element" : " elements")));
         return false;
     }
     double c[3] = {0.0, 0.0, 0.0};
@@ -295,14 +303,14 @@ bool TableReader::vec3(std::string_view key, Vec3d& out, bool nonzero,
     for (std::size_t i = 0; i < 3; ++i) {
         const std::string what = std::string(key) + "[" + std::to_string(i) + "]";
         const toml::node& element = *array->get(i);
-        ok = read_number_node(element, what, c[i]) &&
-             check_bound(location_of(element.source()), what, c[i], component_bound) && ok;
+        ok = read_number_node(key, element, what, c[i]) &&
+             check_bound(key, location_of(element.source()), what, c[i], component_bound) && ok;
     }
     if (!ok)
         return false;
     const Vec3d value{c[0], c[1], c[2]};
-    if (nonzero && value == Vec3d{}) {
-        sink_.error(where, "'" + std::string(key) + "' must not be the zero vector");
+    if (values_ == Values::Checked && nonzero && value == Vec3d{}) {
+        fail(key, where, "'" + std::string(key) + "' must not be the zero vector");
         return false;
     }
     out = value;
@@ -325,11 +333,11 @@ bool TableReader::pair(std::string_view key, double& first, double& second, cons
     }
     const auto* array = node->as_array();
     if (array == nullptr || array->size() != 2) {
-        sink_.error(location_of(node->source()),
-                    "'" + name + "' must be a number or an array " + std::string(form) + ", got " +
-                        (array == nullptr ? describe_type(*node)
-                                          : std::to_string(array->size()) +
-                                                (array->size() == 1 ? " element" : " elements")));
+        fail(key, location_of(node->source()),
+             "'" + name + "' must be a number or an array " + std::string(form) + ", got " +
+                 (array == nullptr ? describe_type(*node)
+                                   : std::to_string(array->size()) +
+                                         (array->size() == 1 ? " element" : " elements")));
         return false;
     }
     double v[2] = {0.0, 0.0};
@@ -337,8 +345,8 @@ bool TableReader::pair(std::string_view key, double& first, double& second, cons
     for (std::size_t i = 0; i < 2; ++i) {
         const std::string what = name + "[" + std::to_string(i) + "]";
         const toml::node& element = *array->get(i);
-        ok = read_number_node(element, what, v[i]) &&
-             check_bound(location_of(element.source()), what, v[i], bound) && ok;
+        ok = read_number_node(key, element, what, v[i]) &&
+             check_bound(key, location_of(element.source()), what, v[i], bound) && ok;
     }
     if (!ok)
         return false;
@@ -352,10 +360,10 @@ bool TableReader::range(std::string_view key, Range& out, const Bound& bound) {
     double hi = 0.0;
     if (!pair(key, lo, hi, bound, "[min, max]"))
         return false;
-    if (lo > hi) {
-        sink_.error(value_location(key), "'" + std::string(key) +
-                                             "' must be [min, max] with min <= max, got [" +
-                                             format_number(lo) + ", " + format_number(hi) + "]");
+    if (values_ == Values::Checked && lo > hi) {
+        fail(key, value_location(key),
+             "'" + std::string(key) + "' must be [min, max] with min <= max, got [" +
+                 format_number(lo) + ", " + format_number(hi) + "]");
         return false;
     }
     out = Range{lo, hi};
@@ -369,11 +377,11 @@ bool TableReader::color(std::string_view key, Rgba& out) {
     const Location where = location_of(node->source());
     const auto* array = node->as_array();
     if (array == nullptr || array->size() < 3 || array->size() > 4) {
-        sink_.error(where,
-                    "'" + std::string(key) + "' must be a colour [r, g, b] or [r, g, b, a], got " +
-                        (array == nullptr ? describe_type(*node)
-                                          : std::to_string(array->size()) +
-                                                (array->size() == 1 ? " element" : " elements")));
+        fail(key, where,
+             "'" + std::string(key) + "' must be a colour [r, g, b] or [r, g, b, a], got " +
+                 (array == nullptr ? describe_type(*node)
+                                   : std::to_string(array->size()) +
+                                         (array->size() == 1 ? " element" : " elements")));
         return false;
     }
     double c[4] = {0.0, 0.0, 0.0, 1.0};
@@ -381,8 +389,8 @@ bool TableReader::color(std::string_view key, Rgba& out) {
     for (std::size_t i = 0; i < array->size(); ++i) {
         const std::string what = std::string(key) + "[" + std::to_string(i) + "]";
         const toml::node& element = *array->get(i);
-        ok = read_number_node(element, what, c[i]) &&
-             check_bound(location_of(element.source()), what, c[i], kUnitInterval) && ok;
+        ok = read_number_node(key, element, what, c[i]) &&
+             check_bound(key, location_of(element.source()), what, c[i], kUnitInterval) && ok;
     }
     if (!ok)
         return false;
@@ -396,17 +404,16 @@ const toml::array* TableReader::table_array(std::string_view key) {
         return nullptr;
     const auto* array = node->as_array();
     if (array == nullptr) {
-        sink_.error(
-            location_of(node->source()),
-            "'" + std::string(key) + "' must be an array of tables, got " + describe_type(*node));
+        fail(key, location_of(node->source()),
+             "'" + std::string(key) + "' must be an array of tables, got " + describe_type(*node));
         return nullptr;
     }
     bool ok = true;
     for (const toml::node& element : *array) {
         if (!element.is_table()) {
-            sink_.error(location_of(element.source()), "each element of '" + std::string(key) +
-                                                           "' must be a table, got " +
-                                                           describe_type(element));
+            fail(key, location_of(element.source()),
+                 "each element of '" + std::string(key) + "' must be a table, got " +
+                     describe_type(element));
             ok = false;
         }
     }
@@ -421,10 +428,9 @@ bool TableReader::number_rows(std::string_view key, std::span<const Bound> colum
     const std::size_t width = columns.size();
     const auto* array = node->as_array();
     if (array == nullptr || array->empty()) {
-        sink_.error(location_of(node->source()),
-                    "'" + std::string(key) + "' must be a non-empty array of " +
-                        std::string(row_form) + " rows, got " +
-                        (array == nullptr ? describe_type(*node) : std::string("[]")));
+        fail(key, location_of(node->source()),
+             "'" + std::string(key) + "' must be a non-empty array of " + std::string(row_form) +
+                 " rows, got " + (array == nullptr ? describe_type(*node) : std::string("[]")));
         return false;
     }
     std::vector<std::vector<double>> rows;
@@ -434,12 +440,12 @@ bool TableReader::number_rows(std::string_view key, std::span<const Bound> colum
         const std::string row_name = std::string(key) + "[" + std::to_string(r) + "]";
         const auto* row = row_node.as_array();
         if (row == nullptr || row->size() != width) {
-            sink_.error(location_of(row_node.source()),
-                        "'" + row_name + "' must be an array " + std::string(row_form) + " of " +
-                            std::to_string(width) + " numbers, got " +
-                            (row == nullptr ? describe_type(row_node)
-                                            : std::to_string(row->size()) +
-                                                  (row->size() == 1 ? " element" : " elements")));
+            fail(key, location_of(row_node.source()),
+                 "'" + row_name + "' must be an array " + std::string(row_form) + " of " +
+                     std::to_string(width) + " numbers, got " +
+                     (row == nullptr ? describe_type(row_node)
+                                     : std::to_string(row->size()) +
+                                           (row->size() == 1 ? " element" : " elements")));
             ok = false;
             continue;
         }
@@ -447,8 +453,8 @@ bool TableReader::number_rows(std::string_view key, std::span<const Bound> colum
         for (std::size_t i = 0; i < width; ++i) {
             const std::string what = row_name + "[" + std::to_string(i) + "]";
             const toml::node& element = *row->get(i);
-            ok = read_number_node(element, what, values[i]) &&
-                 check_bound(location_of(element.source()), what, values[i], columns[i]) && ok;
+            ok = read_number_node(key, element, what, values[i]) &&
+                 check_bound(key, location_of(element.source()), what, values[i], columns[i]) && ok;
         }
         rows.push_back(std::move(values));
     }

@@ -1,24 +1,31 @@
-// Internal to gust::scene: typed, located, checked reads of TOML values into descriptions.
+// Internal to gust::scene: typed, located reads of TOML values into descriptions.
 //
-// A TableReader wraps one table of the file. When made, it records where every key is (into a
-// TableSource) and reports the keys it does not know, with a "did you mean" hint. Each read
-// checks the type, finiteness and bounds of one value and reports what is wrong at the value's
-// own line and column; it returns false (and leaves the output as it was) when the key is
-// absent or wrong, so parsing goes on and the file's other errors are reported too.
+// A TableReader wraps one table of the file. When made, it records where every key (and every
+// element of an array value) is, into a TableSource, and reports the keys it does not know,
+// with a "did you mean" hint. Each read checks the type and shape of one value and reports
+// what is wrong at the value's own line and column; it returns false (and leaves the output as
+// it was) when the key is absent or wrong, so parsing goes on and the file's other errors are
+// reported too.
+//
+// Values::Checked readers (camera, render) also check finiteness and bounds. Values::Raw
+// readers (the physics tables) do not: gust::validate checks the WorldDesc, and the loader maps
+// its errors back to the file, so the physics rules live in one place.
 #pragma once
 
 #include <toml++/toml.h>
 #include <cstdint>
 #include <limits>
+#include <set>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/world_desc.h"
-#include "engine/scene/diagnostic.h"
-#include "engine/scene/scene_desc.h"
+#include "engine/physics/validate_rules.h"
+#include "gust/diagnostic.h"
+#include "gust/scene_desc.h"
+#include "gust/vec3.h"
+#include "gust/world_desc.h"
 
 namespace gust::scene {
 
@@ -42,27 +49,21 @@ private:
     std::vector<Diagnostic> warnings_;
 };
 
-/// An interval a number must lie in; prints as "> 0", ">= 0", "in [0, 1]", ...
-struct Bound {
-    double lo = -std::numeric_limits<double>::infinity();
-    double hi = std::numeric_limits<double>::infinity();
-    bool lo_open = false;
-    bool hi_open = false;
-
-    bool contains(double v) const;
-    std::string describe() const;
-};
-
-inline constexpr Bound kAnyNumber{};
-inline constexpr Bound kPositive{0.0, std::numeric_limits<double>::infinity(), true, false};
-inline constexpr Bound kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
-inline constexpr Bound kUnitInterval{0.0, 1.0, false, false};
+/// The physics' intervals (engine/physics/validate_rules.h), for the values that are not
+/// physics (camera, look, duration): one way to state and print a bound.
+using gust::detail::Bound;
+using gust::detail::format_number;
+using gust::detail::kAnyNumber;
+using gust::detail::kNonNegative;
+using gust::detail::kPositive;
+using gust::detail::kUnitInterval;
 
 Location location_of(const toml::source_region& region);
 /// "a string", "an integer", "a floating-point number", ...
 std::string describe_type(const toml::node& node);
-/// The shortest decimal text that reads back as `value`.
-std::string format_number(double value);
+/// Records where `table`, each of its keys and values, and each element of its array values
+/// are.
+void record_source(const toml::table& table, TableSource& source);
 /// 'a', 'b' or 'c' (for "valid ones are" lists).
 std::string quoted_list(std::span<const std::string_view> names);
 
@@ -70,8 +71,20 @@ class TableReader {
 public:
     /// `name` is how messages call the table ("[simulation]", "[[particles]]").
     /// `keys` lists the keys it may hold. `source` may be null (tables that are not recorded).
+    enum class Values {
+        Checked,  // numbers finite and within the bounds the reads are given
+        Raw,      // any number, NaN and infinities included; bounds, non-zero and
+                  // min <= max are left to gust::validate
+    };
+
     TableReader(DiagnosticSink& sink, const toml::table& table, std::string name,
-                std::span<const std::string_view> keys, TableSource* source);
+                std::span<const std::string_view> keys, TableSource* source,
+                Values values = Values::Checked);
+
+    /// Every key this reader reports an error about (a wrong type or shape, missing) is added to
+    /// `failed` as prefix + "." + key, so that the loader can tell a value the file did not
+    /// give from one it gave wrong.
+    void track_failures(std::set<std::string>* failed, std::string prefix);
 
     const toml::table& table() const { return table_; }
     Location table_location() const { return location_of(table_.source()); }
@@ -85,7 +98,10 @@ public:
     bool require(std::string_view key);
 
     bool number(std::string_view key, double& out, const Bound& bound = kAnyNumber);
-    /// An integer (not a float) in [lo, hi].
+    /// Reports a non-finite `value`, or one outside `bound`, at the value of `key`, as a
+    /// Checked read would: for a value that is not physics in a Raw table.
+    bool check(std::string_view key, double value, const Bound& bound);
+    /// An integer (not a float) in [lo, hi] (in a Raw table: the range of the field's type).
     bool integer(std::string_view key, std::uint64_t& out, std::uint64_t lo, std::uint64_t hi);
     bool boolean(std::string_view key, bool& out);
     bool string(std::string_view key, std::string& out);
@@ -93,14 +109,14 @@ public:
     /// the thing in the message ("unknown force type 'x'"); empty: the key.
     bool choice(std::string_view key, std::span<const std::string_view> choices, std::size_t& out,
                 std::string_view noun = {});
-    /// [x, y, z]; with `nonzero`, the zero vector is an error too.
+    /// [x, y, z]; with `nonzero`, the zero vector is an error too (Checked only).
     bool vec3(std::string_view key, Vec3d& out, bool nonzero = false,
               const Bound& component_bound = kAnyNumber);
     /// A number (both the same) or an array of two, both in `bound`; `form` shows the array in
     /// messages ("[start, end]").
     bool pair(std::string_view key, double& first, double& second, const Bound& bound,
               std::string_view form);
-    /// A number (min = max) or [min, max] with min <= max, both in `bound`.
+    /// A number (min = max) or [min, max] with min <= max (Checked only), both in `bound`.
     bool range(std::string_view key, Range& out, const Bound& bound);
     /// [r, g, b] or [r, g, b, a], each in [0, 1]; a defaults to 1.
     bool color(std::string_view key, Rgba& out);
@@ -115,12 +131,19 @@ public:
     const std::string& name() const { return name_; }
 
 private:
-    bool read_number_node(const toml::node& node, const std::string& what, double& out);
-    bool check_bound(Location where, const std::string& what, double value, const Bound& bound);
+    /// Reports an error about `key` and records the key as failed.
+    void fail(std::string_view key, Location where, std::string message);
+    bool read_number_node(std::string_view key, const toml::node& node, const std::string& what,
+                          double& out);
+    bool check_bound(std::string_view key, Location where, const std::string& what, double value,
+                     const Bound& bound);
 
     DiagnosticSink& sink_;
     const toml::table& table_;
     std::string name_;
+    Values values_;
+    std::set<std::string>* failed_ = nullptr;
+    std::string prefix_;
 };
 
 }  // namespace gust::scene

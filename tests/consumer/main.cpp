@@ -1,14 +1,18 @@
 // Drops a ball for one second of simulated time and prints where it is.
 #include <cstdio>
-
-#include "engine/physics/world.h"
+#include <gust/physics.h>
 
 int main() {
     gust::WorldDesc desc;
     desc.settings.dt = 1.0 / 100.0;
     desc.forces.push_back(gust::GravityDesc{{0.0, -10.0, 0.0}});
     desc.particles.push_back({.position = {0.0, 10.0, 0.0}});
-    gust::World<double> world(desc);
+    auto made = gust::World<double>::create(desc);
+    if (!made.ok()) {
+        std::fputs(gust::format_errors(made.errors()).c_str(), stderr);
+        return 1;
+    }
+    gust::World<double> world = std::move(made).value();
     for (int i = 0; i < 100; ++i) {
         if (world.step() != gust::StepStatus::Ok) return 1;
     }

@@ -1,4 +1,4 @@
-#include "engine/core/fixed_step_loop.h"
+#include "gust/fixed_step_loop.h"
 
 #include <catch2/catch.hpp>
 

@@ -17,7 +17,7 @@ using namespace gust::test;
 template <typename T>
 void check_scene(const std::string& name) {
     const scene::SceneDesc sc = load_demo(name);
-    World<T> world(sc.world);
+    World<T> world = World<T>::create(sc.world).value();
     step_to(world, kSnapshotStep);
     const std::vector<std::uint8_t> snapshot = world.save_state();
     const std::uint64_t hash_at_snapshot = world.state_hash();
@@ -25,7 +25,7 @@ void check_scene(const std::string& name) {
     const std::uint64_t uninterrupted = world.state_hash();
     check_committed_hash(name, precision_name<T>(), kCommittedSteps, uninterrupted);
 
-    World<T> restored(sc.world);
+    World<T> restored = World<T>::create(sc.world).value();
     REQUIRE(restored.load_state(snapshot));
     CHECK(restored.steps() == kSnapshotStep);
     CHECK(hex64(restored.state_hash()) == hex64(hash_at_snapshot));
@@ -68,7 +68,7 @@ TEMPLATE_TEST_CASE("every demo reaches its committed state hash at step 480", "[
                    float, double) {
     for (const std::string name : {"aurora", "box", "cloth", "fountain", "tornado"}) {
         SECTION(name) {
-            World<TestType> world(load_demo(name).world);
+            World<TestType> world = World<TestType>::create(load_demo(name).world).value();
             step_to(world, kShortSteps);
             check_committed_hash(name, precision_name<TestType>(), kShortSteps, world.state_hash());
         }
@@ -78,18 +78,18 @@ TEMPLATE_TEST_CASE("every demo reaches its committed state hash at step 480", "[
 // load_state checks precision, capacity and emitter count; the fountain and the box differ in
 // capacity. (A scene that matches in all three is not told apart: docs/determinism.md.)
 TEST_CASE("a snapshot of one scene is refused by a world of another", "[determinism]") {
-    const World<double> fountain(load_demo("fountain").world);
-    World<double> box(load_demo("box").world);
+    const World<double> fountain = World<double>::create(load_demo("fountain").world).value();
+    World<double> box = World<double>::create(load_demo("box").world).value();
     const std::uint64_t before = box.state_hash();
     CHECK_FALSE(box.load_state(fountain.save_state()));
     CHECK(box.state_hash() == before);
-    World<float> fountain_float(load_demo("fountain").world);
+    World<float> fountain_float = World<float>::create(load_demo("fountain").world).value();
     CHECK_FALSE(fountain_float.load_state(fountain.save_state()));
 }
 
 TEST_CASE("a truncated snapshot is refused and leaves the world as it was", "[determinism]") {
     const scene::SceneDesc sc = load_demo("fountain");
-    World<double> world(sc.world);
+    World<double> world = World<double>::create(sc.world).value();
     step_to(world, 240);
     std::vector<std::uint8_t> snapshot = world.save_state();
     step_to(world, 250);

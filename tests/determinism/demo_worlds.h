@@ -9,8 +9,8 @@
 #include <map>
 #include <string>
 
-#include "engine/physics/world.h"
-#include "engine/scene/scene_loader.h"
+#include "gust/world.h"
+#include "gust/scene_loader.h"
 #include "tests/determinism/approved_file.h"
 
 namespace gust::test {

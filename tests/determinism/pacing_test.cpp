@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "engine/core/fixed_step_loop.h"
+#include "gust/fixed_step_loop.h"
 #include "engine/core/hash.h"
 #include "tests/determinism/demo_worlds.h"
 
@@ -58,21 +58,21 @@ void check_pacing(const std::string& name) {
     constexpr std::uint64_t kSteps = 480;  // 2 s at dt = 1/240 s
     const scene::SceneDesc sc = load_demo(name);
 
-    World<T> plain(sc.world);
+    World<T> plain = World<T>::create(sc.world).value();
     step_to(plain, kSteps);
     const std::uint64_t expected = plain.state_hash();
 
     {
         // Offline at 144 frames/s: 5/3 steps a frame, so frames run 1 or 2 steps. (Every frame
         // rate through `gust run` itself: render_rate_test.cpp.)
-        World<T> world(sc.world);
+        World<T> world = World<T>::create(sc.world).value();
         FixedStepLoop loop(loop_settings(sc.world.settings, Rational::make(1, 144)));
         run_frames(world, kSteps, [&] { return loop.advance_frame(); });
         INFO("offline at 144 frames/s");
         CHECK(hex64(world.state_hash()) == hex64(expected));
     }
 
-    World<T> world(sc.world);
+    World<T> world = World<T>::create(sc.world).value();
     FixedStepLoop loop(loop_settings(sc.world.settings, Rational::make(1, 60)));
     JitterClock clock(42);
     run_frames(world, kSteps, [&] {

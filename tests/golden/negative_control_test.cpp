@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <map>
 
-#include "engine/scene/scene_loader.h"
+#include "gust/scene_loader.h"
 #include "game/particle_view.h"
 #include "tests/golden/golden_support.h"
 #include "tests/golden/scene_painter.h"
@@ -97,7 +97,7 @@ OnePercentRemoved render_one_percent_removed(const std::string& scene) {
         scene::load_scene(GUST_SOURCE_DIR "/assets/scenes/" + scene + ".toml");
     REQUIRE(loaded);
     const scene::SceneDesc& sc = *loaded.scene;
-    World<double> world(sc.world);
+    World<double> world = World<double>::create(sc.world).value();
     game::ParticleView<double> view(sc.look);
     const std::uint64_t steps = std::uint64_t(kGoldenFrame) * 240 / kGoldenFps;
     while (world.steps() < steps) {

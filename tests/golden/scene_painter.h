@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/physics/world.h"
+#include "gust/world.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/renderer.h"
-#include "engine/scene/scene_desc.h"
+#include "gust/scene_desc.h"
 #include "game/particle_view.h"
 
 namespace gust::test {

@@ -12,3 +12,12 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build -G ${GENERATOR}
     "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
+# Only the public headers are installed, under include/gust/: nothing internal, no engine/ tree.
+foreach(internal gust/world_impl.h gust/plane_collision.h gust/toml_reader.h gust/hash.h engine gust/engine)
+  if(EXISTS ${prefix}/include/${internal})
+    message(FATAL_ERROR "internal header installed: ${prefix}/include/${internal}")
+  endif()
+endforeach()
+if(NOT EXISTS ${prefix}/include/gust/physics.h)
+  message(FATAL_ERROR "public header missing: ${prefix}/include/gust/physics.h")
+endif()

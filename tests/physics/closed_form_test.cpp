@@ -40,7 +40,7 @@ TEMPLATE_TEST_CASE("a projectile with gravity and linear drag follows the closed
         d.particles.push_back({x0, v0, m, 0.0, false});
         d.forces.push_back(GravityDesc{g});
         d.forces.push_back(DragDesc{k});
-        World<TestType> world(d);
+        World<TestType> world = World<TestType>::create(d).value();
         if (c.integ == Integrator::Auto)
             REQUIRE(world.plan().integrator == Integrator::Verlet);
         double worst = 0.0;
@@ -78,7 +78,7 @@ TEST_CASE("a damped spring between unequal masses oscillates about its moving ce
         d.particles.push_back({x1, v1, m1, 0.0, false});
         d.particles.push_back({x2, v2, m2, 0.0, false});
         d.springs.push_back({0, 1, k, kd, rest});
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         double worst = 0.0;
         const int steps = int(std::lround(3.0 / dt));
         for (int step = 1; step <= steps; ++step) {
@@ -115,7 +115,7 @@ TEST_CASE("a charge gyrates on the closed-form helix under boris and verlet",
     const double dt = wh / omega;
     const int steps = int(std::lround(periods * 2.0 * std::numbers::pi / wh));
     for (Integrator integ : {Integrator::Boris, Integrator::Verlet}) {
-        World<double> world(gyration_desc(sol, m, q, dt, integ));
+        World<double> world = World<double>::create(gyration_desc(sol, m, q, dt, integ)).value();
         double worst = 0.0, worst_axial = 0.0, worst_speed = 0.0;
         for (int step = 1; step <= steps; ++step) {
             REQUIRE(world.step() == StepStatus::Ok);

@@ -50,7 +50,7 @@ TEST_CASE("energy reports kinetic, gravitational and spring energy", "[diagnosti
     WorldDesc d = o.desc();
     d.forces.push_back(GravityDesc{{0, -kG, 0}});
     d.particles[1].position.y = 3.0;
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     const Energy e = world.energy();
     CHECK(e.kinetic == Approx(0.5 * 2.0 * 1.5 * 1.5));
     const double stretched = std::sqrt(1.25 * 1.25 + 9.0) - 1.0;
@@ -68,7 +68,7 @@ TEST_CASE("a blow-up stops with NonFinite, naming the step, the particle id and 
     WorldDesc d = o.desc();
     d.particles.insert(d.particles.begin(), {{5, 5, 5}, {}, 1.0, 0.0, false});  // a bystander
     d.springs[0] = {2, 1, 100.0, 0.0, 1.0};
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     StepStatus status = StepStatus::Ok;
     std::uint64_t last_ok = 0;
     Vec3d last_x;
@@ -103,12 +103,13 @@ TEST_CASE("a blow-up stops with NonFinite, naming the step, the particle id and 
 
 TEST_CASE("a non-finite velocity is reported as such", "[diagnostics]") {
     WorldDesc d;
-    d.settings.dt = 0.1;
+    d.settings.dt = 10.0;
     d.particles.push_back({{0, 0, 0}, {0, 0, 1e300}, 1.0, 0.0, false});
     d.particles.push_back({{0, 0, 0}, {0, 0, 0}, 1.0, 0.0, false});
-    d.forces.push_back(DragDesc{-1e10});  // anti-drag: v grows by 1e9 a step
+    // v1 = v0 + h a overflows; x1 = x0 + h v0 = 1e301 does not.
+    d.forces.push_back(GravityDesc{{0.0, 0.0, 1e308}});
     d.settings.integrator = Integrator::Euler;
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     StepStatus status = StepStatus::Ok;
     while (status == StepStatus::Ok && world.steps() < 10)
         status = world.step();
@@ -125,8 +126,8 @@ TEMPLATE_TEST_CASE("a snapshot at step 5000 resumes to the same hash at 10000 as
                              Integrator::Rk4, Integrator::ImplicitEuler}) {
         INFO(name_of(integ));
         const WorldDesc d = busy_scene(integ);
-        World<TestType> whole(d);
-        World<TestType> first(d);
+        World<TestType> whole = World<TestType>::create(d).value();
+        World<TestType> first = World<TestType>::create(d).value();
         for (int k = 0; k < 5000; ++k) {
             const StepStatus s1 = whole.step(), s2 = first.step();
             REQUIRE(s1 != StepStatus::NonFinite);
@@ -134,7 +135,7 @@ TEMPLATE_TEST_CASE("a snapshot at step 5000 resumes to the same hash at 10000 as
         }
         REQUIRE(whole.state_hash() == first.state_hash());
         const std::vector<std::uint8_t> snapshot = first.save_state();
-        World<TestType> resumed(d);
+        World<TestType> resumed = World<TestType>::create(d).value();
         REQUIRE(resumed.load_state(snapshot));
         CHECK(resumed.state_hash() == whole.state_hash());
         CHECK(resumed.steps() == 5000);
@@ -152,20 +153,20 @@ TEMPLATE_TEST_CASE("a snapshot at step 5000 resumes to the same hash at 10000 as
 TEST_CASE("load_state refuses bytes from another scene, scalar type or a truncated file",
           "[diagnostics][snapshot]") {
     const FpTrapGuard traps;
-    World<double> a(busy_scene(Integrator::Auto));
+    World<double> a = World<double>::create(busy_scene(Integrator::Auto)).value();
     run_ok(a, 100);
     std::vector<std::uint8_t> bytes = a.save_state();
-    World<double> b(busy_scene(Integrator::Auto));
+    World<double> b = World<double>::create(busy_scene(Integrator::Auto)).value();
     const std::uint64_t fresh = b.state_hash();
     std::vector<std::uint8_t> cut(bytes.begin(), bytes.end() - 3);
     CHECK_FALSE(b.load_state(cut));
     CHECK(b.state_hash() == fresh);  // untouched
-    World<float> f(busy_scene(Integrator::Auto));
+    World<float> f = World<float>::create(busy_scene(Integrator::Auto)).value();
     CHECK_FALSE(f.load_state(bytes));
     WorldDesc other = busy_scene(Integrator::Auto);
     other.emitters.push_back(EmitterDesc{});
     other.settings.max_particles = 2000;
-    World<double> c(other);
+    World<double> c = World<double>::create(other).value();
     CHECK_FALSE(c.load_state(bytes));
     CHECK(b.load_state(bytes));
     CHECK(b.state_hash() == a.state_hash());
@@ -174,12 +175,13 @@ TEST_CASE("load_state refuses bytes from another scene, scalar type or a truncat
 TEST_CASE("the same scene and seed give the same hash, another seed another", "[diagnostics]") {
     const FpTrapGuard traps;
     WorldDesc d = busy_scene(Integrator::Auto);
-    World<double> a(d), b(d);
+    World<double> a = World<double>::create(d).value();
+    World<double> b = World<double>::create(d).value();
     run_ok(a, 600);
     run_ok(b, 600);
     CHECK(a.state_hash() == b.state_hash());
     d.settings.seed = 99;
-    World<double> c(d);
+    World<double> c = World<double>::create(d).value();
     run_ok(c, 600);
     CHECK(c.state_hash() != a.state_hash());
 }
@@ -192,7 +194,7 @@ TEST_CASE("denormals are flushed to zero inside the step and only there", "[diag
     d.settings.dt = 0.1;
     d.particles.push_back({{0, 0, 0}, {tiny, 0, 0}, 1.0, 0.0, false});
     d.forces.push_back(DragDesc{0.5});
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     REQUIRE(world.step() == StepStatus::Ok);
     // With denormals as zero the velocity reads as 0 and every product with it is 0.
     CHECK(velocity_of(world, 0).x == 0.0);

@@ -35,7 +35,7 @@ TEST_CASE("a continuous emitter releases exactly floor(rate * t) particles after
                          Case{5000, 1, 60}}) {
         EmitterDesc e;
         e.rate = double(c.rate_num) / double(c.rate_den);
-        World<double> world(emitter_world(e, 1.0 / double(c.fps), 100000));
+        World<double> world = World<double>::create(emitter_world(e, 1.0 / double(c.fps), 100000)).value();
         INFO("rate " << e.rate << " at " << c.fps << " steps/s");
         for (std::uint64_t k = 1; k <= 20000 && world.size() < 90000; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);
@@ -56,7 +56,7 @@ TEST_CASE("bursts fire once in the step containing their time, emission windows 
     e.stop = 1.5;
     e.bursts = {{0.0, 7}, {0.25, 3}, {1.0, 11}, {2.0, 5}};
     const double dt = 0.01;
-    World<double> world(emitter_world(e, dt, 1000));
+    World<double> world = World<double>::create(emitter_world(e, dt, 1000)).value();
     for (int k = 1; k <= 300; ++k) {
         REQUIRE(world.step() == StepStatus::Ok);
         // Step k covers [ (k-1) dt, k dt ): bursts with time < k dt have fired.
@@ -125,8 +125,8 @@ TEST_CASE("the k-th emitted particle is the same whatever the step size", "[emit
     e.rate = 120.0;
     e.mass = {0.5, 2.0};
     std::map<std::uint32_t, Vec3d> at60, at240;
-    World<double> coarse(emitter_world(e, 1.0 / 60.0, 1000));
-    World<double> fine(emitter_world(e, 1.0 / 240.0, 1000));
+    World<double> coarse = World<double>::create(emitter_world(e, 1.0 / 60.0, 1000)).value();
+    World<double> fine = World<double>::create(emitter_world(e, 1.0 / 240.0, 1000)).value();
     run_ok(coarse, 60);
     run_ok(fine, 240);
     REQUIRE(coarse.size() == 120);
@@ -243,31 +243,36 @@ TEMPLATE_TEST_CASE("particles die at the end of their life, swap-removed with id
     e.lifetime = {0.1, 0.6};
     e.speed = {1.0, 1.0};
     const double dt = 0.01;
-    World<TestType> world(emitter_world(e, dt));
+    World<TestType> world = World<TestType>::create(emitter_world(e, dt)).value();
     REQUIRE(world.plan().needs_age);
-    std::map<std::uint32_t, std::uint64_t> born;  // id -> step at which it appeared
-    std::set<std::uint32_t> alive, dead;
+    // Particle j is due when the rate clock reaches (j + 1) / rate: born inside a step, it is
+    // that much younger than the step's end (emitter.h, rate_release_clock).
+    auto born_at = [&](std::uint32_t id) { return rate_release_clock(e, id); };
+    std::set<std::uint32_t> seen, alive, dead;
     for (std::uint64_t k = 1; k <= 400; ++k) {
         if (world.step() != StepStatus::Ok)
             FAIL("step " << k << " was not Ok");
         std::set<std::uint32_t> now;
         const ParticleStore<TestType>& s = world.particles();
+        const double t = double(k) * dt;
         for (std::size_t i = 0; i < s.size(); ++i) {
             now.insert(s.id[i]);
-            born.emplace(s.id[i], k);
+            seen.insert(s.id[i]);
             // The age is the time since birth, the particle's own lifetime from its index.
             const Emission em = sample_emission(e, 42, 0, s.id[i]);
             REQUIRE(s.lifetime[i] == TestType(em.lifetime));
-            REQUIRE(double(s.age[i]) == Approx(double(k - born[s.id[i]] + 1) * dt).epsilon(1e-6));
+            REQUIRE(born_at(s.id[i]) <= t);
+            REQUIRE(born_at(s.id[i]) > t - double(k) * dt);
+            REQUIRE(double(s.age[i]) == Approx(t - born_at(s.id[i])).margin(1e-6));
         }
         REQUIRE(now.size() == s.size());  // ids unique
         for (std::uint32_t id : alive) {
             if (now.count(id) == 0) {
-                // It died in step k: its life ended in (k - 1) dt .. k dt after the step of birth.
-                const double lived = double(k - born[id] + 1) * dt;
+                // It died in step k: its life ended in the step, (t - dt, t] after its birth.
+                const double lived = t - born_at(id);
                 const double life = double(TestType(sample_emission(e, 42, 0, id).lifetime));
-                INFO("id " << id << " born in step " << born[id] << " died in step " << k);
-                REQUIRE(lived >= life * (1 - 1e-6));
+                INFO("id " << id << " died in step " << k);
+                REQUIRE(lived >= life * (1 - 1e-6) - 1e-6);
                 REQUIRE(lived - dt < life * (1 + 1e-6));
                 dead.insert(id);
             }
@@ -278,8 +283,8 @@ TEMPLATE_TEST_CASE("particles die at the end of their life, swap-removed with id
     }
     CHECK(dead.size() > 100);
     // Ids are handed out in spawn order.
-    CHECK(born.size() == 200);
-    CHECK(born.rbegin()->first == 199);
+    CHECK(seen.size() == 200);
+    CHECK(*seen.rbegin() == 199);
 }
 
 TEST_CASE("the default capacity holds a steady emitter with finite lifetimes", "[emitter]") {
@@ -288,7 +293,7 @@ TEST_CASE("the default capacity holds a steady emitter with finite lifetimes", "
         EmitterDesc e;
         e.rate = 100.0;
         e.lifetime = {1.0, 1.0};
-        World<double> world(emitter_world(e, dt));
+        World<double> world = World<double>::create(emitter_world(e, dt)).value();
         INFO("dt " << dt << ", capacity " << world.plan().capacity);
         for (int k = 0; k < int(5.0 / dt); ++k)
             REQUIRE(world.step() == StepStatus::Ok);
@@ -301,7 +306,7 @@ TEST_CASE("a full capacity is reported and counted, not a crash", "[emitter]") {
     EmitterDesc e;
     e.rate = 600.0;  // 10 a step at 60 Hz
     e.lifetime = {0.5, 0.5};
-    World<double> world(emitter_world(e, 1.0 / 60.0, 25));
+    World<double> world = World<double>::create(emitter_world(e, 1.0 / 60.0, 25)).value();
     REQUIRE(world.plan().capacity == 25);
     REQUIRE(world.step() == StepStatus::Ok);               // 10
     REQUIRE(world.step() == StepStatus::Ok);               // 20

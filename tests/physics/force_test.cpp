@@ -40,7 +40,7 @@ TEST_CASE("gravity, drag, magnetic and attractor forces follow their laws", "[fo
     d.forces.push_back(MagneticDesc{{0.2, -0.1, 1.5}});
     const AttractorDesc attractor{{1.0, 1.0, -1.0}, 2.5, 0.3};
     d.forces.push_back(attractor);
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     const Vec3d to = attractor.center - x;
     const double s = dot(to, to) + attractor.softening * attractor.softening;
     const Vec3d f = m * Vec3d{0.1, 1.0 - kG, 0.2} - 0.3 * v + q * cross(v, Vec3d{0.2, -0.1, 1.5}) +
@@ -65,7 +65,7 @@ TEST_CASE("a vortex relaxes particles towards a swirl of angular speed magnitude
         const Vec3d v{0.2, 0.1, -0.3};
         WorldDesc d = single(x, v, 2.0, 0.0);
         d.forces.push_back(vortex);
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         // A relaxation towards the air velocity: f / m = coupling (u(x) - v).
         CHECK(near(acceleration(world, 0), vortex.coupling * (air(x) - v), 1e-14));
     }
@@ -76,7 +76,7 @@ TEST_CASE("a vortex relaxes particles towards a swirl of angular speed magnitude
     // On the axis, R = 0: the softened law is finite, and the air is still.
     WorldDesc d = single(vortex.center + Vec3d{0, 4, 0}, {}, 1.0, 0.0);
     d.forces.push_back(vortex);
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     const Vec3d a = acceleration(world, 0);
     CHECK(is_finite(a));
     CHECK(length(a) == 0.0);
@@ -85,7 +85,7 @@ TEST_CASE("a vortex relaxes particles towards a swirl of angular speed magnitude
     const double radius = off.x - vortex.center.x;  // 1e-9 as rounded
     WorldDesc d2 = single(off, {}, 1.0, 0.0);
     d2.forces.push_back(vortex);
-    World<double> w2(d2);
+    World<double> w2 = World<double>::create(d2).value();
     CHECK(length(acceleration(w2, 0)) <= vortex.coupling * vortex.magnitude * radius /
                                              std::pow(vortex.core_radius, 1.5) * (1 + 1e-12));
 }
@@ -100,7 +100,7 @@ TEST_CASE("a tornado adds lift along its axis and inflow towards it", "[forces]"
     const Vec3d x{1.5, 2.0, -2.0}, v{0.3, 0.0, 0.1};
     WorldDesc d = single(x, v, 1.0, 0.0);
     d.forces.push_back(t);
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     const Vec3d r{1.5, 0.0, -2.0};
     const double radius = length(r);  // 2.5
     const double w = 1.0 / std::sqrt(radius * radius + 0.01);
@@ -112,7 +112,7 @@ TEST_CASE("a tornado adds lift along its axis and inflow towards it", "[forces]"
     // On the axis: finite, pure lift.
     WorldDesc d2 = single({0, 5, 0}, {}, 1.0, 0.0);
     d2.forces.push_back(t);
-    World<double> w2(d2);
+    World<double> w2 = World<double>::create(d2).value();
     CHECK(near(acceleration(w2, 0), Vec3d{0, 1.2 * t.lift, 0}, 1e-15));
 }
 
@@ -124,7 +124,7 @@ TEST_CASE("the damped spring follows the course notes' force law", "[forces]") {
     d.particles.push_back({xa, va, 0.5, 0.0, false});
     d.particles.push_back({xb, vb, 2.0, 0.0, false});
     d.springs.push_back({0, 1, 35.0, 1.5, 0.8});
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     // f_a = -[k_s (|dx| - r) + k_d (dv . dx) / |dx|] dx / |dx|, f_b = -f_a.
     const Vec3d dx = xa - xb, dv = va - vb;
     const double len = length(dx);
@@ -195,7 +195,7 @@ TEST_CASE(
     d.forces.push_back(GravityDesc{{0, -kG, 0}});
     d.forces.push_back(DragDesc{c});
     d.settings.cg_tolerance = 1e-14;
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
 
     // Assemble the 9x9 system of the free particles 1..3 (pinned rows and columns dropped):
     // K = df/dx and D = df/dv as dense matrices, then A = M - h D - h^2 K, b = h (f0 + h K v0).
@@ -291,7 +291,7 @@ TEST_CASE("implicit euler hangs a stiff chain from a pinned particle at its stat
             {{0, -rest * double(i), 0}, {}, i == 0 ? 1.0 : masses[i], 0.0, i == 0});
     for (std::uint32_t i = 0; i + 1 < masses.size(); ++i)
         d.springs.push_back({i, i + 1, k, 5.0, rest});
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     REQUIRE(world.plan().integrator == Integrator::ImplicitEuler);
     run_ok(world, 3000);
     double y = 0.0;

@@ -84,7 +84,7 @@ TEMPLATE_TEST_CASE("constant acceleration follows each scheme's recurrence with 
         // Masses whose m g / m rounds away from g: the kernel must not go through the mass.
         d.particles.push_back({{0.0, 10.0, 0.0}, {1.0, 2.0, -3.0}, 0.3, 0.0, false});
         d.particles.push_back({{1.0, -4.0, 2.0}, {-0.7, 0.2, 0.9}, 7.1, 0.0, false});
-        World<TestType> world(d);
+        World<TestType> world = World<TestType>::create(d).value();
         REQUIRE(world.plan().constant_acceleration);
         const TestType h = TestType(d.settings.dt), hh = h / TestType(2);
         const V ga(g);
@@ -129,7 +129,8 @@ TEMPLATE_TEST_CASE("the uniform-mass kernels give the bits of the per-particle-m
             WorldDesc general = uniform;
             general.particles.push_back({{50.0, 50.0, 50.0}, {}, 1.0, 0.0, true});
             general.settings.max_particles += 1;
-            World<TestType> a(uniform), b(general);
+            World<TestType> a = World<TestType>::create(uniform).value();
+    World<TestType> b = World<TestType>::create(general).value();
             REQUIRE(a.plan().uniform_mass);
             REQUIRE_FALSE(b.plan().uniform_mass);
             REQUIRE(b.plan().pinned);
@@ -166,8 +167,8 @@ TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread", 
                 INFO(threads << " threads");
                 WorldDesc dt = d;
                 dt.settings.threads = threads;
-                World<TestType> many(dt);
-                World<TestType> reference(d);
+                World<TestType> many = World<TestType>::create(dt).value();
+                World<TestType> reference = World<TestType>::create(d).value();
                 for (int k = 0; k < 20; ++k) {
                     REQUIRE(reference.step() != StepStatus::NonFinite);
                     REQUIRE(many.step() != StepStatus::NonFinite);
@@ -203,9 +204,9 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
         INFO(name_of(integ));
         d.settings.integrator = integ;
         d.settings.threads = 1;
-        World<TestType> one(d);
+        World<TestType> one = World<TestType>::create(d).value();
         d.settings.threads = 3;
-        World<TestType> three(d);
+        World<TestType> three = World<TestType>::create(d).value();
         for (int k = 0; k < 40; ++k) {
             REQUIRE(one.step() != StepStatus::NonFinite);
             REQUIRE(three.step() != StepStatus::NonFinite);
@@ -230,14 +231,14 @@ TEST_CASE("the kernels without springs find a non-finite state as they write it"
                 d.settings.threads = threads;
                 d.settings.max_particles += 1;
                 d.particles.push_back({{3.4e38, 0.5, 0.0}, {3e38, 0.0, 0.0}, 0.002, 0.0, false});
-                World<float> world(d);
+                World<float> world = World<float>::create(d).value();
                 REQUIRE(world.step() == StepStatus::NonFinite);
                 CHECK(world.failure().step == 1);
                 CHECK(world.failure().particle_id == 0);
                 CHECK(world.failure().quantity == "position.x");
 
                 d.settings.check_finite = false;
-                World<float> unchecked(d);
+                World<float> unchecked = World<float>::create(d).value();
                 CHECK(unchecked.step() == StepStatus::Ok);
                 CHECK_FALSE(std::isfinite(unchecked.particles().x[0]));
             }

@@ -91,7 +91,7 @@ Problem magnetic_drag() {
 
 /// max over the common sample times (the coarsest grid) of |dx| + |dv| / omega.
 double trajectory_error(const Problem& p, Integrator integ, double h, double h_sample) {
-    World<double> world(p.build(h, integ));
+    World<double> world = World<double>::create(p.build(h, integ)).value();
     const auto steps = std::uint64_t(std::llround(p.duration / h));
     const auto every = std::uint64_t(std::llround(h_sample / h));
     double worst = 0.0;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "engine/core/fp_env.h"
-#include "engine/physics/world.h"
+#include "gust/world.h"
 
 namespace gust::test {
 

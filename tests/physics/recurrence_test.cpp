@@ -172,7 +172,7 @@ TEST_CASE("each scheme follows its own recurrence on a damped spring with drag a
     const SpringProblem p;
     for (Integrator integ : all_integrators()) {
         INFO(name_of(integ));
-        World<double> world(p.oscillator(integ).desc());
+        World<double> world = World<double>::create(p.oscillator(integ).desc()).value();
         double x = p.x, v = p.v, acc = p.accel(p.x, p.v);
         double worst = 0.0;
         for (int k = 0; k < kSteps; ++k) {
@@ -196,7 +196,7 @@ TEST_CASE("each scheme follows its own recurrence for a charge in a magnetic fie
         p.gamma(), p.omega(), 0.0, {p.z.real(), p.z.imag(), 0.0}, {p.w.real(), p.w.imag(), 0.0}};
     for (Integrator integ : all_integrators()) {
         INFO(name_of(integ));
-        World<double> world(gyration_desc(g, p.m, p.q, p.h, integ));
+        World<double> world = World<double>::create(gyration_desc(g, p.m, p.q, p.h, integ)).value();
         C z = p.z, w = p.w, acc = p.accel(p.w);
         double worst = 0.0;
         for (int k = 0; k < kSteps; ++k) {
@@ -218,7 +218,7 @@ TEST_CASE("gravity-only verlet is bitwise the hand-written update x += h (v + h/
     d.settings.dt = 1.0 / 60.0;
     d.forces.push_back(GravityDesc{{0.3, -kG, 0.1}});
     d.particles.push_back({{0.0, 10.0, 0.0}, {1.0, 2.0, -3.0}, 1.0, 0.0, false});
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     REQUIRE(world.plan().integrator == Integrator::Verlet);
     const double h = d.settings.dt, hh = h / 2;
     const Vec3d g{0.3, -kG, 0.1};

@@ -84,7 +84,8 @@ TEMPLATE_TEST_CASE("euler, midpoint and rk4 are bitwise the solver loop over the
             INFO(name_of(integ) << (springs ? ", springs" : ", no springs"));
             WorldDesc d = everything(springs);
             d.settings.integrator = integ;
-            World<TestType> stepped(d), looped(d);
+            World<TestType> stepped = World<TestType>::create(d).value();
+    World<TestType> looped = World<TestType>::create(d).value();
             const TestType h = TestType(d.settings.dt);
             for (int k = 0; k < 300; ++k) {
                 REQUIRE(stepped.step() == StepStatus::Ok);

@@ -7,7 +7,7 @@
 #include <iomanip>
 #include <iostream>
 
-#include "engine/physics/step_plan.h"
+#include "gust/step_plan.h"
 #include "tests/physics/physics_test_support.h"
 
 namespace gust::test {
@@ -33,7 +33,7 @@ TEST_CASE("verlet's energy error stays within (h w)^2 / 4 over a million steps a
     o.dt = 0.05;  // h w = 0.1
     o.offset = 0.25;
     o.integrator = Integrator::Verlet;
-    World<double> world(o.desc());
+    World<double> world = World<double>::create(o.desc()).value();
     const double e0 = oscillator_energy(world);
     const double hw = o.dt * o.omega();
     const double bound = hw * hw / 4.0;
@@ -74,7 +74,7 @@ TEST_CASE("boris keeps |v| to 1e-12 in a pure magnetic field for any w h and gyr
         const double omega = wh / h;
         const GyrationSolution sol{0.0, omega, 0.0, {1.0, 2.0, 3.0}, {3.0, -4.0, 0.7}};
         WorldDesc d = gyration_desc(sol, mass, charge, h, Integrator::Auto);
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         REQUIRE(world.plan().integrator == Integrator::Boris);
         const double speed0 = length(sol.v0);
         double drift = 0.0, phase = 0.0;
@@ -101,7 +101,7 @@ TEST_CASE("explicit treatment of v x B grows |v| every step", "[stability][boris
     const FpTrapGuard traps;
     const GyrationSolution sol{0.0, 10.0, 0.0, {0, 0, 0}, {1.0, 0.0, 0.0}};
     for (Integrator integ : {Integrator::Euler, Integrator::SymplecticEuler}) {
-        World<double> world(gyration_desc(sol, 1.0, 1.0, 0.01, integ));
+        World<double> world = World<double>::create(gyration_desc(sol, 1.0, 1.0, 0.01, integ)).value();
         double previous = 1.0;
         for (int k = 0; k < 100; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);
@@ -123,7 +123,7 @@ TEST_CASE("symplectic euler diverges just above w h = 2 and stays bounded just b
         o.offset = 1e-6;
         o.rest = 1.0;
         o.integrator = Integrator::SymplecticEuler;
-        World<double> world(o.desc());
+        World<double> world = World<double>::create(o.desc()).value();
         double worst = 0.0;
         for (int k = 0; k < steps; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);
@@ -154,7 +154,7 @@ TEST_CASE("implicit euler is stable at w h = 100 and its energy never rises", "[
         o.offset = 0.3;
         o.velocity = 2.0;
         o.integrator = Integrator::ImplicitEuler;
-        World<double> world(o.desc());
+        World<double> world = World<double>::create(o.desc()).value();
         double previous = world.energy().total();
         const double e0 = previous;
         for (int k = 0; k < 2000; ++k) {
@@ -190,8 +190,8 @@ TEST_CASE("the generic solver interface and the fused kernel agree to the bit on
     d.forces.push_back(VortexDesc{{0, 0, 0}, {0, 1, 0}, 1.5, 1.0, 0.05, 0.7});
     d.forces.push_back(TornadoDesc{{{0.5, 0, 0}, {0.1, 1, 0}, 0.8, 1.5, 0.1, 0.3}, 1.0, 1.0, 0.4});
     d.forces.push_back(AttractorDesc{{0, 2, 0}, 3.0, 0.2});
-    World<double> fused(d);
-    World<double> generic(d);
+    World<double> fused = World<double>::create(d).value();
+    World<double> generic = World<double>::create(d).value();
     REQUIRE(fused.plan().integrator == Integrator::SymplecticEuler);
     const std::size_t dim = generic.dimension();
     std::vector<double> y(dim), dydt(dim);
@@ -241,7 +241,7 @@ TEST_CASE("the stability limit is where the world's own step turns unstable", "[
             o.offset = 1e-6;
             o.dt = f * limit;
             o.integrator = integ;
-            World<double> world(o.desc());
+            World<double> world = World<double>::create(o.desc()).value();
             double worst = 0.0;
             for (int k = 0; k < 20000 && worst < 0.1; ++k) {
                 REQUIRE(world.step() == StepStatus::Ok);

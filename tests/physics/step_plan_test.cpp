@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/physics/emitter.h"
-#include "engine/physics/step_plan.h"
+#include "gust/step_plan.h"
 #include "tests/physics/allocation_counter.h"
 #include "tests/physics/physics_test_support.h"
 
@@ -99,7 +99,7 @@ TEST_CASE("zero-strength forces enable nothing and allocate nothing", "[plan]") 
     CHECK_FALSE(plan.needs_age);
     CHECK(plan.constant_acceleration);
     CHECK(plan.integrator == Integrator::Verlet);
-    World<double> world(d);
+    World<double> world = World<double>::create(d).value();
     CHECK_FALSE(world.particles().has_charge());
     CHECK_FALSE(world.particles().has_age());
     CHECK_FALSE(world.particles().has_emitter());
@@ -120,7 +120,7 @@ TEST_CASE("charge and age arrays exist exactly when something reads them", "[pla
     EmitterDesc e;
     e.lifetime = {1.0, 2.0};
     d.emitters.push_back(e);
-    World<float> world(d);
+    World<float> world = World<float>::create(d).value();
     CHECK(world.particles().has_charge());
     CHECK(world.particles().has_age());
     CHECK(world.particles().has_emitter());
@@ -129,7 +129,7 @@ TEST_CASE("charge and age arrays exist exactly when something reads them", "[pla
     WorldDesc endless = one_particle();
     endless.emitters.push_back(EmitterDesc{});
     endless.settings.max_particles = 16;
-    World<float> w2(endless);
+    World<float> w2 = World<float>::create(endless).value();
     CHECK_FALSE(w2.particles().has_age());
     CHECK_FALSE(w2.particles().has_charge());
 }
@@ -205,7 +205,7 @@ TEMPLATE_TEST_CASE("step() allocates nothing once warm, for every integrator", "
         e.charge = {-0.1, 0.1};
         e.bursts = {{0.1, 20}};
         d.emitters.push_back(e);
-        World<TestType> world(d);
+        World<TestType> world = World<TestType>::create(d).value();
         INFO(name_of(integ));
         run_ok(world, 10);
         const ParticleStore<TestType>& s = world.particles();

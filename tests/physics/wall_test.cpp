@@ -34,7 +34,7 @@ TEST_CASE("bounce times and heights match the closed form to 1e-9 at dt = 1/30 a
     for (double dt : {1.0 / 30.0, 1e-3}) {
         WorldDesc d = ball({0.0, height, 0.0}, {}, dt);
         d.planes.push_back(floor_plane(e, 0.0));
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         REQUIRE(world.plan().integrator == Integrator::Verlet);
 
         // Impact k (from 0) at t_k; the ball leaves it at u_k = e^(k+1) v_0 and rises to
@@ -97,7 +97,7 @@ TEST_CASE("friction stops a sliding particle at v0^2 / (2 mu g), and it stays th
         for (double dt : {1.0 / 60.0, 1e-3}) {
             WorldDesc d = ball({0.0, 0.0, 0.0}, {v0, 0.0, 0.0}, dt, integ);
             d.planes.push_back(floor_plane(0.5, mu));
-            World<double> world(d);
+            World<double> world = World<double>::create(d).value();
             const int steps = int(std::ceil(v0 / (mu * kG) / dt)) + 5;
             run_ok(world, steps);
             const Vec3d stopped = position_of(world, 0);
@@ -131,7 +131,7 @@ TEST_CASE("static friction holds a particle on a slope when tan(angle) < mu, els
         const double dt = 1.0 / 120.0;
         WorldDesc d = ball(start, {}, dt);
         d.planes.push_back({{0, 0, 0}, normal, 0.3, mu});
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         INFO("mu " << mu << ", tan(angle) " << std::tan(angle));
         const int steps = 240;
         run_ok(world, steps);
@@ -160,7 +160,7 @@ TEMPLATE_TEST_CASE("far from the origin a slope and a corner still hold a restin
         const Vec3d start = origin + 2.0 * Vec3d{std::cos(angle), std::sin(angle), 0.0};
         WorldDesc d = ball(start, {}, 1.0 / 120.0);
         d.planes.push_back({origin, normal, 0.3, 0.5});
-        World<TestType> world(d);
+        World<TestType> world = World<TestType>::create(d).value();
         const Vec3d placed = position_of(world, 0);  // start rounded to T
         run_ok(world, 2000);
         // Float resolution at 1 km is 6e-5 m: the particle may settle by a few ulps, no more.
@@ -175,7 +175,7 @@ TEMPLATE_TEST_CASE("far from the origin a slope and a corner still hold a restin
         c.forces.push_back(GravityDesc{{-2.0, -kG, 0.0}});
         c.planes.push_back({origin, {0, 1, 0}, 0.5, 0.2});
         c.planes.push_back({origin, {1, 0, 0}, 0.5, 0.2});
-        World<TestType> corner(c);
+        World<TestType> corner = World<TestType>::create(c).value();
         run_ok(corner, 2000);
         const Vec3d rest = position_of(corner, 0);
         CHECK(std::abs(rest.x - origin.x) <= std::max(1e-9, ulps));
@@ -191,7 +191,7 @@ TEMPLATE_TEST_CASE("a particle resting on a floor stays within 1e-9 m of it for 
     for (double drop : {0.0, 0.05}) {
         WorldDesc d = ball({0.3, drop, -0.2}, {}, 1.0 / 240.0);
         d.planes.push_back(floor_plane(0.5, 0.2));
-        World<TestType> world(d);
+        World<TestType> world = World<TestType>::create(d).value();
         run_ok(world, 2000);  // the dropped one settles
         const Vec3d rest = position_of(world, 0);
         double worst = 0.0;
@@ -211,7 +211,7 @@ TEST_CASE("resting contact holds under every integrator", "[walls][contact]") {
     for (Integrator integ : all_integrators()) {
         WorldDesc d = ball({0.0, 0.0, 0.0}, {}, 1.0 / 60.0, integ);
         d.planes.push_back(floor_plane(0.5, 0.0));
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         double worst = 0.0;
         for (int k = 0; k < 10000; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);
@@ -231,7 +231,7 @@ TEST_CASE("a particle at 1000 m/s bounces off a wall at its time of impact", "[w
         d.settings.integrator = integ;
         d.particles.push_back({{0.5, 0.0, 0.0}, {-1000.0, 0.0, 0.0}, 1.0, 0.0, false});
         d.planes.push_back({{0, 0, 0}, {1, 0, 0}, 1.0, 0.0});
-        World<double> world(d);
+        World<double> world = World<double>::create(d).value();
         REQUIRE(world.step() == StepStatus::Ok);
         // Impact after 0.5 ms; the rest of the step flown back at 1000 m/s.
         INFO(name_of(integ));
@@ -265,7 +265,7 @@ TEST_CASE("nothing escapes a closed box at 1000 m/s, whatever the integrator", "
                     d.planes.push_back({-n, n, restitution, elastic ? 0.0 : 0.1});
                 }
             }
-            World<double> world(d);
+            World<double> world = World<double>::create(d).value();
             INFO(name_of(integ) << ", restitution " << restitution);
             double worst_out = 0.0, worst_speed = 0.0;
             for (int k = 0; k < 300; ++k) {
@@ -302,14 +302,14 @@ TEST_CASE("a corner holds a particle pushed into both walls, with friction from 
         return d;
     };
     SECTION("at rest in the corner it stays") {
-        World<double> world(corner({0, 0, 0.3}, {}, 0.0, 0.5));
+        World<double> world = World<double>::create(corner({0, 0, 0.3}, {}, 0.0, 0.5)).value();
         for (int k = 0; k < 10000; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);
             REQUIRE(distance(position_of(world, 0), Vec3d{0, 0, 0.3}) <= 1e-12);
         }
     }
     SECTION("sliding into the wall it bounces, settles and stays in the corner") {
-        World<double> world(corner({1.0, 0, 0}, {}, 0.0, 0.5));
+        World<double> world = World<double>::create(corner({1.0, 0, 0}, {}, 0.0, 0.5)).value();
         for (int k = 0; k < 2000; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);
             const Vec3d x = position_of(world, 0);
@@ -325,7 +325,7 @@ TEST_CASE("a corner holds a particle pushed into both walls, with friction from 
     }
     SECTION("sliding along the edge it stops at v^2 / (2 mu (N_floor + N_wall))") {
         const double v0 = 2.0, mu = 0.3;
-        World<double> world(corner({0, 0, 0}, {0, 0, v0}, mu, 0.5));
+        World<double> world = World<double>::create(corner({0, 0, 0}, {0, 0, v0}, mu, 0.5)).value();
         run_ok(world, 200);
         const double exact = v0 * v0 / (2.0 * mu * (kG + 2.0));
         CHECK(position_of(world, 0).z == Approx(exact).epsilon(1e-12));

@@ -3,7 +3,8 @@ gust_add_test_executable(gust_scene_tests scene scene_test_main.cpp
   bad_scene_test.cpp
   good_scene_test.cpp
   round_trip_test.cpp
-  stiff_spring_test.cpp)
+  stiff_spring_test.cpp
+  validate_location_test.cpp)
 target_link_libraries(gust_scene_tests PRIVATE gust::scene)
 target_compile_definitions(gust_scene_tests PRIVATE
   GUST_SCENE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene/scene_loader.h"
+#include "gust/scene_loader.h"
 
 namespace {
 

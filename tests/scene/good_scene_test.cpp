@@ -6,7 +6,7 @@
 #include <numbers>
 #include <variant>
 
-#include "engine/scene/scene_loader.h"
+#include "gust/scene_loader.h"
 #include "tests/scene/scene_compare.h"
 
 using namespace gust;

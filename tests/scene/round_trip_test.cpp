@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/scene/scene_loader.h"
-#include "engine/scene/scene_writer.h"
+#include "gust/scene_loader.h"
+#include "gust/scene_writer.h"
 #include "tests/scene/scene_compare.h"
 
 using namespace gust;
@@ -57,6 +57,7 @@ SceneDesc every_key_expected() {
     box.lifetime = {0.5, 1.0};
     box.mass = {0.01, 0.02};
     box.charge = {0.5, 0.5};
+    box.path = {PathKey{0.0, {0.0, 2.0, 0.0}}, PathKey{1.5, {1.0, 2.5, -1.0}}};
     s.world.emitters.push_back(box);
     EmitterDesc shell;
     shell.shape = EmitterShape::SphereSurface;
@@ -65,6 +66,19 @@ SceneDesc every_key_expected() {
     shell.lifetime = {2.0, 2.0};
     shell.speed = {3.0, 3.0};
     s.world.emitters.push_back(shell);
+    EmitterDesc sparks;
+    sparks.trigger = EmitterTrigger::Death;
+    sparks.parent = EmitterId{0};
+    sparks.count = 12;
+    sparks.inherit_velocity = 0.5;
+    sparks.lifetime = {0.5, kInfinity};
+    s.world.emitters.push_back(sparks);
+    EmitterDesc splash;
+    splash.trigger = EmitterTrigger::Impact;
+    splash.count = 3;
+    splash.inherit_velocity = -0.25;
+    splash.lifetime = {0.75, 0.75};
+    s.world.emitters.push_back(splash);
 
     s.camera =
         CameraDesc{{1.0, 3.0, 9.0}, {0.0, 0.5, 0.0}, {0.0, 0.0, 1.0}, 60.0, 12.0, 0.1, 250.0};

@@ -6,7 +6,7 @@
 #include <ostream>
 #include <variant>
 
-#include "engine/scene/scene_desc.h"
+#include "gust/scene_desc.h"
 
 namespace gust::scene {
 
@@ -129,6 +129,20 @@ inline void check_same(const WorldDesc& a, const WorldDesc& b) {
         check_same(e.lifetime, f.lifetime);
         check_same(e.mass, f.mass);
         check_same(e.charge, f.charge);
+        CHECK(e.trigger == f.trigger);
+        // A continuous emitter ignores these (and the writer leaves them out).
+        if (e.trigger != EmitterTrigger::Continuous) {
+            CHECK(e.parent.has_value() == f.parent.has_value());
+            if (e.parent && f.parent)
+                CHECK(e.parent->value == f.parent->value);
+            CHECK(e.count == f.count);
+            CHECK(e.inherit_velocity == f.inherit_velocity);
+        }
+        REQUIRE(e.path.size() == f.path.size());
+        for (std::size_t k = 0; k < e.path.size(); ++k) {
+            CHECK(e.path[k].time == f.path[k].time);
+            check_same(e.path[k].position, f.path[k].position);
+        }
     }
 }
 

@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "engine/physics/step_plan.h"
-#include "engine/scene/scene_loader.h"
+#include "gust/step_plan.h"
+#include "gust/scene_loader.h"
 #include "engine/scene/stiff_spring_check.h"
 #include "tests/scene/scene_compare.h"
 

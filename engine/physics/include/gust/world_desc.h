@@ -6,11 +6,13 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <variant>
 #include <vector>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/integrator.h"
+#include "gust/vec3.h"
+#include "gust/events.h"
+#include "gust/integrator.h"
 
 namespace gust {
 
@@ -84,7 +86,9 @@ struct AttractorDesc {
 using ForceDesc =
     std::variant<GravityDesc, DragDesc, MagneticDesc, VortexDesc, TornadoDesc, AttractorDesc>;
 
-/// A wall: the half space (x - point) . normal >= 0 is free, the other side is solid.
+/// A wall: the half space (x - point) . normal >= 0 is free, the other side is solid. A plane
+/// set at run time may move (World::set_plane): collisions then see it where it is at each
+/// moment of the step.
 struct PlaneDesc {
     Vec3d point{0.0, 0.0, 0.0};
     Vec3d normal{0.0, 1.0, 0.0};  // normalised when built; non-zero
@@ -106,6 +110,19 @@ struct Range {
     double max = 0.0;
 };
 
+/// What makes an emitter spawn.
+enum class EmitterTrigger {
+    Continuous,  // its rate and bursts, and World::emit
+    Death,       // a sub-emitter: `count` particles at each death of a parent particle
+    Impact,      // a sub-emitter: `count` particles at each impact of a parent particle
+};
+
+/// A keyframe of an emitter's path: the emitter is at `position` at simulated time `time`.
+struct PathKey {
+    double time = 0.0;  // s
+    Vec3d position;     // m
+};
+
 struct Burst {
     double time = 0.0;        // s, simulated time at which the burst fires
     std::uint32_t count = 0;  // particles
@@ -114,7 +131,14 @@ struct Burst {
 /// Spawns particles. Every random choice is counter_hash(seed, emitter index, spawn index, draw),
 /// so the k-th particle of an emitter is the same whatever the step size or frame rate.
 /// Velocities point within `spread` of `direction` (uniform over the spherical cap), for every
-/// shape; speed, lifetime, mass and charge are uniform in their ranges.
+/// shape; speed, lifetime, mass and charge are uniform in their ranges. A particle due at time
+/// t_k inside a step starts where the emitter is at t_k and is advanced by the rest of the step.
+///
+/// A sub-emitter (trigger Death or Impact) has no rate or bursts: at each such event of a
+/// particle of emitter `parent` (of any particle when absent) it spawns `count` particles, its
+/// shape placed at the event's position, with its own velocity distribution plus
+/// inherit_velocity times the parent's velocity (after the bounce, for impacts). Its randomness
+/// is keyed on (seed, emitter, parent id, event), so replays stay exact.
 struct EmitterDesc {
     EmitterShape shape = EmitterShape::Point;
     Vec3d position{0.0, 0.0, 0.0};         // m, centre (apex for a cone)
@@ -130,6 +154,13 @@ struct EmitterDesc {
     Range lifetime{kInfinity, kInfinity};  // s; an infinite max: the particle never dies
     Range mass{1.0, 1.0};                  // kg, > 0
     Range charge{0.0, 0.0};                // C
+    EmitterTrigger trigger = EmitterTrigger::Continuous;
+    std::optional<EmitterId> parent;  // sub-emitters: the emitter whose particles trigger it
+    std::uint32_t count = 1;          // sub-emitters: particles per event
+    double inherit_velocity = 0.0;    // sub-emitters: times the parent's velocity
+    /// Keyframes, in increasing time: the position is piecewise linear in time between them and
+    /// clamped outside; empty: `position` (moved by World::set_emitter_transform).
+    std::vector<PathKey> path;
 };
 
 struct WorldSettings {
@@ -145,6 +176,8 @@ struct WorldSettings {
     /// game that trusts its scene (on the cheapest kernel, gravity alone, it is 26-44% of the
     /// step in cache, 3% at 10M particles); a blow-up then goes unseen.
     bool check_finite = true;
+    /// Which events a step records (World::events()); all off by default, at no cost.
+    EventSelection events;
     double contact_distance = 1e-6;  // m: |(x - p) . n| below this counts as touching a wall
     double contact_speed = 1e-3;     // m/s: |n . v| below this counts as resting on a wall
     int cg_max_iterations = 500;     // implicit Euler: conjugate-gradient iteration cap

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "engine/scene/scene_desc.h"
+#include "gust/scene_desc.h"
 
 namespace gust::scene {
 

@@ -1,10 +1,11 @@
 // The step plan: a scene compiled once into the work its step needs and nothing else.
 #pragma once
 
+#include <optional>
 #include <string>
 
-#include "engine/physics/integrator.h"
-#include "engine/physics/world_desc.h"
+#include "gust/integrator.h"
+#include "gust/world_desc.h"
 
 namespace gust {
 
@@ -64,8 +65,17 @@ struct ForceReads {
 /// position and velocity (a relaxation towards the air's velocity); attractor: position.
 ForceReads force_reads(const ForceDesc& force);
 
-/// Builds the plan for a description (World does this; exposed for the loader and tests).
-StepPlan make_step_plan(const WorldDesc& desc);
+/// What particles added at run time (World::spawn) bring into a plan beyond the description.
+struct SpawnedTraits {
+    bool charge = false;          // one has a non-zero charge
+    bool pinned = false;          // one is pinned
+    std::optional<double> mass;   // kg, the first one's mass
+    bool mixed_mass = false;      // their masses differ
+};
+
+/// Builds the plan for a description (World does this; exposed for the loader and tests),
+/// with what run-time spawns brought in.
+StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned = {});
 
 /// Upper bound on the largest angular frequency of the spring network, rad/s: Gershgorin's
 /// theorem on M^-1/2 K M^-1/2 with K the stiffness matrix at rest, so

@@ -6,8 +6,9 @@
 // dies is swap-removed: the last live particle moves into its slot, so the arrays stay dense
 // and storage order changes, but ids do not.
 //
-// Optional arrays are empty unless the step plan needs them: `charge` only with a magnetic
-// field, `age`/`lifetime`/`birth` only with finite lifetimes, `emitter` only with emitters.
+// Optional arrays are empty unless something needs them: `charge` only with charged particles
+// (so that a magnetic field added at run time finds their charges), `age`/`lifetime`/`born`
+// only with finite lifetimes, `emitter` only with emitters.
 #pragma once
 
 #include <cstdint>
@@ -27,10 +28,10 @@ struct ParticleStore {
     // Cold.
     std::vector<T> mass;                 // kg (infinite for a pinned particle)
     std::vector<std::uint32_t> id;       // stable: explicit particles 0..n-1, then emitted ones
-    std::vector<T> charge;               // C, only with a magnetic field
+    std::vector<T> charge;               // C, only with charged particles
     std::vector<T> age;                  // s since spawn, only with finite lifetimes
     std::vector<T> lifetime;             // s, only with finite lifetimes
-    std::vector<std::uint64_t> birth;    // steps completed when spawned, with finite lifetimes
+    std::vector<double> born;            // s, the time it was spawned at, with finite lifetimes
     std::vector<std::uint32_t> emitter;  // emitter index + 1, 0 for explicit; only with emitters
 
     std::size_t count = 0;

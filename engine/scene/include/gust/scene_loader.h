@@ -5,10 +5,12 @@
 //       for (const auto& e : result.errors) std::fprintf(stderr, "%s\n", e.to_string().c_str());
 //       return 2;
 //   }
-//   gust::World<double> world(result.scene->world);
+//   auto world = gust::World<double>::create(result.scene->world).value();
 //
-// Every check that can be made without running the simulation is made here, so a World built
-// from a loaded scene never trips an assertion. The keys are documented in docs/scene-format.md.
+// The loader checks the file (syntax, types, unknown and missing keys, array shapes) and the
+// camera and look; the physics values are checked by gust::validate, whose errors it reports
+// at the file:line:col of each error's field path. A loaded scene's world therefore always
+// passes World::create. The keys are documented in docs/scene-format.md.
 #pragma once
 
 #include <cstdint>
@@ -17,15 +19,16 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/physics/integrator.h"
-#include "engine/scene/diagnostic.h"
-#include "engine/scene/scene_desc.h"
+#include "gust/diagnostic.h"
+#include "gust/integrator.h"
+#include "gust/scene_desc.h"
 
 namespace gust::scene {
 
 /// Values that replace the file's (command-line overrides). They are applied before the checks
 /// that depend on them, so the stiff-spring warning is about the settings that will be used.
-/// The caller validates them (dt > 0 and finite).
+/// They are checked with the file's values (gust::validate); an error about one has no place
+/// in the file (Location::known() is false).
 struct LoadOptions {
     std::optional<double> dt;              // s, replaces [simulation] dt
     std::optional<Integrator> integrator;  // replaces [simulation] integrator

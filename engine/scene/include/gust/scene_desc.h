@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/core/vec3.h"
-#include "engine/physics/world_desc.h"
-#include "engine/scene/diagnostic.h"
+#include "gust/diagnostic.h"
+#include "gust/vec3.h"
+#include "gust/world_desc.h"
 
 namespace gust::scene {
 
@@ -73,8 +73,9 @@ struct RenderDesc {
 /// Where one table of the file and each of its keys are.
 struct TableSource {
     struct Key {
-        Location key;    // the key's first character
-        Location value;  // the value's first character
+        Location key;                    // the key's first character
+        Location value;                  // the value's first character
+        std::vector<Location> elements;  // where each element starts, when the value is an array
     };
     Location table;  // the [header] or [[header]] line, or the { of an inline table
     std::map<std::string, Key, std::less<>> keys;
@@ -83,6 +84,9 @@ struct TableSource {
     Location key(std::string_view name) const;
     /// Where the value of `name` starts, or the table's location when the file leaves it out.
     Location value(std::string_view name) const;
+    /// Where element `index` of the array value of `name` starts ("velocity[1]", "bursts[2]"),
+    /// or the value's location when it is not an array that long.
+    Location element(std::string_view name, std::size_t index) const;
     bool has(std::string_view name) const { return keys.find(name) != keys.end(); }
 };
 

@@ -1,0 +1,400 @@
+// Snapshots: World::save_state and load_state.
+//
+// A snapshot holds what a world created from the original description needs to continue bit
+// for bit: the live description as run-time changes left it (forces, planes with their
+// motion, emitters with their state), the pending kills and what spawns brought in, then the
+// particle arrays. One function lists the fields (io), for writing and for reading alike, so
+// the two cannot drift apart. Reading parses and checks everything before it changes the
+// world: a short, long or foreign file leaves the world as it was.
+#include <cstring>
+#include <type_traits>
+#include <variant>
+
+#include "engine/core/hash.h"
+#include "engine/physics/world_impl.h"
+
+namespace gust {
+namespace {
+
+constexpr std::uint32_t kSnapshotMagic = 0x54535547;  // "GUST"
+constexpr std::uint32_t kSnapshotVersion = 3;
+
+class Writer {
+public:
+    explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
+    static constexpr bool kReading = false;
+    bool ok() const { return true; }
+    void fail() {}
+    template <typename V>
+    void raw(const V* data, std::size_t n) {
+        static_assert(std::is_trivially_copyable_v<V>);
+        const std::size_t at = out_.size();
+        out_.resize(at + n * sizeof(V));
+        if (n != 0)
+            std::memcpy(out_.data() + at, data, n * sizeof(V));
+    }
+    template <typename V>
+    void size(const std::vector<V>& v) {
+        const std::uint64_t n = v.size();
+        raw(&n, 1);
+    }
+
+private:
+    std::vector<std::uint8_t>& out_;
+};
+
+class Reader {
+public:
+    explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
+    static constexpr bool kReading = true;
+    bool ok() const { return ok_; }
+    void fail() { ok_ = false; }
+    template <typename V>
+    void raw(V* data, std::size_t n) {
+        if (!ok_ || (in_.size() - pos_) / sizeof(V) < n) {
+            ok_ = false;
+            return;
+        }
+        if (n != 0)
+            std::memcpy(data, in_.data() + pos_, n * sizeof(V));
+        pos_ += n * sizeof(V);
+    }
+    /// Reads a vector's length and sizes it; a length the rest of the input cannot hold fails
+    /// (no number in a file may make the reader allocate without bound).
+    template <typename V>
+    void size(std::vector<V>& v) {
+        std::uint64_t n = 0;
+        raw(&n, 1);
+        if (!ok_ || n > (in_.size() - pos_)) {
+            ok_ = false;
+            return;
+        }
+        v.resize(std::size_t(n));
+    }
+    std::size_t remaining() const { return in_.size() - pos_; }
+    std::span<const std::uint8_t> rest() const { return in_.subspan(pos_); }
+
+private:
+    std::span<const std::uint8_t> in_;
+    std::size_t pos_ = 0;
+    bool ok_ = true;
+};
+
+// --- The fields, listed once --------------------------------------------------------------
+
+template <typename A, typename V>
+    requires std::is_arithmetic_v<V> || std::is_enum_v<V>
+void io(A& a, V& v) {
+    a.raw(&v, 1);
+}
+template <typename A>
+void io(A& a, bool& b) {
+    std::uint8_t v = b ? 1 : 0;
+    a.raw(&v, 1);
+    b = v != 0;
+}
+template <typename A>
+void io(A& a, Vec3d& v) {
+    io(a, v.x), io(a, v.y), io(a, v.z);
+}
+template <typename A>
+void io(A& a, Range& r) {
+    io(a, r.min), io(a, r.max);
+}
+template <typename A>
+void io(A& a, Burst& b) {
+    io(a, b.time), io(a, b.count);
+}
+template <typename A>
+void io(A& a, PathKey& k) {
+    io(a, k.time), io(a, k.position);
+}
+template <typename A, typename V>
+void io(A& a, std::vector<V>& v) {
+    a.size(v);
+    for (V& item : v)
+        io(a, item);
+}
+template <typename A, typename V>
+void io(A& a, std::optional<V>& o) {
+    bool has = o.has_value();
+    io(a, has);
+    if (A::kReading && has && !o)
+        o.emplace();
+    if (has)
+        io(a, *o);
+    else
+        o.reset();
+}
+template <typename A>
+void io(A& a, EmitterId& id) {
+    io(a, id.value);
+}
+
+template <typename A>
+void io(A& a, GravityDesc& f) {
+    io(a, f.acceleration);
+}
+template <typename A>
+void io(A& a, DragDesc& f) {
+    io(a, f.coefficient);
+}
+template <typename A>
+void io(A& a, MagneticDesc& f) {
+    io(a, f.field);
+}
+template <typename A>
+void io(A& a, VortexDesc& f) {
+    io(a, f.center), io(a, f.axis), io(a, f.magnitude), io(a, f.tightness);
+    io(a, f.core_radius), io(a, f.coupling);
+}
+template <typename A>
+void io(A& a, TornadoDesc& f) {
+    io(a, f.vortex), io(a, f.lift), io(a, f.lift_radius), io(a, f.inflow);
+}
+template <typename A>
+void io(A& a, AttractorDesc& f) {
+    io(a, f.center), io(a, f.strength), io(a, f.softening);
+}
+
+/// The alternative with index `index`, default-constructed, or false past the last one.
+template <std::size_t I = 0>
+bool emplace_index(ForceDesc& f, std::size_t index) {
+    if constexpr (I < std::variant_size_v<ForceDesc>) {
+        if (index == I) {
+            f.emplace<I>();
+            return true;
+        }
+        return emplace_index<I + 1>(f, index);
+    }
+    return false;
+}
+
+template <typename A>
+void io(A& a, ForceDesc& f) {
+    std::uint32_t index = std::uint32_t(f.index());
+    io(a, index);
+    if (A::kReading && !emplace_index(f, index)) {
+        a.fail();
+        return;
+    }
+    std::visit([&](auto& alt) { io(a, alt); }, f);
+}
+
+template <typename A>
+void io(A& a, PlaneDesc& p) {
+    io(a, p.point), io(a, p.normal), io(a, p.restitution), io(a, p.friction);
+}
+template <typename A>
+void io(A& a, detail::MovingPlane& m) {
+    io(a, m.id), io(a, m.velocity), io(a, m.since);
+}
+template <typename A>
+void io(A& a, EmitterDesc& e) {
+    io(a, e.shape), io(a, e.position), io(a, e.direction), io(a, e.radius);
+    io(a, e.half_extents), io(a, e.spread), io(a, e.rate), io(a, e.bursts);
+    io(a, e.start), io(a, e.stop), io(a, e.speed), io(a, e.lifetime), io(a, e.mass);
+    io(a, e.charge), io(a, e.trigger), io(a, e.parent), io(a, e.count);
+    io(a, e.inherit_velocity), io(a, e.path);
+}
+template <typename A>
+void io(A& a, detail::EmitterState& e) {
+    io(a, e.active), io(a, e.position), io(a, e.direction), io(a, e.moving);
+    io(a, e.target_position), io(a, e.target_direction), io(a, e.paused);
+    io(a, e.spawned), io(a, e.pending);
+}
+template <typename A>
+void io(A& a, ParticleId& id) {
+    io(a, id.value);
+}
+template <typename A>
+void io(A& a, SpawnedTraits& t) {
+    io(a, t.charge), io(a, t.pinned), io(a, t.mass), io(a, t.mixed_mass);
+}
+
+template <typename A>
+void io(A& a, ParticleDesc& p) {
+    io(a, p.position), io(a, p.velocity), io(a, p.mass), io(a, p.charge), io(a, p.pinned);
+}
+template <typename A>
+void io(A& a, SpringDesc& s) {
+    io(a, s.a), io(a, s.b), io(a, s.stiffness), io(a, s.damping), io(a, s.rest_length);
+}
+template <typename A>
+void io(A& a, WorldSettings& s) {
+    io(a, s.dt), io(a, s.integrator), io(a, s.seed), io(a, s.max_particles);
+    io(a, s.check_finite), io(a, s.events.birth), io(a, s.events.death), io(a, s.events.impact);
+    io(a, s.contact_distance), io(a, s.contact_speed), io(a, s.cg_max_iterations);
+    io(a, s.cg_tolerance);  // not threads: every thread count gives the same bits
+}
+
+/// The live description and the counters beside the particle arrays.
+struct Header {
+    std::uint32_t magic = kSnapshotMagic;
+    std::uint32_t version = kSnapshotVersion;
+    std::uint32_t scalar = 0;  // sizeof(T)
+    std::uint64_t origin = 0;  // fingerprint() of the description the world was created from
+    std::uint64_t capacity = 0;
+    std::uint64_t steps = 0;
+    std::uint64_t dropped = 0;
+    std::uint64_t count = 0;
+    std::uint32_t next_id = 0;
+    std::uint64_t accel_valid = 0;
+    std::uint64_t explicit_count = 0;
+    std::vector<ForceDesc> forces;
+    std::vector<std::uint32_t> force_ids;
+    std::uint32_t next_force_id = 0;
+    std::vector<PlaneDesc> planes;
+    std::vector<detail::MovingPlane> plane_state;
+    std::uint32_t next_plane_id = 0;
+    std::vector<EmitterDesc> emitters;
+    std::vector<detail::EmitterState> emitter_state;
+    std::vector<ParticleId> pending_kills;
+    SpawnedTraits spawned;
+    // Which optional arrays follow (charge, age + lifetime + born, emitter).
+    bool charge = false, age = false, emitter = false;
+};
+
+template <typename A>
+void io(A& a, Header& h) {
+    io(a, h.magic), io(a, h.version), io(a, h.scalar);
+    if (A::kReading && (h.magic != kSnapshotMagic || h.version != kSnapshotVersion)) {
+        a.fail();
+        return;
+    }
+    io(a, h.origin), io(a, h.capacity), io(a, h.steps), io(a, h.dropped), io(a, h.count), io(a, h.next_id);
+    io(a, h.accel_valid), io(a, h.explicit_count);
+    io(a, h.forces), io(a, h.force_ids), io(a, h.next_force_id);
+    io(a, h.planes), io(a, h.plane_state), io(a, h.next_plane_id);
+    io(a, h.emitters), io(a, h.emitter_state), io(a, h.pending_kills), io(a, h.spawned);
+    io(a, h.charge), io(a, h.age), io(a, h.emitter);
+}
+
+/// The particle arrays of a store, in snapshot order, with whether each is present.
+template <typename T, typename Fn>
+void for_each_array(ParticleStore<T>& s, bool charge, bool age, bool emitter, Fn&& fn) {
+    for (std::vector<T>* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
+                              &s.inv_mass, &s.mass})
+        fn(*v, true);
+    fn(s.id, true);
+    fn(s.charge, charge);
+    fn(s.age, age);
+    fn(s.lifetime, age);
+    fn(s.born, age);
+    fn(s.emitter, emitter);
+}
+
+}  // namespace
+
+std::uint64_t detail::fingerprint(const WorldDesc& desc) {
+    WorldDesc copy = desc;
+    std::vector<std::uint8_t> bytes;
+    Writer w(bytes);
+    io(w, copy.settings), io(w, copy.particles), io(w, copy.springs), io(w, copy.forces);
+    io(w, copy.planes), io(w, copy.emitters);
+    Fnv1a h;
+    h.add_bytes(bytes.data(), bytes.size());
+    return h.value();
+}
+
+template <typename T>
+std::vector<std::uint8_t> World<T>::save_state() const {
+    ParticleStore<T>& s = const_cast<ParticleStore<T>&>(store_);
+    const Impl& im = *impl_;
+    Header h;
+    h.scalar = sizeof(T);
+    h.origin = im.origin;
+    h.capacity = s.capacity();
+    h.steps = steps_;
+    h.dropped = dropped_spawns_;
+    h.count = s.count;
+    h.next_id = im.next_id;
+    h.accel_valid = im.accel_valid;
+    h.explicit_count = im.explicit_count;
+    h.forces = im.desc.forces;
+    h.force_ids = im.force_ids;
+    h.next_force_id = im.next_force_id;
+    h.planes = im.desc.planes;
+    h.plane_state = im.plane_state;
+    h.next_plane_id = im.next_plane_id;
+    h.emitters = im.desc.emitters;
+    h.emitter_state = im.emitter_state;
+    h.pending_kills = im.pending_kills;
+    h.spawned = im.spawned_traits;
+    h.charge = s.has_charge();
+    h.age = s.has_age();
+    h.emitter = s.has_emitter();
+    std::vector<std::uint8_t> out;
+    Writer w(out);
+    io(w, h);
+    for_each_array(s, h.charge, h.age, h.emitter, [&](auto& v, bool present) {
+        if (present)
+            w.raw(v.data(), s.count);
+    });
+    return out;
+}
+
+template <typename T>
+bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
+    Impl& im = *impl_;
+    Reader r(bytes);
+    Header h;
+    io(r, h);
+    if (!r.ok() || h.scalar != sizeof(T) || h.origin != im.origin || h.count > h.capacity || h.accel_valid > h.count ||
+        h.explicit_count != im.explicit_count || h.force_ids.size() != h.forces.size() ||
+        h.plane_state.size() != h.planes.size() || h.emitter_state.size() != h.emitters.size() ||
+        h.emitters.size() < im.desc.emitters.size()) {
+        return false;
+    }
+    // The arrays must be exactly what is left.
+    std::size_t per_particle = 11 * sizeof(T) + sizeof(std::uint32_t);
+    per_particle += h.charge ? sizeof(T) : 0;
+    per_particle += h.age ? 2 * sizeof(T) + sizeof(double) : 0;
+    per_particle += h.emitter ? sizeof(std::uint32_t) : 0;
+    if (r.remaining() / per_particle < h.count || r.remaining() != h.count * per_particle)
+        return false;
+
+    // Everything checks: the world becomes the snapshot's.
+    im.desc.forces = std::move(h.forces);
+    im.force_ids = std::move(h.force_ids);
+    im.next_force_id = h.next_force_id;
+    im.desc.planes = std::move(h.planes);
+    im.plane_state = std::move(h.plane_state);
+    im.next_plane_id = h.next_plane_id;
+    im.desc.emitters = std::move(h.emitters);
+    im.emitter_state = std::move(h.emitter_state);
+    im.pending_kills = std::move(h.pending_kills);
+    im.spawned_traits = h.spawned;
+    steps_ = h.steps;
+    dropped_spawns_ = h.dropped;
+    failure_ = {};
+    store_.count = 0;
+    allocate(h.capacity);
+    compile();
+    ParticleStore<T>& s = store_;
+    s.count = h.count;
+    Reader arrays(r.rest());
+    for_each_array(s, h.charge, h.age, h.emitter, [&](auto& v, bool present) {
+        using V = typename std::decay_t<decltype(v)>::value_type;
+        if (present && !v.empty()) {
+            arrays.raw(v.data(), s.count);
+        } else if (present) {
+            std::vector<V> skip(s.count);  // the world keeps no such array (cannot happen when
+            arrays.raw(skip.data(), s.count);  // the snapshot came from the same description)
+        }
+    });
+    im.id_map.clear();
+    for (std::size_t i = 0; i < s.count; ++i)
+        im.id_map.set(s.id[i], std::uint32_t(i));
+    im.next_id = h.next_id;
+    im.accel_valid = h.accel_valid;
+    compile_springs();
+    return true;
+}
+
+template std::vector<std::uint8_t> World<float>::save_state() const;
+template std::vector<std::uint8_t> World<double>::save_state() const;
+template bool World<float>::load_state(std::span<const std::uint8_t>);
+template bool World<double>::load_state(std::span<const std::uint8_t>);
+
+}  // namespace gust
