@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "engine/core/vec3.h"
+#include "gust/vec3.h"
 
 namespace gust::render {
 

@@ -24,7 +24,7 @@
 #include <memory>
 #include <span>
 
-#include "engine/core/vec3.h"
+#include "gust/vec3.h"
 #include "engine/render/camera.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/image.h"
