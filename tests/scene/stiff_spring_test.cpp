@@ -2,9 +2,9 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "gust/step_plan.h"
-#include "gust/scene_loader.h"
 #include "engine/scene/stiff_spring_check.h"
+#include "gust/scene_loader.h"
+#include "gust/step_plan.h"
 #include "tests/scene/scene_compare.h"
 
 using namespace gust;
