@@ -110,7 +110,9 @@ constexpr double kRateSlack = 1.0 + 1e-12;
 std::uint64_t rate_emitted(const EmitterDesc& desc, double clock) {
     if (!(desc.rate > 0.0) || !(clock > 0.0))
         return 0;
-    return std::uint64_t(std::floor(desc.rate * clock * kRateSlack));
+    // Clamped below 2^63 (a conversion beyond 2^64 is undefined): a world drops what it cannot
+    // hold at once, so such counts only ever meet a subtraction.
+    return std::uint64_t(std::min(std::floor(desc.rate * clock * kRateSlack), 0x1p63));
 }
 
 double rate_release_clock(const EmitterDesc& desc, std::uint64_t j) {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <type_traits>
 #include <variant>
+#include <vector>
 
 namespace gust {
 namespace {
@@ -31,6 +32,32 @@ double emitter_population_bound(const EmitterDesc& e, double dt) {
     const double life = e.lifetime.max + 2.0 * dt;
     const double span = std::min(window, life);
     return std::floor(e.rate * span) + 1.0 + bursts;
+}
+
+/// The same for a sub-emitter, from its parents' bounds (`population`, for the continuous
+/// emitters). At each death of a parent it spawns `count` at once, who live their own
+/// lifetime: at most `count` times the parents that die within a child's life, which is the
+/// parent's bound with the child's lifetime. Impacts have no such rate (a particle may hit a
+/// wall every step), so an impact sub-emitter is given `count` children per parent alive: each
+/// parent one impact within a child's life. More are dropped and counted ([simulation]
+/// max_particles raises the capacity).
+double sub_emitter_population_bound(const WorldDesc& desc, std::size_t k,
+                                    const std::vector<double>& population, double explicit_count) {
+    const EmitterDesc& e = desc.emitters[k];
+    double bound = e.parent ? 0.0 : double(e.count) * explicit_count;
+    for (std::size_t p = 0; p < desc.emitters.size(); ++p) {
+        const EmitterDesc& parent = desc.emitters[p];
+        if (parent.trigger != EmitterTrigger::Continuous || (e.parent && e.parent->value != p))
+            continue;
+        if (e.trigger == EmitterTrigger::Impact) {
+            bound += double(e.count) * population[p];
+        } else {
+            EmitterDesc deaths = parent;  // the parents that die within a child's life
+            deaths.lifetime = e.lifetime;
+            bound += double(e.count) * emitter_population_bound(deaths, desc.settings.dt);
+        }
+    }
+    return bound;
 }
 
 // The scheme's largest stable w*h on x'' + 2 z w x' + w^2 x = 0, found from the amplification
@@ -338,8 +365,18 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     plan.spring_omega_bound = spring_frequency_bound(desc);
 
     double capacity = double(desc.particles.size());
-    for (const EmitterDesc& e : desc.emitters)
-        capacity += emitter_population_bound(e, desc.settings.dt);
+    std::vector<double> population(desc.emitters.size(), 0.0);
+    for (std::size_t k = 0; k < desc.emitters.size(); ++k) {
+        if (desc.emitters[k].trigger == EmitterTrigger::Continuous)
+            population[k] = emitter_population_bound(desc.emitters[k], desc.settings.dt);
+    }
+    for (std::size_t k = 0; k < desc.emitters.size(); ++k) {
+        if (desc.emitters[k].trigger != EmitterTrigger::Continuous) {
+            population[k] = sub_emitter_population_bound(desc, k, population,
+                                                         double(desc.particles.size()));
+        }
+        capacity += population[k];
+    }
     if (desc.settings.max_particles != 0) {
         plan.capacity = desc.settings.max_particles;
     } else {

@@ -196,6 +196,15 @@ StepStatus World<T>::emit() {
         const auto b_end = std::lower_bound(b, st.bursts.end(), t1,
                                             [](const Burst& x, double t) { return x.time < t; });
         while (j < j_end || b != b_end) {
+            if (store_.count == store_.capacity()) {
+                // Full: the rest of the step's spawns are dropped at once, however many.
+                std::uint64_t rest = j_end - j;
+                for (; b != b_end; ++b)
+                    rest += b->count;
+                dropped_spawns_ += rest;
+                st.spawned += rest;
+                break;
+            }
             const double rate_at =
                 j < j_end ? std::clamp(d.start + st.paused + rate_release_clock(d, j), t0, t1)
                           : t1;

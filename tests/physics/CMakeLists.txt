@@ -6,10 +6,12 @@ gust_add_test_executable(gust_physics_tests physics
   closed_form_test.cpp
   diagnostics_test.cpp
   emitter_test.cpp
+  events_test.cpp
   force_test.cpp
   kernel_paths_test.cpp
   order_test.cpp
   recurrence_test.cpp
+  runtime_test.cpp
   solver_loop_test.cpp
   stability_test.cpp
   step_plan_test.cpp

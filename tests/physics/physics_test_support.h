@@ -55,13 +55,10 @@ Vec3d velocity_of(const World<T>& world, std::size_t slot) {
 /// The storage slot of the particle with this id.
 template <typename T>
 std::size_t slot_of(const World<T>& world, std::uint32_t id) {
-    const ParticleStore<T>& s = world.particles();
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.id[i] == id)
-            return i;
-    }
-    FAIL("no particle with id " << id);
-    return 0;
+    const auto slot = world.find(ParticleId{id});
+    if (!slot)
+        FAIL("no particle with id " << id);
+    return *slot;
 }
 
 /// A one-dimensional damped oscillator along x: particle 0 pinned at the origin, particle 1 at

@@ -1,0 +1,405 @@
+// The world that game code drives: spawn, kill and find across swap-removal, bursts, moving
+// and keyframed emitters, emitter activity, forces and planes changed at run time, run-time
+// checks, snapshots after changes, and a steady state that allocates nothing.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/physics/emitter.h"
+#include "tests/physics/allocation_counter.h"
+#include "tests/physics/physics_test_support.h"
+
+using namespace gust;
+using namespace gust::test;
+
+namespace {
+
+/// A crowd big enough for the kernels to split it between threads, with lifetimes (so deaths
+/// swap-remove) and a floor.
+WorldDesc crowd(unsigned threads) {
+    WorldDesc d;
+    d.settings.dt = 1.0 / 120.0;
+    d.settings.threads = threads;
+    d.settings.max_particles = 40000;
+    d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
+    d.planes.push_back(PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.5, 0.2});
+    for (int i = 0; i < 8; ++i)
+        d.particles.push_back({.position = {double(i), 1.0, 0.0}});
+    EmitterDesc e;
+    e.shape = EmitterShape::Box;
+    e.position = {0.0, 2.0, 0.0};
+    e.half_extents = {3.0, 1.0, 3.0};
+    e.spread = std::numbers::pi;
+    e.speed = {0.0, 4.0};
+    e.lifetime = {0.2, 1.5};
+    e.bursts = {Burst{0.0, 30000}};
+    e.rate = 2000.0;
+    d.emitters.push_back(e);
+    return d;
+}
+
+/// find(id) is the slot holding id for every live particle.
+template <typename T>
+void require_ids_found(const World<T>& world) {
+    const ParticleStore<T>& s = world.particles();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const auto slot = world.find(ParticleId{s.id[i]});
+        REQUIRE(slot);
+        REQUIRE(*slot == i);
+    }
+}
+
+WorldDesc still_emitter(double rate, double dt) {
+    WorldDesc d;
+    d.settings.dt = dt;
+    EmitterDesc e;
+    e.rate = rate;
+    e.speed = {0.0, 0.0};
+    d.emitters.push_back(e);
+    d.settings.max_particles = 100000;
+    return d;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("find follows every particle across spawns, kills and swap-removal",
+                   "[runtime][ids]", float, double) {
+    const FpTrapGuard traps;
+    std::uint64_t hashes[2] = {};
+    for (unsigned threads : {1u, 2u}) {
+        INFO(threads << " threads");
+        World<TestType> world = World<TestType>::create(crowd(threads)).value();
+        std::set<std::uint32_t> killed, spawned;
+        std::uint32_t highest = 0;
+        for (int k = 0; k < 120; ++k) {
+            const ParticleStore<TestType>& s = world.particles();
+            // Kill every 97th live particle, spawn a few, and check the bookkeeping at once.
+            for (std::size_t i = k % 97; i < s.size(); i += 97) {
+                const ParticleId id{s.id[i]};
+                if (killed.insert(id.value).second)
+                    REQUIRE(world.kill(id));
+            }
+            for (std::uint32_t id : killed)
+                REQUIRE_FALSE(world.kill(ParticleId{id}));  // dead, or already killed
+            for (int j = 0; j < 3; ++j) {
+                const ParticleId id = world.spawn({.position = {0.1 * j, 3.0, 0.5}});
+                REQUIRE(id.valid());
+                REQUIRE(spawned.insert(id.value).second);
+                const auto slot = world.find(id);
+                REQUIRE(slot);  // alive at once
+                REQUIRE(*slot == world.size() - 1);
+            }
+            REQUIRE(world.step() == StepStatus::Ok);
+            require_ids_found(world);
+            for (std::uint32_t id : killed)
+                REQUIRE_FALSE(world.find(ParticleId{id}));
+            // Ids are never reused: every id is above all earlier ones or was alive before.
+            for (std::size_t i = 0; i < world.size(); ++i)
+                highest = std::max(highest, world.particles().id[i]);
+        }
+        CHECK(highest > 30000);
+        CHECK_FALSE(world.find(ParticleId{}));
+        hashes[threads - 1] = world.state_hash();
+    }
+    CHECK(hashes[0] == hashes[1]);
+}
+
+TEST_CASE("a killed particle is removed at the next step's start, with a death event",
+          "[runtime][ids]") {
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.settings.events.death = true;
+    d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
+    for (int i = 0; i < 4; ++i)
+        d.particles.push_back({.position = {double(i), 10.0, 0.0}});
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 10);
+    const Vec3d before = position_of(world, 1);
+    const Vec3d v_before = velocity_of(world, 1);
+    REQUIRE(world.kill(ParticleId{1}));
+    REQUIRE(world.find(ParticleId{1}));  // still there until the step
+    REQUIRE(world.step() == StepStatus::Ok);
+    CHECK_FALSE(world.find(ParticleId{1}));
+    CHECK(world.size() == 3);
+    require_ids_found(world);
+    REQUIRE(world.events().size() == 1);
+    const Event& e = world.events()[0];
+    CHECK(e.kind == EventKind::Death);
+    CHECK(e.particle == ParticleId{1});
+    CHECK(e.step == 11);
+    CHECK(e.time == Approx(0.1).epsilon(1e-15));
+    CHECK(e.position == before);  // where it was: the step did not move it
+    CHECK(e.velocity == v_before);
+    CHECK_FALSE(e.source);
+}
+
+TEST_CASE("emit fires exactly its count at the next step's start", "[runtime][emitter]") {
+    WorldDesc d;
+    d.settings.dt = 1.0 / 60.0;
+    d.settings.events.birth = true;
+    d.settings.max_particles = 1000;
+    EmitterDesc e;
+    e.speed = {1.0, 2.0};
+    e.spread = 0.3;
+    d.emitters.push_back(e);
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 5);
+    CHECK(world.size() == 0);
+    world.emit(EmitterId{0}, 250);
+    REQUIRE(world.step() == StepStatus::Ok);
+    CHECK(world.size() == 250);
+    REQUIRE(world.events().size() == 250);
+    for (const Event& b : world.events()) {
+        CHECK(b.kind == EventKind::Birth);
+        CHECK(b.time == double(world.steps() - 1) * d.settings.dt);
+        CHECK(b.source == EmitterId{0});
+    }
+    REQUIRE(world.step() == StepStatus::Ok);
+    CHECK(world.size() == 250);  // once
+    // A burst beyond the capacity is dropped at once and counted, whatever its size.
+    world.emit(EmitterId{0}, 4000000000u);
+    CHECK(world.step() == StepStatus::CapacityReached);
+    CHECK(world.size() == 1000);
+    CHECK(world.dropped_spawns() == 4000000000u - 750);
+    CHECK_THROWS_AS(world.emit(EmitterId{7}, 1), std::out_of_range);
+}
+
+TEST_CASE("an inactive emitter spawns nothing and releases no backlog", "[runtime][emitter]") {
+    World<double> world = World<double>::create(still_emitter(100.0, 0.01)).value();
+    run_ok(world, 100);
+    CHECK(world.size() == 100);
+    world.set_emitter_active(EmitterId{0}, false);
+    run_ok(world, 100);
+    CHECK(world.size() == 100);
+    world.set_emitter_active(EmitterId{0}, true);
+    REQUIRE(world.step() == StepStatus::Ok);
+    CHECK(world.size() == 101);  // one step's worth, not a second's
+    run_ok(world, 99);
+    CHECK(world.size() == 200);
+}
+
+TEST_CASE("a moving emitter leaves an even stream", "[runtime][emitter]") {
+    // Particles at rest from an emitter sliding along x at u: particle k is born at t_k = k / R
+    // where the emitter is then, so the stream is spaced u / R whatever the step.
+    const double rate = 1000.0, u = 3.0, dt = 1.0 / 60.0;
+    World<double> world = World<double>::create(still_emitter(rate, dt)).value();
+    for (int k = 1; k <= 60; ++k) {
+        world.set_emitter_transform(EmitterId{0}, {u * double(k) * dt, 0.0, 0.0}, {0.0, 1.0, 0.0});
+        REQUIRE(world.step() == StepStatus::Ok);
+    }
+    const ParticleStore<double>& s = world.particles();
+    REQUIRE(s.size() == 1000);
+    std::vector<double> x(s.x.begin(), s.x.begin() + 1000);
+    std::sort(x.begin(), x.end());
+    double worst = 0.0;
+    for (std::size_t i = 1; i < x.size(); ++i)
+        worst = std::max(worst, std::abs((x[i] - x[i - 1]) - u / rate));
+    INFO("largest deviation from the spacing u / R: " << worst);
+    CHECK(worst < 1e-9);
+
+    // The same for a still emitter shooting particles at speed c: spaced c / R along the jet.
+    WorldDesc jet = still_emitter(rate, dt);
+    jet.emitters[0].speed = {5.0, 5.0};
+    jet.emitters[0].direction = {1.0, 0.0, 0.0};
+    World<double> stream = World<double>::create(jet).value();
+    run_ok(stream, 30);
+    const ParticleStore<double>& js = stream.particles();
+    std::vector<double> jx(js.x.begin(), js.x.begin() + std::ptrdiff_t(js.size()));
+    std::sort(jx.begin(), jx.end());
+    worst = 0.0;
+    for (std::size_t i = 1; i < jx.size(); ++i)
+        worst = std::max(worst, std::abs((jx[i] - jx[i - 1]) - 5.0 / rate));
+    CHECK(jx.size() == 500);
+    CHECK(worst < 1e-9);
+}
+
+TEST_CASE("a keyframed path puts each particle where the path is at its birth",
+          "[runtime][emitter]") {
+    WorldDesc d = still_emitter(200.0, 1.0 / 50.0);
+    d.settings.events.birth = true;
+    d.emitters[0].path = {PathKey{0.0, {0.0, 0.0, 0.0}}, PathKey{1.0, {2.0, 0.0, 0.0}},
+                          PathKey{2.0, {2.0, 2.0, 0.0}}};
+    World<double> world = World<double>::create(d).value();
+    std::size_t births = 0;
+    for (int k = 0; k < 150; ++k) {
+        REQUIRE(world.step() == StepStatus::Ok);
+        for (const Event& b : world.events()) {
+            const Vec3d want = path_position(d.emitters[0].path, b.time);
+            REQUIRE(distance(b.position, want) < 1e-12);
+            const auto slot = world.find(b.particle);
+            REQUIRE(slot);
+            REQUIRE(distance(position_of(world, *slot), want) < 1e-12);  // at rest since
+            ++births;
+        }
+    }
+    CHECK(births == 600);
+    // Clamped after the last key.
+    CHECK(distance(path_position(d.emitters[0].path, 7.0), {2.0, 2.0, 0.0}) == 0.0);
+}
+
+TEST_CASE("forces added, changed and removed at run time act from the next step",
+          "[runtime][forces]") {
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.particles.push_back({.position = {0.0, 100.0, 0.0}});
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 10);
+    CHECK(velocity_of(world, 0) == Vec3d{});
+    CHECK_FALSE(world.plan().gravity);
+    const ForceId g = world.add_force(GravityDesc{{0.0, -10.0, 0.0}});
+    CHECK(g == ForceId{0});
+    CHECK(world.plan().gravity);
+    run_ok(world, 100);
+    CHECK(velocity_of(world, 0).y == Approx(-10.0).epsilon(1e-12));
+    world.set_force(g, GravityDesc{{0.0, -20.0, 0.0}});
+    run_ok(world, 100);
+    CHECK(velocity_of(world, 0).y == Approx(-30.0).epsilon(1e-12));
+    const ForceId drag = world.add_force(DragDesc{0.5});
+    CHECK(drag == ForceId{1});
+    CHECK(world.plan().drag);
+    world.remove_force(g);
+    world.remove_force(drag);
+    CHECK_FALSE(world.plan().gravity);
+    const Vec3d v = velocity_of(world, 0);
+    run_ok(world, 50);
+    CHECK(velocity_of(world, 0) == v);  // no force: it coasts
+    CHECK_THROWS_AS(world.remove_force(g), std::out_of_range);
+    CHECK(world.add_force(DragDesc{0.1}) == ForceId{2});  // ids are never reused
+}
+
+TEST_CASE("a broken run-time description throws naming the field and changes nothing",
+          "[runtime][validate]") {
+    WorldDesc d;
+    d.planes.push_back(PlaneDesc{});
+    d.emitters.push_back(EmitterDesc{});
+    World<double> world = World<double>::create(d).value();
+    const std::uint64_t hash = world.state_hash();
+    auto message_of = [](auto&& call) {
+        try {
+            call();
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no exception");
+    };
+    CHECK_THAT(message_of([&] { world.add_plane(PlaneDesc{{0, 0, 0}, {0, 0, 0}}); }),
+               Catch::Contains("planes[1].normal"));
+    CHECK_THAT(message_of([&] { world.set_plane(PlaneId{0}, PlaneDesc{}, {0.0, NAN, 0.0}); }),
+               Catch::Contains("planes[0].velocity"));
+    CHECK_THAT(message_of([&] { world.spawn({.mass = -1.0}); }),
+               Catch::Contains("particle.mass"));
+    CHECK_THAT(message_of([&] { world.add_force(DragDesc{-1.0}); }),
+               Catch::Contains("forces[0].coefficient"));
+    CHECK_THAT(message_of([&] {
+                   world.set_emitter_transform(EmitterId{0}, {0, 0, 0}, {0, 0, 0});
+               }),
+               Catch::Contains("emitters[0].direction"));
+    CHECK(world.state_hash() == hash);
+    CHECK(world.size() == 0);
+    CHECK(world.plan().planes);
+    CHECK_FALSE(world.plan().drag);
+    CHECK_THROWS_AS(world.remove_plane(PlaneId{5}), std::out_of_range);
+}
+
+TEST_CASE("a moving plane bounces a particle off its relative velocity", "[runtime][planes]") {
+    // A particle at rest at y = 1, a floor rising at u from y = 0 with restitution 1: they
+    // meet at t = 1 / u, and the particle leaves at 2 u (the elastic bounce off a moving wall).
+    const double u = 2.0;
+    WorldDesc d;
+    d.settings.dt = 1.0 / 64.0;
+    d.settings.events.impact = true;
+    d.particles.push_back({.position = {0.0, 1.0, 0.0}});
+    World<double> world = World<double>::create(d).value();
+    const PlaneId floor = world.add_plane(PlaneDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.0}, {0.0, u, 0.0});
+    CHECK(floor == PlaneId{0});
+    std::vector<Event> impacts;
+    for (int k = 0; k < 64; ++k) {
+        REQUIRE(world.step() == StepStatus::Ok);
+        impacts.insert(impacts.end(), world.events().begin(), world.events().end());
+    }
+    REQUIRE(impacts.size() == 1);
+    CHECK(impacts[0].time == Approx(1.0 / u).margin(1e-12));
+    CHECK(impacts[0].position.y == Approx(1.0).margin(1e-12));
+    CHECK(impacts[0].velocity_after.y == Approx(2.0 * u).margin(1e-12));
+    CHECK(to_string(impacts[0].collider) == "plane:0");
+    // At t = 1 the floor is at 2, the particle at 1 + 2 u (1 - 1/u) = 3.
+    CHECK(position_of(world, 0).y == Approx(3.0).margin(1e-12));
+    CHECK(velocity_of(world, 0).y == Approx(2.0 * u).margin(1e-12));
+    // Stopped and removed, the plane no longer acts.
+    world.set_plane(floor, PlaneDesc{{0, 5, 0}, {0, -1, 0}, 1.0, 0.0});
+    run_ok(world, 64);
+    CHECK(velocity_of(world, 0).y == Approx(-2.0 * u).margin(1e-12));
+    world.remove_plane(floor);
+    CHECK_FALSE(world.plan().planes);
+}
+
+TEMPLATE_TEST_CASE("a snapshot after run-time changes continues bit-identically",
+                   "[runtime][snapshot]", float, double) {
+    const FpTrapGuard traps;
+    WorldDesc d = crowd(1);
+    d.settings.events = {.birth = true, .death = true, .impact = true};
+    d.emitters[0].bursts = {Burst{0.0, 500}};
+    EmitterDesc sparks;
+    sparks.trigger = EmitterTrigger::Impact;
+    sparks.parent = EmitterId{0};
+    sparks.count = 2;
+    sparks.spread = std::numbers::pi;
+    sparks.speed = {0.5, 1.0};
+    sparks.lifetime = {0.1, 0.3};
+    sparks.inherit_velocity = 0.5;
+    d.emitters.push_back(sparks);
+    World<TestType> a = World<TestType>::create(d).value();
+    run_ok(a, 60);
+    a.add_force(DragDesc{0.05});
+    a.add_plane(PlaneDesc{{0.0, 0.5, 0.0}, {1.0, 1.0, 0.0}, 0.3, 0.1}, {-0.2, 0.0, 0.0});
+    a.set_emitter_transform(EmitterId{0}, {1.0, 3.0, 0.0}, {0.0, 1.0, 1.0});
+    a.set_emitter_active(EmitterId{1}, false);
+    a.emit(EmitterId{0}, 77);
+    a.kill(ParticleId{3});
+    a.spawn({.position = {0.0, 4.0, 0.0}, .velocity = {1.0, 0.0, 0.0}, .mass = 2.0});
+    const std::vector<std::uint8_t> snapshot = a.save_state();
+
+    World<TestType> b = World<TestType>::create(d).value();
+    REQUIRE(b.load_state(snapshot));
+    CHECK(b.state_hash() == a.state_hash());
+    for (int k = 0; k < 240; ++k) {
+        if (k == 100) {
+            a.set_emitter_active(EmitterId{1}, true);
+            b.set_emitter_active(EmitterId{1}, true);
+        }
+        REQUIRE(a.step() == b.step());
+        REQUIRE(a.state_hash() == b.state_hash());
+        REQUIRE(a.events().size() == b.events().size());
+        for (std::size_t i = 0; i < a.events().size(); ++i) {
+            REQUIRE(a.events()[i].particle == b.events()[i].particle);
+            REQUIRE(a.events()[i].time == b.events()[i].time);
+        }
+    }
+    // A world created from another description refuses it and stays as it was.
+    WorldDesc other = d;
+    other.settings.seed = 2;
+    World<TestType> c = World<TestType>::create(other).value();
+    const std::uint64_t before = c.state_hash();
+    CHECK_FALSE(c.load_state(snapshot));
+    CHECK(c.state_hash() == before);
+}
+
+TEST_CASE("the steady state allocates nothing, with every event recorded", "[runtime][alloc]") {
+    WorldDesc d = crowd(1);
+    d.settings.events = {.birth = true, .death = true, .impact = true};
+    d.emitters[0].bursts.clear();
+    World<float> world = World<float>::create(d).value();
+    run_ok(world, 400);
+    const std::uint64_t before = allocation_count();
+    std::size_t events = 0;
+    for (int k = 0; k < 200; ++k) {
+        REQUIRE(world.step() == StepStatus::Ok);
+        events += world.events().size();
+    }
+    CHECK(allocation_count() == before);
+    CHECK(events > 1000);
+}
