@@ -3,11 +3,14 @@
 //   gust simulate SCENE.toml [--steps N | --duration T] [--dt H] [--integrator NAME]
 //                [--precision double|float] [--dump FILE.csv] [--energy FILE.csv] [--verbose]
 //                [--save-state FILE] [--load-state FILE] [--hash] [--threads N]
+//                [--events FILE.csv]
 //
 // --load-state resumes from a World::save_state snapshot of the same scene and precision (then
 // --steps counts the steps after it); --save-state writes the final state as one; --hash
 // prints World::state_hash() of the final state on stdout as 0x0123456789abcdef (the
-// determinism tests compare it with committed values).
+// determinism tests compare it with committed values). --events turns on every event kind
+// (WorldSettings::events) and writes each step's World::events() as
+// step,time,kind,id,x,y,z,vx,vy,vz,nx,ny,nz,collider.
 //
 // Exit codes: 0 done; 1 a file could not be written (or a snapshot read); 2 bad scene or usage
 // (located errors on stderr, nothing written); 3 the state became non-finite (step, particle and
@@ -30,10 +33,10 @@
 #include <vector>
 
 #include "engine/core/fp_env.h"
-#include "gust/physics.h"
-#include "gust/scene_loader.h"
 #include "game/cli_parse.h"
 #include "game/commands.h"
+#include "gust/physics.h"
+#include "gust/scene_loader.h"
 
 namespace gust::game {
 namespace {
@@ -47,6 +50,7 @@ struct SimulateOptions {
     std::string precision = "double";
     std::string dump;
     std::string energy;
+    std::string events;
     std::string save_state;
     std::string load_state;
     std::string threads;  // parsed here, like steps
@@ -161,6 +165,21 @@ void write_dump(std::FILE* file, const World<T>& world) {
     }
 }
 
+constexpr const char* kEventsHeader = "step,time,kind,id,x,y,z,vx,vy,vz,nx,ny,nz,collider\n";
+
+/// The last step's events, one row each, in World::events() order (independent of threads).
+template <typename T>
+void write_events(std::FILE* file, const World<T>& world) {
+    for (const Event& e : world.events()) {
+        std::fprintf(file,
+                     "%llu,%.17g,%s,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
+                     static_cast<unsigned long long>(e.step), e.time, event_kind_name(e.kind),
+                     static_cast<unsigned>(e.particle.value), e.position.x, e.position.y,
+                     e.position.z, e.velocity.x, e.velocity.y, e.velocity.z, e.normal.x, e.normal.y,
+                     e.normal.z, to_string(e.collider).c_str());
+    }
+}
+
 /// The whole file, or nullopt with errno set.
 std::optional<std::vector<std::uint8_t>> read_bytes(const std::string& path) {
     std::FILE* file = std::fopen(path.c_str(), "rb");
@@ -183,7 +202,10 @@ std::optional<std::vector<std::uint8_t>> read_bytes(const std::string& path) {
 
 template <typename T>
 int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const SimulateOptions& o) {
-    World<T> world = World<T>::create(scene.world).value();
+    WorldDesc desc = scene.world;
+    if (!o.events.empty())
+        desc.settings.events = {.birth = true, .death = true, .impact = true};
+    World<T> world = World<T>::create(desc).value();
     if (o.verbose)
         std::fputs(world.plan().describe().c_str(), stderr);
     if (!o.load_state.empty()) {
@@ -203,8 +225,11 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
     AtomicFile dump(o.dump);
     AtomicFile energy(o.energy);
     AtomicFile snapshot(o.save_state);
-    if (!dump.open() || !energy.open() || !snapshot.open())
+    AtomicFile events(o.events);
+    if (!dump.open() || !energy.open() || !snapshot.open() || !events.open())
         return kExitFailure;
+    if (events.wanted())
+        std::fputs(kEventsHeader, events.get());
     if (energy.wanted()) {
         std::fputs("step,t,kinetic,potential,total\n", energy.get());
         write_energy_row(energy.get(), world.steps(), world.time(), world.energy());
@@ -238,6 +263,8 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
             if (energy.wanted()) {
                 write_energy_row(energy.get(), world.steps(), world.time(), world.energy());
             }
+            if (events.wanted())
+                write_events(events.get(), world);
         }
     }
     const double wall =
@@ -249,7 +276,7 @@ int run_world(const scene::SceneDesc& scene, std::uint64_t steps, const Simulate
         const std::vector<std::uint8_t> bytes = world.save_state();
         std::fwrite(bytes.data(), 1, bytes.size(), snapshot.get());
     }
-    if (!dump.commit() || !energy.commit() || !snapshot.commit())
+    if (!dump.commit() || !energy.commit() || !snapshot.commit() || !events.commit())
         return kExitFailure;
     if (o.hash)
         std::printf("0x%016llx\n", static_cast<unsigned long long>(world.state_hash()));
@@ -361,6 +388,9 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
     sub->add_option(
         "--energy", options->energy,
         "Write step,t,kinetic,potential,total for the first state and every step after");
+    sub->add_option("--events", options->events,
+                    "Write every step's events (births, deaths, impacts): "
+                    "step,time,kind,id,x,y,z,vx,vy,vz,nx,ny,nz,collider");
     sub->add_option("--save-state", options->save_state,
                     "Write the final state as a snapshot that --load-state resumes from");
     sub->add_option("--load-state", options->load_state,

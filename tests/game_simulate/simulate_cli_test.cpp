@@ -491,3 +491,175 @@ bursts = [{ time = 0.0, count = 30000 }]
         CHECK(many.out == one.out);
     }
 }
+
+namespace {
+
+/// The rows of an --events file after its header, split into fields.
+std::vector<std::vector<std::string>> event_rows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    const auto lines = lines_of(text);
+    for (std::size_t i = 1; i < lines.size(); ++i)
+        rows.push_back(split(lines[i]));
+    return rows;
+}
+
+constexpr const char* kEventsHeader = "step,time,kind,id,x,y,z,vx,vy,vz,nx,ny,nz,collider";
+
+}  // namespace
+
+TEST_CASE("the events file lists a dropped ball's impacts at the closed-form time",
+          "[game][simulate][events]") {
+    TempDir dir;
+    // Dropped from h = 2 m onto a floor that keeps half the speed: the first impact is at
+    // t1 = sqrt(2 h / g), the next one 2 k v1 / g after it (v1 = g t1).
+    const std::string scene = dir.write("drop.toml", R"([simulation]
+dt = 0.01
+[[particles]]
+position = [0.0, 2.0, 0.0]
+[[forces]]
+type = "gravity"
+acceleration = [0.0, -9.81, 0.0]
+[[planes]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+restitution = 0.5
+)");
+    const std::string events = (dir / "events.csv").string();
+    const Result r = run_gust(dir, {"simulate", scene, "--duration", "1.5", "--events", events});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::string text = slurp(events);
+    CHECK(first_line(text) == kEventsHeader);
+    const auto rows = event_rows(text);
+    REQUIRE(rows.size() >= 2);
+    const double g = 9.81;
+    const double t1 = std::sqrt(2.0 * 2.0 / g);
+    const double t2 = t1 + 2.0 * 0.5 * g * t1 / g;
+    const double expected[2] = {t1, t2};
+    for (int k = 0; k < 2; ++k) {
+        const auto& f = rows[std::size_t(k)];
+        INFO("impact " << k);
+        REQUIRE(f.size() == 14);
+        CHECK(f[2] == "impact");
+        CHECK(f[3] == "0");
+        CHECK(std::stod(f[1]) == Approx(expected[k]).margin(1e-9));
+        // The step that produced it is the one whose interval holds the time of impact.
+        const auto step = std::stoul(f[0]);
+        CHECK(double(step - 1) * 0.01 <= std::stod(f[1]));
+        CHECK(std::stod(f[1]) <= double(step) * 0.01 + 1e-12);
+        CHECK(std::abs(std::stod(f[5])) < 1e-9);  // the contact point is on the floor
+        CHECK(std::stod(f[8]) < 0.0);             // falling just before the impact
+        CHECK(f[10] == "0");
+        CHECK(f[11] == "1");
+        CHECK(f[12] == "0");
+        CHECK(f[13] == "plane:0");
+    }
+    CHECK(std::stod(rows[0][8]) == Approx(-g * t1).epsilon(1e-9));
+}
+
+TEST_CASE(
+    "the events file has a birth and a death row for each particle of a short-lived "
+    "emitter",
+    "[game][simulate][events]") {
+    TempDir dir;
+    const std::string scene = dir.write("emit.toml", R"([simulation]
+dt = 0.01
+[[emitters]]
+position = [1.0, 2.0, 3.0]
+rate = 100.0
+stop = 0.1
+speed = [1.0, 1.0]
+lifetime = [0.2, 0.2]
+)");
+    const std::string events = (dir / "events.csv").string();
+    const Result r = run_gust(dir, {"simulate", scene, "--steps", "50", "--events", events});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto rows = event_rows(slurp(events));
+    std::vector<unsigned long> born, died;
+    for (const auto& f : rows) {
+        REQUIRE(f.size() == 13);  // the empty collider is the last, empty field
+        const double t = std::stod(f[1]);
+        const auto step = std::stoul(f[0]);
+        CHECK(double(step - 1) * 0.01 <= t + 1e-12);
+        CHECK(t <= double(step) * 0.01 + 1e-12);
+        if (f[2] == "birth") {
+            born.push_back(std::stoul(f[3]));
+            CHECK(std::stod(f[4]) == 1.0);  // at the point emitter
+            CHECK(std::stod(f[5]) == 2.0);
+            CHECK(std::stod(f[6]) == 3.0);
+            CHECK(std::stod(f[8]) == Approx(1.0));  // speed 1 along +Y
+            CHECK(t < 0.1 + 1e-12);
+        } else {
+            REQUIRE(f[2] == "death");
+            died.push_back(std::stoul(f[3]));
+            CHECK(t >= 0.2 - 1e-12);
+        }
+    }
+    CHECK(born.size() == 10);  // 100/s for 0.1 s
+    std::sort(died.begin(), died.end());
+    CHECK(died == born);  // ids 0..9, each born once and dead once by 0.5 s
+}
+
+TEST_CASE("the events file is the same bytes on 1 and 2 threads", "[game][simulate][events]") {
+    TempDir dir;
+    // 30 000 particles in one burst over a floor: enough for World to split a step; lifetimes
+    // give deaths, the floor impacts.
+    const std::string scene = dir.write("crowd.toml", R"([simulation]
+dt = 0.005
+max_particles = 30000
+[[forces]]
+type = "gravity"
+[[forces]]
+type = "drag"
+coefficient = 0.001
+[[planes]]
+normal = [0, 1, 0]
+restitution = 0.5
+friction = 0.2
+[[emitters]]
+shape = "box"
+position = [0, 1, 0]
+half_extents = [1, 0.9, 1]
+spread = 3.1
+speed = [0, 6]
+mass = [0.01, 0.01]
+lifetime = [0.1, 0.4]
+bursts = [{ time = 0.0, count = 30000 }]
+)");
+    const std::string one = (dir / "one.csv").string();
+    const std::string two = (dir / "two.csv").string();
+    Result r = run_gust(dir, {"simulate", scene, "--steps", "100", "--events", one});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    r = run_gust(dir, {"simulate", scene, "--steps", "100", "--events", two, "--threads", "2"});
+    REQUIRE(r.exit_code == 0);
+    const std::string a = slurp(one);
+    const auto rows = event_rows(a);
+    std::size_t kinds[3] = {0, 0, 0};
+    for (const auto& f : rows)
+        kinds[f[2] == "birth" ? 0 : f[2] == "death" ? 1 : 2] += 1;
+    CHECK(kinds[0] == 30000);
+    CHECK(kinds[1] == 30000);  // every lifetime is over by 0.5 s
+    CHECK(kinds[2] > 100);
+    CHECK(a == slurp(two));
+}
+
+TEST_CASE("an events file that cannot be written exits 1 naming it and writes nothing else",
+          "[game][simulate][events]") {
+    TempDir dir;
+    const std::string scene = dir.write("drift.toml", kDriftScene);
+    const std::string events = (dir / "no_such_dir" / "events.csv").string();
+    const Result r = run_gust(dir, {"simulate", scene, "--steps", "1", "--events", events, "--dump",
+                                    (dir / "state.csv").string()});
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.err, Catch::Contains("cannot write '" + events + "'"));
+    CHECK(dir.entries() == std::vector<std::string>{"drift.toml"});
+}
+
+TEST_CASE("the help of gust simulate names --events", "[game][simulate][events]") {
+    TempDir dir;
+    const Result r = run_gust(dir, {"simulate", "--help"});
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("--events"));
+}
