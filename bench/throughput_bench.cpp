@@ -196,6 +196,7 @@ std::string fmt(const char* f, double v) {
 
 struct Row {
     std::string scene;
+    std::string measurement;  // the --scenes name whose references it is compared with
     std::size_t n = 0;
     unsigned threads = 1;
     double ns = 0.0;
@@ -306,6 +307,10 @@ int run_throughput(const BenchOptions& o) {
                     subjects.push_back({"gravity_unchecked", world(unchecked), {}});
                 } else if (name == "fountain") {
                     subjects.push_back({name, world(fountain_scene(n)), {}});
+                    // What recording every event costs (off, the row above, they cost nothing).
+                    WorldDesc recorded = fountain_scene(n);
+                    recorded.settings.events = {.birth = true, .death = true, .impact = true};
+                    subjects.push_back({"fountain_events", world(recorded), {}});
                 } else if (name == "tornado") {
                     subjects.push_back({name, world(tornado_scene(n)), {}});
                 } else {
@@ -417,7 +422,7 @@ int run_throughput(const BenchOptions& o) {
                 const double per = 1e9 / (double(steps) * double(count));
                 const std::size_t hand_k = subjects.size(), probe_k = subjects.size() + 1;
                 for (std::size_t k = 0; k < subjects.size(); ++k) {
-                    rows.push_back({subjects[k].scene, count, threads, median(seconds[k]) * per,
+                    rows.push_back({subjects[k].scene, name, count, threads, median(seconds[k]) * per,
                                     least(seconds[k]) * per,
                                     median_ratio(seconds[k], seconds[hand_k]),
                                     median_ratio(seconds[k], seconds[probe_k])});
@@ -480,9 +485,8 @@ int run_throughput(const BenchOptions& o) {
           "hand-written ns (min) | probe ns (min) | probe GB/s |\n"
           "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
-        const std::string base = r.scene.starts_with("gravity") ? "gravity_only" : r.scene;
         const auto it = std::find_if(references.begin(), references.end(), [&](const auto& x) {
-            return x.scene == base && x.n == r.n && x.threads == r.threads;
+            return x.scene == r.measurement && x.n == r.n && x.threads == r.threads;
         });
         md << "| " << r.scene << " | " << r.n << " | " << r.threads << " | " << fmt("%.3f", r.ns)
            << " | " << fmt("%.3f", r.min_ns) << " | " << fmt("%.3f", r.ratio_hand) << " | "

@@ -42,15 +42,17 @@ WorldDesc crowd(unsigned threads) {
     return d;
 }
 
-/// find(id) is the slot holding id for every live particle.
+/// find(id) is the slot holding id for every live particle (one assertion: this runs over
+/// tens of thousands of particles a step, also under the sanitizers).
 template <typename T>
 void require_ids_found(const World<T>& world) {
     const ParticleStore<T>& s = world.particles();
+    std::size_t lost = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
         const auto slot = world.find(ParticleId{s.id[i]});
-        REQUIRE(slot);
-        REQUIRE(*slot == i);
+        lost += !slot || *slot != i;
     }
+    REQUIRE(lost == 0);
 }
 
 WorldDesc still_emitter(double rate, double dt) {
@@ -83,8 +85,10 @@ TEMPLATE_TEST_CASE("find follows every particle across spawns, kills and swap-re
                 if (killed.insert(id.value).second)
                     REQUIRE(world.kill(id));
             }
+            std::size_t again = 0;
             for (std::uint32_t id : killed)
-                REQUIRE_FALSE(world.kill(ParticleId{id}));  // dead, or already killed
+                again += world.kill(ParticleId{id});  // dead, or already killed: false
+            REQUIRE(again == 0);
             for (int j = 0; j < 3; ++j) {
                 const ParticleId id = world.spawn({.position = {0.1 * j, 3.0, 0.5}});
                 REQUIRE(id.valid());
@@ -95,9 +99,10 @@ TEMPLATE_TEST_CASE("find follows every particle across spawns, kills and swap-re
             }
             REQUIRE(world.step() == StepStatus::Ok);
             require_ids_found(world);
+            std::size_t found = 0;
             for (std::uint32_t id : killed)
-                REQUIRE_FALSE(world.find(ParticleId{id}));
-            // Ids are never reused: every id is above all earlier ones or was alive before.
+                found += world.find(ParticleId{id}).has_value();
+            REQUIRE(found == 0);
             for (std::size_t i = 0; i < world.size(); ++i)
                 highest = std::max(highest, world.particles().id[i]);
         }
