@@ -14,9 +14,9 @@
 #include "bench/csv_writer.h"
 #include "bench/stopwatch.h"
 #include "engine/core/hash.h"
+#include "gust/scene_loader.h"
 #include "gust/step_plan.h"
 #include "gust/world.h"
-#include "gust/scene_loader.h"
 
 namespace gust::bench {
 namespace {
@@ -332,7 +332,9 @@ void check_box(Integrator integrator, std::uint32_t count, std::uint64_t steps,
 template <typename T>
 void check_past_limit(Integrator integrator, std::vector<Check>& out) {
     const double limit = theory(integrator, 0.0);
-    World<T> world = World<T>::create(oscillator(integrator, 0.0, limit > 0.0 ? 1.5 * limit : 0.5, 0.01)).value();
+    World<T> world =
+        World<T>::create(oscillator(integrator, 0.0, limit > 0.0 ? 1.5 * limit : 0.5, 0.01))
+            .value();
     constexpr std::uint64_t kMaxSteps = 1000000;
     bool reported = false, silent_nan = false;
     for (std::uint64_t n = 0; n < kMaxSteps && !reported && !silent_nan; ++n) {
@@ -467,7 +469,8 @@ int run_stability(const BenchOptions& o) {
        << " steps\n\n| h w | max abs(dE/E) | (h w)^2/4 | ratio | first tenth | last tenth |\n"
           "|---|---|---|---|---|---|\n";
     for (double hw : {0.05, 0.1, 0.3, 0.7, 1.3}) {
-        World<double> world = World<double>::create(oscillator(Integrator::Verlet, 0.0, hw, 0.01)).value();
+        World<double> world =
+            World<double>::create(oscillator(Integrator::Verlet, 0.0, hw, 0.01)).value();
         const double e0 = world.energy().total();
         const std::uint64_t window = energy_steps / 10;
         double worst = 0.0, early = 0.0, late = 0.0;

@@ -422,8 +422,8 @@ int run_throughput(const BenchOptions& o) {
                 const double per = 1e9 / (double(steps) * double(count));
                 const std::size_t hand_k = subjects.size(), probe_k = subjects.size() + 1;
                 for (std::size_t k = 0; k < subjects.size(); ++k) {
-                    rows.push_back({subjects[k].scene, name, count, threads, median(seconds[k]) * per,
-                                    least(seconds[k]) * per,
+                    rows.push_back({subjects[k].scene, name, count, threads,
+                                    median(seconds[k]) * per, least(seconds[k]) * per,
                                     median_ratio(seconds[k], seconds[hand_k]),
                                     median_ratio(seconds[k], seconds[probe_k])});
                 }

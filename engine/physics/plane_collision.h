@@ -39,8 +39,8 @@ struct Plane {
     Vec3<T> normal;  // unit
     T restitution = 0;
     T friction = 0;
-    T speed = 0;             // m/s along the normal (+0 for a wall that does not move)
-    std::uint32_t id = 0;    // PlaneId, for impact events
+    T speed = 0;           // m/s along the normal (+0 for a wall that does not move)
+    std::uint32_t id = 0;  // PlaneId, for impact events
 };
 
 template <typename T>

@@ -372,8 +372,8 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     }
     for (std::size_t k = 0; k < desc.emitters.size(); ++k) {
         if (desc.emitters[k].trigger != EmitterTrigger::Continuous) {
-            population[k] = sub_emitter_population_bound(desc, k, population,
-                                                         double(desc.particles.size()));
+            population[k] =
+                sub_emitter_population_bound(desc, k, population, double(desc.particles.size()));
         }
         capacity += population[k];
     }

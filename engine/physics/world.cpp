@@ -230,8 +230,8 @@ template <typename T>
 void World<T>::allocate(std::size_t cap) {
     Impl& im = *impl_;
     ParticleStore<T>& s = store_;
-    grow_all<T>(cap, {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass,
-                      &s.mass});
+    grow_all<T>(cap,
+                {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass, &s.mass});
     grow_all<std::uint32_t>(cap, {&s.id});
     // Optional arrays appear when something needs them, filled for the live particles with
     // what they would have held: no charge, an endless life, no emitter.
@@ -294,8 +294,8 @@ void World<T>::place_planes() {
         T speed = T(dot(m.velocity, n));
         if (speed == T(0))
             speed = T(0);  // +0: a static wall's distances keep their bits
-        im.planes.push_back({cast<T>(point), cast<T>(n), T(p.restitution), T(p.friction), speed,
-                             m.id});
+        im.planes.push_back(
+            {cast<T>(point), cast<T>(n), T(p.restitution), T(p.friction), speed, m.id});
     }
 }
 
@@ -421,7 +421,8 @@ void World<T>::remove(std::size_t slot) {
     const std::size_t last = --s.count;
     im.id_map.erase(s.id[slot]);
     // Springs hold slots: a removal that takes or moves an explicit particle re-derives them.
-    if (!im.desc.springs.empty() && (s.id[slot] < im.explicit_count || s.id[last] < im.explicit_count))
+    if (!im.desc.springs.empty() &&
+        (s.id[slot] < im.explicit_count || s.id[last] < im.explicit_count))
         im.springs_moved = true;
     if (slot == last)
         return;
@@ -550,9 +551,10 @@ ParticleId World<T>::spawn(const ParticleDesc& particle) {
             t.mass = particle.mass;
         t.mixed_mass |= *t.mass != particle.mass;
     }
-    const bool breaks_plan = t.charge != before.charge || t.pinned != before.pinned ||
-                             t.mixed_mass != before.mixed_mass ||
-                             (plan_.uniform_mass && !particle.pinned && particle.mass != plan_.mass);
+    const bool breaks_plan =
+        t.charge != before.charge || t.pinned != before.pinned ||
+        t.mixed_mass != before.mixed_mass ||
+        (plan_.uniform_mass && !particle.pinned && particle.mass != plan_.mass);
     if (breaks_plan)
         compile();
 
@@ -652,8 +654,8 @@ EmitterId World<T>::add_emitter(const EmitterDesc& emitter) {
     im.emitter_state.push_back(detail::new_emitter_state(emitter));
     // Its rate clock starts now: an emitter added late does not release what it would have
     // released since t = 0.
-    im.emitter_state.back().paused = std::clamp(time() - emitter.start, 0.0,
-                                                std::max(0.0, emitter.stop - emitter.start));
+    im.emitter_state.back().paused =
+        std::clamp(time() - emitter.start, 0.0, std::max(0.0, emitter.stop - emitter.start));
     compile();
     return EmitterId{std::uint32_t(e)};
 }

@@ -146,8 +146,8 @@ bool World<T>::give_birth(std::uint32_t emitter, const Emission& em, double t) {
     }
     detail::ImpactLog<T> log{&im.events, s.id.data(), s.emitter.data(), steps_ + 1, t0};
     const bool impacts = im.record.impact && !im.planes.empty();
-    im.fresh_finite &= detail::advance_fresh<T>(im, s, i, T(t1 - t), T(t - t0),
-                                                impacts ? &log : nullptr);
+    im.fresh_finite &=
+        detail::advance_fresh<T>(im, s, i, T(t1 - t), T(t - t0), impacts ? &log : nullptr);
     return true;
 }
 
@@ -206,8 +206,7 @@ StepStatus World<T>::emit() {
                 break;
             }
             const double rate_at =
-                j < j_end ? std::clamp(d.start + st.paused + rate_release_clock(d, j), t0, t1)
-                          : t1;
+                j < j_end ? std::clamp(d.start + st.paused + rate_release_clock(d, j), t0, t1) : t1;
             if (j < j_end && (b == b_end || rate_at <= b->time)) {
                 spawn_n(1, rate_at);
                 ++j;

@@ -153,38 +153,38 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
     const bool walls_on = !im.planes.empty();
     std::atomic<bool> finite{true};
     auto pass = [&]<bool Check>() {
-        parallel_ranges(pool_for<T>(im, n), n, kBlock, [&](std::size_t first, std::size_t last,
-                                                           unsigned part) {
-            const Arrays<T, U> a = arrays;
-            const Update up = update;
-            decltype(special_bits(T(0))) bad = 0, bad_after_wall = 0;
-            const auto wall = [&](std::size_t i) {
-                on_wall(i);
-                if constexpr (Check)
-                    bad_after_wall |= special(a.pos(i), a.vel(i));
-            };
-            BlockStart<T> start;
-            for (std::size_t begin = first; begin < last; begin += kBlock) {
-                const std::size_t end = std::min(last, begin + kBlock);
-                if (walls_on)
-                    start.save(a, begin, end);
-                // The arrays never alias: lets GCC vectorise despite the struct of pointers.
-                GUST_IVDEP
-                for (std::size_t i = begin; i < end; ++i) {
-                    const Moved<T> m = up(i);
-                    a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
-                    a.vx[i] = m.vx, a.vy[i] = m.vy, a.vz[i] = m.vz;
-                    if constexpr (Check) {
-                        bad |= special_bits(m.x) | special_bits(m.y) | special_bits(m.z) |
-                               special_bits(m.vx) | special_bits(m.vy) | special_bits(m.vz);
+        parallel_ranges(
+            pool_for<T>(im, n), n, kBlock, [&](std::size_t first, std::size_t last, unsigned part) {
+                const Arrays<T, U> a = arrays;
+                const Update up = update;
+                decltype(special_bits(T(0))) bad = 0, bad_after_wall = 0;
+                const auto wall = [&](std::size_t i) {
+                    on_wall(i);
+                    if constexpr (Check)
+                        bad_after_wall |= special(a.pos(i), a.vel(i));
+                };
+                BlockStart<T> start;
+                for (std::size_t begin = first; begin < last; begin += kBlock) {
+                    const std::size_t end = std::min(last, begin + kBlock);
+                    if (walls_on)
+                        start.save(a, begin, end);
+                    // The arrays never alias: lets GCC vectorise despite the struct of pointers.
+                    GUST_IVDEP
+                    for (std::size_t i = begin; i < end; ++i) {
+                        const Moved<T> m = up(i);
+                        a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
+                        a.vx[i] = m.vx, a.vy[i] = m.vy, a.vz[i] = m.vz;
+                        if constexpr (Check) {
+                            bad |= special_bits(m.x) | special_bits(m.y) | special_bits(m.z) |
+                                   special_bits(m.vx) | special_bits(m.vy) | special_bits(m.vz);
+                        }
                     }
+                    if (walls_on)
+                        walls<T>(im, a, h, begin, end, start.view(), wall, part);
                 }
-                if (walls_on)
-                    walls<T>(im, a, h, begin, end, start.view(), wall, part);
-            }
-            if (!none_special(bad | bad_after_wall))
-                finite.store(false, std::memory_order_relaxed);
-        });
+                if (!none_special(bad | bad_after_wall))
+                    finite.store(false, std::memory_order_relaxed);
+            });
     };
     if (im.check_finite)
         pass.template operator()<true>();

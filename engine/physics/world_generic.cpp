@@ -143,7 +143,8 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
             collide_range<T>(
                 im.planes, im.tolerances, h, state_ref(y), b, e,
                 StartState<T>{start[0], start[1], start[2], start[3], start[4], start[5]},
-                [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {}, im.impact_logs);
+                [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {},
+                im.impact_logs);
         }
     }
 }

@@ -44,15 +44,15 @@ struct MovingPlane {
 /// An emitter as it is now: its pose, its rate clock, its counter and its pending burst.
 struct EmitterState {
     bool active = true;
-    Vec3d position;   // m, at the start of the next step (from set_emitter_transform)
-    Vec3d direction;  // unit
+    Vec3d position;         // m, at the start of the next step (from set_emitter_transform)
+    Vec3d direction;        // unit
     bool moving = false;    // a target pose was set for the next step
     Vec3d target_position;  // m, reached at the end of the next step
     Vec3d target_direction;
-    double paused = 0.0;         // s of its [start, stop] window spent inactive
-    std::uint64_t spawned = 0;   // particles spawned so far (the random stream's counter)
-    std::uint64_t pending = 0;   // World::emit, spawned at the next step's start
-    std::vector<Burst> bursts;   // the description's, in time order
+    double paused = 0.0;        // s of its [start, stop] window spent inactive
+    std::uint64_t spawned = 0;  // particles spawned so far (the random stream's counter)
+    std::uint64_t pending = 0;  // World::emit, spawned at the next step's start
+    std::vector<Burst> bursts;  // the description's, in time order
 };
 
 /// Where the wall stage writes the impacts of one range of particles (World::Impl::logs).
@@ -110,10 +110,10 @@ struct World<T>::Impl {
     detail::ContactTolerances<T> tolerances;
 
     // --- The live description: what create() was given, with every run-time change ---------
-    WorldDesc desc;                     // settings, explicit particles, springs, and the rest
-    std::uint64_t origin = 0;           // fingerprint() of the description create() was given
+    WorldDesc desc;                        // settings, explicit particles, springs, and the rest
+    std::uint64_t origin = 0;              // fingerprint() of the description create() was given
     std::vector<std::uint32_t> force_ids;  // ForceId of desc.forces[k]
-    std::vector<detail::MovingPlane> plane_state;  // of desc.planes[k]: id, velocity, when set
+    std::vector<detail::MovingPlane> plane_state;     // of desc.planes[k]: id, velocity, when set
     std::vector<detail::EmitterState> emitter_state;  // of desc.emitters[e] (EmitterId e)
     std::uint32_t next_force_id = 0;
     std::uint32_t next_plane_id = 0;
@@ -121,18 +121,18 @@ struct World<T>::Impl {
 
     std::uint32_t next_id = 0;
     std::uint32_t explicit_count = 0;
-    detail::IdMap id_map;                               // ParticleId -> slot
-    std::vector<ParticleId> pending_kills;      // World::kill, applied at the next step's start
-    bool springs_moved = false;                 // a removal moved a particle with springs
+    detail::IdMap id_map;                   // ParticleId -> slot
+    std::vector<ParticleId> pending_kills;  // World::kill, applied at the next step's start
+    bool springs_moved = false;             // a removal moved a particle with springs
 
     // --- Events ---------------------------------------------------------------------------
-    EventSelection record;               // what the step records: settings.events, and what
-                                         // the sub-emitters need
-    std::vector<Event> events;           // the step's, in order
-    std::vector<std::vector<Event>> part_events;  // the kernels' impacts, by range index
-    std::vector<detail::ImpactLog<T>> logs;               // one per range index, into part_events
-    const detail::ImpactLog<T>* impact_logs = nullptr;    // logs, or null: this step records none
-    bool fresh_finite = true;            // every particle born in the step is finite
+    EventSelection record;      // what the step records: settings.events, and what
+                                // the sub-emitters need
+    std::vector<Event> events;  // the step's, in order
+    std::vector<std::vector<Event>> part_events;        // the kernels' impacts, by range index
+    std::vector<detail::ImpactLog<T>> logs;             // one per range index, into part_events
+    const detail::ImpactLog<T>* impact_logs = nullptr;  // logs, or null: this step records none
+    bool fresh_finite = true;                           // every particle born in the step is finite
 
     /// Slots [0, accel_valid) hold a valid acceleration cache in f (Verlet's a_n); particles
     /// spawned or set since are recomputed before the next kick. Only the kernels that keep

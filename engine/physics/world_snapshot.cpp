@@ -83,7 +83,7 @@ private:
 // --- The fields, listed once --------------------------------------------------------------
 
 template <typename A, typename V>
-    requires std::is_arithmetic_v<V> || std::is_enum_v<V>
+requires std::is_arithmetic_v<V> || std::is_enum_v<V>
 void io(A& a, V& v) {
     a.raw(&v, 1);
 }
@@ -262,7 +262,8 @@ void io(A& a, Header& h) {
         a.fail();
         return;
     }
-    io(a, h.origin), io(a, h.capacity), io(a, h.steps), io(a, h.dropped), io(a, h.count), io(a, h.next_id);
+    io(a, h.origin), io(a, h.capacity), io(a, h.steps), io(a, h.dropped), io(a, h.count),
+        io(a, h.next_id);
     io(a, h.accel_valid), io(a, h.explicit_count);
     io(a, h.forces), io(a, h.force_ids), io(a, h.next_force_id);
     io(a, h.planes), io(a, h.plane_state), io(a, h.next_plane_id);
@@ -273,8 +274,8 @@ void io(A& a, Header& h) {
 /// The particle arrays of a store, in snapshot order, with whether each is present.
 template <typename T, typename Fn>
 void for_each_array(ParticleStore<T>& s, bool charge, bool age, bool emitter, Fn&& fn) {
-    for (std::vector<T>* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz,
-                              &s.inv_mass, &s.mass})
+    for (std::vector<T>* v :
+         {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass, &s.mass})
         fn(*v, true);
     fn(s.id, true);
     fn(s.charge, charge);
@@ -340,9 +341,10 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     Reader r(bytes);
     Header h;
     io(r, h);
-    if (!r.ok() || h.scalar != sizeof(T) || h.origin != im.origin || h.count > h.capacity || h.accel_valid > h.count ||
-        h.explicit_count != im.explicit_count || h.force_ids.size() != h.forces.size() ||
-        h.plane_state.size() != h.planes.size() || h.emitter_state.size() != h.emitters.size() ||
+    if (!r.ok() || h.scalar != sizeof(T) || h.origin != im.origin || h.count > h.capacity ||
+        h.accel_valid > h.count || h.explicit_count != im.explicit_count ||
+        h.force_ids.size() != h.forces.size() || h.plane_state.size() != h.planes.size() ||
+        h.emitter_state.size() != h.emitters.size() ||
         h.emitters.size() < im.desc.emitters.size()) {
         return false;
     }
@@ -379,7 +381,7 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
         if (present && !v.empty()) {
             arrays.raw(v.data(), s.count);
         } else if (present) {
-            std::vector<V> skip(s.count);  // the world keeps no such array (cannot happen when
+            std::vector<V> skip(s.count);      // the world keeps no such array (cannot happen when
             arrays.raw(skip.data(), s.count);  // the snapshot came from the same description)
         }
     });

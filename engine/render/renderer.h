@@ -24,11 +24,11 @@
 #include <memory>
 #include <span>
 
-#include "gust/vec3.h"
 #include "engine/render/camera.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/image.h"
 #include "engine/render/result.h"
+#include "gust/vec3.h"
 
 namespace gust::render {
 

@@ -1,6 +1,6 @@
 // Drops a ball for one second of simulated time and prints where it is.
-#include <cstdio>
 #include <gust/physics.h>
+#include <cstdio>
 
 int main() {
     gust::WorldDesc desc;
@@ -14,7 +14,8 @@ int main() {
     }
     gust::World<double> world = std::move(made).value();
     for (int i = 0; i < 100; ++i) {
-        if (world.step() != gust::StepStatus::Ok) return 1;
+        if (world.step() != gust::StepStatus::Ok)
+            return 1;
     }
     // Constant gravity is integrated exactly: y = 10 - 10 t^2 / 2 = 5 at t = 1.
     std::printf("y=%.12f\n", world.particles().y[0]);

@@ -35,7 +35,8 @@ TEST_CASE("a continuous emitter releases exactly floor(rate * t) particles after
                          Case{5000, 1, 60}}) {
         EmitterDesc e;
         e.rate = double(c.rate_num) / double(c.rate_den);
-        World<double> world = World<double>::create(emitter_world(e, 1.0 / double(c.fps), 100000)).value();
+        World<double> world =
+            World<double>::create(emitter_world(e, 1.0 / double(c.fps), 100000)).value();
         INFO("rate " << e.rate << " at " << c.fps << " steps/s");
         for (std::uint64_t k = 1; k <= 20000 && world.size() < 90000; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);

@@ -75,8 +75,8 @@ TEMPLATE_TEST_CASE("a dropped ball's impacts come at the closed-form times", "[e
         speed *= e;
         t += 2.0 * speed / kG;
     }
-    WARN((is_float ? "float" : "double") << ": " << compared
-                                         << " impacts, largest time error " << worst_time << " s");
+    WARN((is_float ? "float" : "double")
+         << ": " << compared << " impacts, largest time error " << worst_time << " s");
     // The bounces die out into resting contact, which is no impact.
     run_collect(world, 2400);
     CHECK(run_collect(world, 1000).empty());

@@ -130,7 +130,7 @@ TEMPLATE_TEST_CASE("the uniform-mass kernels give the bits of the per-particle-m
             general.particles.push_back({{50.0, 50.0, 50.0}, {}, 1.0, 0.0, true});
             general.settings.max_particles += 1;
             World<TestType> a = World<TestType>::create(uniform).value();
-    World<TestType> b = World<TestType>::create(general).value();
+            World<TestType> b = World<TestType>::create(general).value();
             REQUIRE(a.plan().uniform_mass);
             REQUIRE_FALSE(b.plan().uniform_mass);
             REQUIRE(b.plan().pinned);

@@ -291,12 +291,15 @@ TEST_CASE("a broken run-time description throws naming the field and changes not
         }
         return std::string("no exception");
     };
-    CHECK_THAT(message_of([&] { world.add_plane(PlaneDesc{{0, 0, 0}, {0, 0, 0}}); }),
+    CHECK_THAT(message_of([&] {
+                   world.add_plane(PlaneDesc{{0, 0, 0}, {0, 0, 0}});
+               }),
                Catch::Contains("planes[1].normal"));
-    CHECK_THAT(message_of([&] { world.set_plane(PlaneId{0}, PlaneDesc{}, {0.0, NAN, 0.0}); }),
+    CHECK_THAT(message_of([&] {
+                   world.set_plane(PlaneId{0}, PlaneDesc{}, {0.0, NAN, 0.0});
+               }),
                Catch::Contains("planes[0].velocity"));
-    CHECK_THAT(message_of([&] { world.spawn({.mass = -1.0}); }),
-               Catch::Contains("particle.mass"));
+    CHECK_THAT(message_of([&] { world.spawn({.mass = -1.0}); }), Catch::Contains("particle.mass"));
     CHECK_THAT(message_of([&] { world.add_force(DragDesc{-1.0}); }),
                Catch::Contains("forces[0].coefficient"));
     CHECK_THAT(message_of([&] {

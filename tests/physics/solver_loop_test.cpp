@@ -85,7 +85,7 @@ TEMPLATE_TEST_CASE("euler, midpoint and rk4 are bitwise the solver loop over the
             WorldDesc d = everything(springs);
             d.settings.integrator = integ;
             World<TestType> stepped = World<TestType>::create(d).value();
-    World<TestType> looped = World<TestType>::create(d).value();
+            World<TestType> looped = World<TestType>::create(d).value();
             const TestType h = TestType(d.settings.dt);
             for (int k = 0; k < 300; ++k) {
                 REQUIRE(stepped.step() == StepStatus::Ok);

@@ -101,7 +101,8 @@ TEST_CASE("explicit treatment of v x B grows |v| every step", "[stability][boris
     const FpTrapGuard traps;
     const GyrationSolution sol{0.0, 10.0, 0.0, {0, 0, 0}, {1.0, 0.0, 0.0}};
     for (Integrator integ : {Integrator::Euler, Integrator::SymplecticEuler}) {
-        World<double> world = World<double>::create(gyration_desc(sol, 1.0, 1.0, 0.01, integ)).value();
+        World<double> world =
+            World<double>::create(gyration_desc(sol, 1.0, 1.0, 0.01, integ)).value();
         double previous = 1.0;
         for (int k = 0; k < 100; ++k) {
             REQUIRE(world.step() == StepStatus::Ok);

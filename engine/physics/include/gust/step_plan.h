@@ -67,10 +67,10 @@ ForceReads force_reads(const ForceDesc& force);
 
 /// What particles added at run time (World::spawn) bring into a plan beyond the description.
 struct SpawnedTraits {
-    bool charge = false;          // one has a non-zero charge
-    bool pinned = false;          // one is pinned
-    std::optional<double> mass;   // kg, the first one's mass
-    bool mixed_mass = false;      // their masses differ
+    bool charge = false;         // one has a non-zero charge
+    bool pinned = false;         // one is pinned
+    std::optional<double> mass;  // kg, the first one's mass
+    bool mixed_mass = false;     // their masses differ
 };
 
 /// Builds the plan for a description (World does this; exposed for the loader and tests),

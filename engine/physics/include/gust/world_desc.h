@@ -10,9 +10,9 @@
 #include <variant>
 #include <vector>
 
-#include "gust/vec3.h"
 #include "gust/events.h"
 #include "gust/integrator.h"
+#include "gust/vec3.h"
 
 namespace gust {
 
