@@ -10,7 +10,7 @@ set(gust_demo_scenes
   assets/scenes/tornado.toml)
 
 # The game glue: demo scenes and, with the renderer, the World -> draw-call adapter.
-add_library(gust_game STATIC demo_scenes.cpp)
+add_library(gust_game STATIC demo_scenes.cpp fireworks.cpp)
 gust_embed_text(gust_game gust_demo_scenes.h gust::game::embedded FILES ${gust_demo_scenes})
 target_link_libraries(gust_game PUBLIC gust::scene gust::physics PRIVATE $<BUILD_INTERFACE:gust_flags>)
 
@@ -20,7 +20,7 @@ target_link_libraries(gust PRIVATE gust::bench)
 target_link_libraries(gust PRIVATE gust_game gust::scene gust::physics CLI11::CLI11
   $<BUILD_INTERFACE:gust_flags>)
 if(GUST_BUILD_RENDER)
-  target_sources(gust_game PRIVATE particle_view.cpp)
+  target_sources(gust_game PRIVATE particle_view.cpp fireworks_view.cpp)
   target_link_libraries(gust_game PUBLIC gust::render)
   target_sources(gust PRIVATE cmd_run.cpp)
   target_sources(gust PRIVATE cmd_compare.cpp)

@@ -4,6 +4,9 @@
 //            [--backend egl|osmesa|sdl] [--realtime] [--seed S] [--precision double|float]
 //            [--stats FILE] [--quiet] [--threads N]
 //
+// `--demo fireworks` is the code-driven demo (game/fireworks.h): each step goes through its
+// game, which moves the world first and reads its events after, and --stats adds its counts
+// ("fireworks": rockets, bursts, landings, flashes).
 // Offline (the default) every frame advances simulated time by exactly 1/fps, as fast as the
 // machine allows; --realtime paces frames to the wall clock and renders them when due. Frames
 // are written by a pool of threads, each to a temporary name and then renamed, so a killed run
@@ -22,16 +25,18 @@
 #include <optional>
 #include <string>
 
-#include "gust/fixed_step_loop.h"
-#include "gust/physics.h"
 #include "engine/render/frame_writer.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/renderer.h"
-#include "gust/scene_loader.h"
 #include "game/cli_parse.h"
 #include "game/commands.h"
 #include "game/demo_scenes.h"
+#include "game/fireworks.h"
+#include "game/fireworks_view.h"
 #include "game/particle_view.h"
+#include "gust/fixed_step_loop.h"
+#include "gust/physics.h"
+#include "gust/scene_loader.h"
 
 namespace gust::game {
 namespace {
@@ -163,6 +168,12 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
 
     World<T> world = World<T>::create(sc.world).value();
     ParticleView<T> view(sc.look);
+    // The code-driven demo: its game moves the world between steps and adds to the frame.
+    std::optional<FireworksGame<T>> game;
+    if (o.demo == kFireworksDemo) {
+        game.emplace();
+        view.set_emitter_styles(fireworks_styles());
+    }
     ParticleDraw draw;
     std::vector<float> spring_ends(6 * sc.world.springs.size());
     const render::Rgba8 spring_colour = to_rgba8(sc.look.spring_color);
@@ -194,7 +205,7 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         for (int k = 0; k < steps; ++k) {
             if (k == steps - 1)
                 view.remember(world);
-            const StepStatus s = world.step();
+            const StepStatus s = game ? game->step(world) : world.step();
             if (s == StepStatus::NonFinite) {
                 const Failure& f = world.failure();
                 std::fprintf(stderr,
@@ -221,6 +232,8 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         // Draw.
         t0 = std::chrono::steady_clock::now();
         view.build(world, loop.alpha(), draw);
+        if (game)
+            add_fireworks_sprites(*game, world, draw);
         render::FrameSettings fs;
         fs.width = width;
         fs.height = height;
@@ -301,6 +314,19 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
                   ws.wait.total_ms / n);
     if (!o.quiet || status != kExitOk)
         std::fprintf(stderr, "%s\n", line);
+    std::string game_json;
+    if (game) {
+        const FireworksStats& fs = game->stats();
+        char counts[256];
+        std::snprintf(counts, sizeof counts,
+                      "{\"rockets\": %llu, \"bursts\": %llu, \"landings\": %llu, "
+                      "\"flashes\": %llu}",
+                      (unsigned long long)fs.rockets, (unsigned long long)fs.bursts,
+                      (unsigned long long)fs.landings, (unsigned long long)fs.flashes);
+        game_json = std::string(",\n  \"fireworks\": ") + counts;
+        if (!o.quiet)
+            std::fprintf(stderr, "gust run: fireworks: %s\n", counts);
+    }
 
     if (!o.stats.empty()) {
         char json[2048];
@@ -312,13 +338,13 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
             "  \"dropped_seconds\": %.9f,\n  \"particles_final\": %zu,\n"
             "  \"ms_per_frame\": {\"simulate\": %.4f, \"draw\": %.4f, \"read_back\": %.4f, "
             "\"encode\": %.4f, \"write\": %.4f, \"queue_wait\": %.4f},\n"
-            "  \"bytes_written\": %llu,\n  \"state_hash\": \"0x%016llx\"\n}\n",
+            "  \"bytes_written\": %llu,\n  \"state_hash\": \"0x%016llx\"%s\n}\n",
             name.c_str(), (unsigned long long)ws.frames_written, width, height,
             std::string(gl.name()).c_str(), wall, (long long)tel.steps, tel.min_substeps,
             tel.max_substeps, (long long)tel.capped_frames, tel.dropped_seconds, world.size(),
             stage.simulate / n, stage.draw / n, stage.read_back / n, ws.encode.mean_ms(),
             ws.write.mean_ms(), ws.wait.total_ms / n, (unsigned long long)ws.bytes_written,
-            (unsigned long long)world.state_hash());
+            (unsigned long long)world.state_hash(), game_json.c_str());
         if (!write_stats(o.stats, json)) {
             error("cannot write --stats file " + o.stats);
             if (status == kExitOk)
@@ -378,13 +404,13 @@ int run(const RunOptions& o) {
     scene::LoadResult loaded;
     std::string name;
     if (!o.demo.empty()) {
-        const EmbeddedScene* demo = find_demo_scene(o.demo);
-        if (demo == nullptr) {
+        std::optional<scene::LoadResult> demo = load_demo_scene(o.demo, load_options);
+        if (!demo) {
             error("no demo named '" + o.demo + "'; the demos are: " + demo_scene_names());
             return kExitBadInput;
         }
         name = o.demo;
-        loaded = scene::parse_scene(demo->text, "demo:" + o.demo, load_options);
+        loaded = std::move(*demo);
     } else {
         name = std::filesystem::path(o.scene).stem().string();
         loaded = scene::load_scene(o.scene, load_options);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace gust::game {
 
@@ -40,7 +41,7 @@ template <typename T>
 void ParticleView<T>::remember(const World<T>& world) {
     const ParticleStore<T>& s = world.particles();
     const std::size_t n = s.size();
-    prev_id_.assign(s.id.begin(), s.id.begin() + std::ptrdiff_t(n));
+    prev_ids_.assign(s.id.begin(), s.id.begin() + std::ptrdiff_t(n));
     prev_pos_.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
         prev_pos_[3 * i] = float(s.x[i]);
@@ -56,15 +57,25 @@ void ParticleView<T>::build(const World<T>& world, double alpha, ParticleDraw& o
     out.positions.resize(3 * n);
     out.colors.resize(n);
     out.sizes.resize(n);
+    // Where each particle is now; then the remembered ones that are still alive are moved back
+    // towards where they were, at their current slots.
+    for (std::size_t i = 0; i < n; ++i) {
+        out.positions[3 * i] = float(s.x[i]);
+        out.positions[3 * i + 1] = float(s.y[i]);
+        out.positions[3 * i + 2] = float(s.z[i]);
+    }
     const float a = float(alpha);
+    for (std::size_t j = 0; j < prev_ids_.size(); ++j) {
+        const std::optional<std::size_t> slot = world.find(ParticleId{prev_ids_[j]});
+        if (!slot)
+            continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+            float& p = out.positions[3 * *slot + k];
+            p = prev_pos_[3 * j + k] + (p - prev_pos_[3 * j + k]) * a;
+        }
+    }
     const bool by_speed = look_.color_by == scene::ColorBy::Speed;
     for (std::size_t i = 0; i < n; ++i) {
-        const float cur[3] = {float(s.x[i]), float(s.y[i]), float(s.z[i])};
-        const bool blend = i < prev_id_.size() && prev_id_[i] == s.id[i];
-        for (int k = 0; k < 3; ++k) {
-            out.positions[3 * i + k] =
-                blend ? prev_pos_[3 * i + k] + (cur[k] - prev_pos_[3 * i + k]) * a : cur[k];
-        }
         double life = 0.0;  // age / lifetime in [0, 1]; 0 for particles that never die
         if (s.has_age() && std::isfinite(double(s.lifetime[i]))) {
             life = std::clamp(double(s.age[i]) / double(s.lifetime[i]), 0.0, 1.0);
@@ -74,8 +85,18 @@ void ParticleView<T>::build(const World<T>& world, double alpha, ParticleDraw& o
             param = std::sqrt(double(s.vx[i]) * s.vx[i] + double(s.vy[i]) * s.vy[i] +
                               double(s.vz[i]) * s.vz[i]);
         }
-        out.colors[i] = to_rgba8(sample_gradient(look_.gradient, param));
-        out.sizes[i] = float(look_.size_start + (look_.size_end - look_.size_start) * life);
+        scene::Rgba colour = sample_gradient(look_.gradient, param);
+        double size = look_.size_start + (look_.size_end - look_.size_start) * life;
+        // ParticleStore::emitter is the emitter's index + 1 (0: explicit or spawned).
+        const std::uint32_t emitter = s.has_emitter() ? s.emitter[i] : 0;
+        if (emitter > 0 && emitter <= styles_.size()) {
+            const EmitterStyle& style = styles_[emitter - 1];
+            colour = {colour.r * style.tint.r, colour.g * style.tint.g, colour.b * style.tint.b,
+                      colour.a * style.tint.a};
+            size *= style.size;
+        }
+        out.colors[i] = to_rgba8(colour);
+        out.sizes[i] = float(size);
     }
 }
 

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "gust/vec3.h"
-#include "gust/physics.h"
 #include "engine/render/image.h"
+#include "gust/physics.h"
 #include "gust/scene_desc.h"
+#include "gust/vec3.h"
 
 namespace gust::game {
 
@@ -31,24 +31,37 @@ render::Rgba8 to_rgba8(const scene::Rgba& c);
 /// by orbit * t degrees.
 Vec3d camera_eye(const scene::CameraDesc& camera, double t);
 
+/// How the particles of one emitter are drawn, on top of the scene's look: the gradient's
+/// colour times `tint` (channel by channel, alpha too), the diameter times `size`.
+struct EmitterStyle {
+    scene::Rgba tint{1.0, 1.0, 1.0, 1.0};
+    double size = 1.0;
+};
+
 template <typename T>
 class ParticleView {
 public:
     explicit ParticleView(const scene::RenderDesc& look) : look_(look) {}
 
-    /// Remembers the current positions as the "previous" state; call before the last physics
-    /// step of a frame, so that build() can blend across it.
+    /// Styles by emitter index (WorldDesc::emitters order, EmitterId::value); particles of other
+    /// emitters, and explicit or spawned ones, keep the plain look.
+    void set_emitter_styles(std::vector<EmitterStyle> styles) { styles_ = std::move(styles); }
+
+    /// Remembers the live particles' ids and positions as the "previous" state; call before the
+    /// last physics step of a frame, so that build() can blend across it.
     void remember(const World<T>& world);
 
     /// Fills `out` for drawing the world blended between the remembered state (weight 1 - alpha)
-    /// and the current one (weight alpha). A particle whose slot changed owner since (spawned or
-    /// swap-removed) is drawn where it is now. Reuses out's storage.
+    /// and the current one (weight alpha). Each remembered particle that is still alive is
+    /// found by id (World::find), wherever swap-removal has moved it; particles born since are
+    /// drawn where they are now. Reuses out's storage.
     void build(const World<T>& world, double alpha, ParticleDraw& out) const;
 
 private:
     scene::RenderDesc look_;
-    std::vector<std::uint32_t> prev_id_;
-    std::vector<float> prev_pos_;
+    std::vector<EmitterStyle> styles_;
+    std::vector<std::uint32_t> prev_ids_;  // the remembered particles' ids
+    std::vector<float> prev_pos_;          // and their positions, xyz interleaved
 };
 
 extern template class ParticleView<float>;
