@@ -9,6 +9,9 @@ if(TARGET gust)
   endif()
 endif()
 gust_add_test_executable(gust_determinism_tests determinism ${gust_determinism_sources})
+# The code-driven fireworks demo is compiled in (it needs only gust::physics and the scene
+# descriptions), so that its hashes are checked where the game is not built too.
+target_sources(gust_determinism_tests PRIVATE ${PROJECT_SOURCE_DIR}/game/fireworks.cpp)
 target_link_libraries(gust_determinism_tests PRIVATE gust::scene gust::physics
   tomlplusplus::tomlplusplus)
 target_compile_definitions(gust_determinism_tests PRIVATE

@@ -1,8 +1,10 @@
-// The committed state hash of every demo scene after 10000 steps, in float and double, and the
-// same hash from a snapshot taken at step 5000 and restored into a fresh world; and the
-// committed hashes after 480 steps (what another compiler at -O0 can afford to check).
+// The committed state hash of every demo (the scene files and the code-driven fireworks) after
+// 10000 steps, in float and double, and the same hash from a snapshot taken at step 5000 and
+// restored into a fresh world; and the committed hashes after 480 steps (what another compiler
+// at -O0 can afford to check).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <vector>
 
 #include "tests/determinism/demo_worlds.h"
@@ -13,29 +15,49 @@ using namespace gust;
 using namespace gust::test;
 
 /// One run serves both checks: the uninterrupted world passes step 5000 (the snapshot) on its
-/// way to 10000, and a fresh world restored from the snapshot must arrive at the same hash.
+/// way to 10000, and a fresh world restored from the snapshot must arrive at the same hash. The
+/// fireworks' game keeps no state that steps the world (its script is a function of the step
+/// count), so a fresh game drives the restored world on.
 template <typename T>
 void check_scene(const std::string& name) {
-    const scene::SceneDesc sc = load_demo(name);
-    World<T> world = World<T>::create(sc.world).value();
-    step_to(world, kSnapshotStep);
-    const std::vector<std::uint8_t> snapshot = world.save_state();
-    const std::uint64_t hash_at_snapshot = world.state_hash();
-    step_to(world, kCommittedSteps);
-    const std::uint64_t uninterrupted = world.state_hash();
+    DemoRun<T> run(name);
+    step_to(run, kSnapshotStep);
+    const std::vector<std::uint8_t> snapshot = run.world.save_state();
+    const std::uint64_t hash_at_snapshot = run.world.state_hash();
+    step_to(run, kCommittedSteps);
+    const std::uint64_t uninterrupted = run.world.state_hash();
     check_committed_hash(name, precision_name<T>(), kCommittedSteps, uninterrupted);
 
-    World<T> restored = World<T>::create(sc.world).value();
-    REQUIRE(restored.load_state(snapshot));
-    CHECK(restored.steps() == kSnapshotStep);
-    CHECK(hex64(restored.state_hash()) == hex64(hash_at_snapshot));
+    DemoRun<T> restored(name);
+    REQUIRE(restored.world.load_state(snapshot));
+    CHECK(restored.world.steps() == kSnapshotStep);
+    CHECK(hex64(restored.world.state_hash()) == hex64(hash_at_snapshot));
     step_to(restored, kCommittedSteps);
     INFO("restored from the snapshot at step " << kSnapshotStep);
-    CHECK(hex64(restored.state_hash()) == hex64(uninterrupted));
+    CHECK(hex64(restored.world.state_hash()) == hex64(uninterrupted));
 }
 
 }  // namespace
 
+TEST_CASE("every demo, the code-driven fireworks too, has committed hashes", "[determinism]") {
+    const std::vector<std::string> names = demo_names();
+    CHECK(names.size() == 6);
+    CHECK(std::find(names.begin(), names.end(), "fireworks") != names.end());
+    const HashTable table = parse_hash_table(read_approved(kStateHashFile));
+    for (const std::string& name : names) {
+        INFO(name);
+        for (const char* precision : {"float", "double"}) {
+            for (const std::uint64_t steps : {kShortSteps, kCommittedSteps}) {
+                INFO(hash_key(precision, steps));
+                const auto scene = table.find(name);
+                CHECK((scene != table.end() && scene->second.count(hash_key(precision, steps))));
+            }
+        }
+    }
+}
+
+// The 10 000-step runs are one test case a demo, named after it: CTest runs them in parallel,
+// and scripts/test-determinism-clang picks the box's by name.
 TEMPLATE_TEST_CASE(
     "aurora reaches its committed state hash at step 10000 and again from a snapshot",
     "[determinism]", float, double) {
@@ -53,6 +75,12 @@ TEMPLATE_TEST_CASE("cloth reaches its committed state hash at step 10000 and aga
 }
 
 TEMPLATE_TEST_CASE(
+    "fireworks reaches its committed state hash at step 10000 and again from a snapshot",
+    "[determinism]", float, double) {
+    check_scene<TestType>("fireworks");
+}
+
+TEMPLATE_TEST_CASE(
     "fountain reaches its committed state hash at step 10000 and again from a snapshot",
     "[determinism]", float, double) {
     check_scene<TestType>("fountain");
@@ -66,11 +94,12 @@ TEMPLATE_TEST_CASE(
 
 TEMPLATE_TEST_CASE("every demo reaches its committed state hash at step 480", "[determinism]",
                    float, double) {
-    for (const std::string name : {"aurora", "box", "cloth", "fountain", "tornado"}) {
-        SECTION(name) {
-            World<TestType> world = World<TestType>::create(load_demo(name).world).value();
-            step_to(world, kShortSteps);
-            check_committed_hash(name, precision_name<TestType>(), kShortSteps, world.state_hash());
+    for (const std::string& name : demo_names()) {
+        DYNAMIC_SECTION(name) {
+            DemoRun<TestType> run(name);
+            step_to(run, kShortSteps);
+            check_committed_hash(name, precision_name<TestType>(), kShortSteps,
+                                 run.world.state_hash());
         }
     }
 }

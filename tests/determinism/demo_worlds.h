@@ -1,16 +1,22 @@
-// The demo scenes of assets/scenes/ (the text `gust run --demo` renders) as worlds to step, and
-// the committed state hashes of tests/determinism/state_hashes.toml.
+// The demos of `gust run --demo` as worlds to step: the scenes of assets/scenes/ (the text the
+// demos render) and the code-driven fireworks, stepped through its game as `gust run` steps
+// it; and the committed state hashes of tests/determinism/state_hashes.toml.
 #pragma once
 
 #include <catch2/catch.hpp>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "gust/world.h"
+#include "game/fireworks.h"
 #include "gust/scene_loader.h"
+#include "gust/world.h"
 #include "tests/determinism/approved_file.h"
 
 namespace gust::test {
@@ -33,8 +39,24 @@ inline std::string demo_path(const std::string& name) {
     return GUST_SOURCE_DIR "/assets/scenes/" + name + ".toml";
 }
 
-/// The demo scene `name`; the test stops if it does not load.
+/// Every demo of `gust run --demo`, in name order: the scene files of assets/scenes/ (which
+/// game/CMakeLists.txt embeds) and the code-driven fireworks. Found here, not through gust_game
+/// (game::demo_names(), which the golden tests use), so that these tests build without the game
+/// (GUST_BUILD_GAME=OFF, scripts/test-determinism-clang): game/fireworks.cpp is compiled in.
+inline std::vector<std::string> demo_names() {
+    std::vector<std::string> names = {game::kFireworksDemo};
+    for (const auto& e : std::filesystem::directory_iterator(GUST_SOURCE_DIR "/assets/scenes")) {
+        if (e.path().extension() == ".toml")
+            names.push_back(e.path().stem().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+/// The demo `name` as `gust run --demo` builds it; the test stops if it does not load.
 inline scene::SceneDesc load_demo(const std::string& name) {
+    if (name == game::kFireworksDemo)
+        return game::fireworks_scene();
     scene::LoadResult loaded = scene::load_scene(demo_path(name));
     std::string errors;
     for (const scene::Diagnostic& d : loaded.errors)
@@ -44,12 +66,40 @@ inline scene::SceneDesc load_demo(const std::string& name) {
     return std::move(*loaded.scene);
 }
 
+/// A demo's world and, for the code-driven one, the game that drives it: step() is the step
+/// `gust run` takes.
+template <typename T>
+struct DemoRun {
+    World<T> world;
+    std::optional<game::FireworksGame<T>> game;
+
+    explicit DemoRun(const std::string& name)
+        : world(World<T>::create(load_demo(name).world).value()) {
+        if (name == game::kFireworksDemo)
+            game.emplace();
+    }
+    StepStatus step() { return game ? game->step(world) : world.step(); }
+};
+
 /// Steps `world` until it has taken `steps` steps; the test stops if the state turns non-finite.
 template <typename T>
 void step_to(World<T>& world, std::uint64_t steps) {
     while (world.steps() < steps) {
         if (world.step() == StepStatus::NonFinite) {
             const Failure& f = world.failure();
+            INFO("non-finite " << f.quantity << " of particle " << f.particle_id << " at step "
+                               << f.step);
+            REQUIRE(false);
+        }
+    }
+}
+
+/// The same for a demo, through its game when it has one.
+template <typename T>
+void step_to(DemoRun<T>& demo, std::uint64_t steps) {
+    while (demo.world.steps() < steps) {
+        if (demo.step() == StepStatus::NonFinite) {
+            const Failure& f = demo.world.failure();
             INFO("non-finite " << f.quantity << " of particle " << f.particle_id << " at step "
                                << f.step);
             REQUIRE(false);

@@ -108,22 +108,17 @@ void check_golden(const std::string& scene) {
 
 }  // namespace
 
-TEST_CASE("the aurora frame at 2 s matches its golden frame", "[golden]") {
-    check_golden("aurora");
+TEST_CASE("the demos with golden frames are every demo, the code-driven fireworks too",
+          "[golden]") {
+    CHECK(kGoldenScenes.size() == 6);
+    CHECK(std::find(kGoldenScenes.begin(), kGoldenScenes.end(), "fireworks") !=
+          kGoldenScenes.end());
 }
 
-TEST_CASE("the box frame at 2 s matches its golden frame", "[golden]") {
-    check_golden("box");
-}
-
-TEST_CASE("the cloth frame at 2 s matches its golden frame", "[golden]") {
-    check_golden("cloth");
-}
-
-TEST_CASE("the fountain frame at 2 s matches its golden frame", "[golden]") {
-    check_golden("fountain");
-}
-
-TEST_CASE("the tornado frame at 2 s matches its golden frame", "[golden]") {
-    check_golden("tornado");
+TEST_CASE("every demo's frame at 2 s matches its golden frame", "[golden]") {
+    for (const std::string& scene : kGoldenScenes) {
+        DYNAMIC_SECTION(scene) {
+            check_golden(scene);
+        }
+    }
 }

@@ -18,6 +18,7 @@
 #include "engine/render/gl_context.h"
 #include "engine/render/image_compare.h"
 #include "engine/render/png_io.h"
+#include "game/demo_scenes.h"
 #include "tests/determinism/approved_file.h"
 #include "tests/support/process.h"
 
@@ -29,8 +30,14 @@ inline const std::string kGust = GUST_EXE;
 inline constexpr int kGoldenSize = 256;  // px, square
 inline constexpr int kGoldenFps = 5;
 inline constexpr int kGoldenFrame = 10;  // t = 2 s
-inline const std::vector<std::string> kGoldenScenes = {"aurora", "box", "cloth", "fountain",
-                                                       "tornado"};
+/// Every demo of `gust run --demo` (game::demo_names()): the scene files and the code-driven
+/// fireworks.
+inline const std::vector<std::string> kGoldenScenes = [] {
+    std::vector<std::string> names;
+    for (std::string_view name : game::demo_names())
+        names.emplace_back(name);
+    return names;
+}();
 inline const fs::path kGoldenDir = GUST_GOLDEN_DIR;
 inline const std::string kDigestFile = GUST_GOLDEN_DIR "/approved_digests.toml";
 
