@@ -86,28 +86,9 @@ World<T>::World(const WorldDesc& desc) : settings_(desc.settings), impl_(std::ma
         im.emitter_state.push_back(detail::new_emitter_state(e));
 
     compile();
-    ParticleStore<T>& s = store_;
-    for (const ParticleDesc& p : desc.particles) {
-        const std::size_t i = s.count++;
-        s.x[i] = T(p.position.x);
-        s.y[i] = T(p.position.y);
-        s.z[i] = T(p.position.z);
-        s.vx[i] = p.pinned ? T(0) : T(p.velocity.x);
-        s.vy[i] = p.pinned ? T(0) : T(p.velocity.y);
-        s.vz[i] = p.pinned ? T(0) : T(p.velocity.z);
-        // A pinned particle has no weight and no inverse mass: every force on it is finite
-        // and its acceleration f * inv_mass is exactly zero.
-        s.mass[i] = p.pinned ? T(0) : T(p.mass);
-        s.inv_mass[i] = p.pinned ? T(0) : T(1.0 / p.mass);
-        s.id[i] = std::uint32_t(i);
-        if (s.has_charge())
-            s.charge[i] = T(p.charge);
-        if (s.has_age())
-            s.lifetime[i] = std::numeric_limits<T>::infinity();
-        im.id_map.set(std::uint32_t(i), std::uint32_t(i));
-    }
-    im.explicit_count = std::uint32_t(s.count);
-    im.next_id = im.explicit_count;
+    for (const ParticleDesc& p : desc.particles)
+        append(p);
+    im.explicit_count = std::uint32_t(store_.count);
     compile_springs();
 }
 
@@ -558,19 +539,28 @@ ParticleId World<T>::spawn(const ParticleDesc& particle) {
     if (breaks_plan)
         compile();
 
+    return ParticleId{store_.id[append(particle)]};
+}
+
+template <typename T>
+std::size_t World<T>::append(const ParticleDesc& p) {
+    Impl& im = *impl_;
+    ParticleStore<T>& s = store_;
     const std::size_t i = s.count++;
-    s.x[i] = T(particle.position.x);
-    s.y[i] = T(particle.position.y);
-    s.z[i] = T(particle.position.z);
-    s.vx[i] = particle.pinned ? T(0) : T(particle.velocity.x);
-    s.vy[i] = particle.pinned ? T(0) : T(particle.velocity.y);
-    s.vz[i] = particle.pinned ? T(0) : T(particle.velocity.z);
+    s.x[i] = T(p.position.x);
+    s.y[i] = T(p.position.y);
+    s.z[i] = T(p.position.z);
+    s.vx[i] = p.pinned ? T(0) : T(p.velocity.x);
+    s.vy[i] = p.pinned ? T(0) : T(p.velocity.y);
+    s.vz[i] = p.pinned ? T(0) : T(p.velocity.z);
     s.fx[i] = s.fy[i] = s.fz[i] = T(0);
-    s.mass[i] = particle.pinned ? T(0) : T(particle.mass);
-    s.inv_mass[i] = particle.pinned ? T(0) : T(1.0 / particle.mass);
+    // A pinned particle has no weight and no inverse mass: every force on it is finite and its
+    // acceleration f * inv_mass is exactly zero.
+    s.mass[i] = p.pinned ? T(0) : T(p.mass);
+    s.inv_mass[i] = p.pinned ? T(0) : T(1.0 / p.mass);
     s.id[i] = im.next_id++;
     if (s.has_charge())
-        s.charge[i] = T(particle.charge);
+        s.charge[i] = T(p.charge);
     if (s.has_age()) {
         s.age[i] = T(0);
         s.lifetime[i] = std::numeric_limits<T>::infinity();
@@ -579,8 +569,9 @@ ParticleId World<T>::spawn(const ParticleDesc& particle) {
     if (s.has_emitter())
         s.emitter[i] = 0;
     im.id_map.set(s.id[i], std::uint32_t(i));
-    return ParticleId{s.id[i]};
+    return i;
 }
+
 
 template <typename T>
 bool World<T>::kill(ParticleId id) {

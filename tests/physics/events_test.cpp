@@ -22,7 +22,7 @@ WorldDesc dropped_ball(double h, double e, double dt) {
     d.settings.events.impact = true;
     d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
     d.planes.push_back(PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, e, 0.0});
-    d.particles.push_back({.position = {0.0, h, 0.0}});
+    d.particles.push_back(particle_at({0.0, h, 0.0}));
     return d;
 }
 

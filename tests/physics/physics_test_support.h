@@ -28,6 +28,15 @@ inline std::string name_of(Integrator integrator) {
     return std::string(integrator_name(integrator));
 }
 
+/// A free particle at x with velocity v.
+inline ParticleDesc particle_at(const Vec3d& x, const Vec3d& v = {}, double mass = 1.0) {
+    ParticleDesc p;
+    p.position = x;
+    p.velocity = v;
+    p.mass = mass;
+    return p;
+}
+
 /// Runs n steps and requires every one to be Ok.
 template <typename T>
 void run_ok(World<T>& world, std::uint64_t n) {

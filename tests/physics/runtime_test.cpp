@@ -28,7 +28,7 @@ WorldDesc crowd(unsigned threads) {
     d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
     d.planes.push_back(PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.5, 0.2});
     for (int i = 0; i < 8; ++i)
-        d.particles.push_back({.position = {double(i), 1.0, 0.0}});
+        d.particles.push_back(particle_at({double(i), 1.0, 0.0}));
     EmitterDesc e;
     e.shape = EmitterShape::Box;
     e.position = {0.0, 2.0, 0.0};
@@ -90,7 +90,7 @@ TEMPLATE_TEST_CASE("find follows every particle across spawns, kills and swap-re
                 again += world.kill(ParticleId{id});  // dead, or already killed: false
             REQUIRE(again == 0);
             for (int j = 0; j < 3; ++j) {
-                const ParticleId id = world.spawn({.position = {0.1 * j, 3.0, 0.5}});
+                const ParticleId id = world.spawn(particle_at({0.1 * j, 3.0, 0.5}));
                 REQUIRE(id.valid());
                 REQUIRE(spawned.insert(id.value).second);
                 const auto slot = world.find(id);
@@ -120,7 +120,7 @@ TEST_CASE("a killed particle is removed at the next step's start, with a death e
     d.settings.events.death = true;
     d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
     for (int i = 0; i < 4; ++i)
-        d.particles.push_back({.position = {double(i), 10.0, 0.0}});
+        d.particles.push_back(particle_at({double(i), 10.0, 0.0}));
     World<double> world = World<double>::create(d).value();
     run_ok(world, 10);
     const Vec3d before = position_of(world, 1);
@@ -250,7 +250,7 @@ TEST_CASE("forces added, changed and removed at run time act from the next step"
           "[runtime][forces]") {
     WorldDesc d;
     d.settings.dt = 0.01;
-    d.particles.push_back({.position = {0.0, 100.0, 0.0}});
+    d.particles.push_back(particle_at({0.0, 100.0, 0.0}));
     World<double> world = World<double>::create(d).value();
     run_ok(world, 10);
     CHECK(velocity_of(world, 0) == Vec3d{});
@@ -299,7 +299,8 @@ TEST_CASE("a broken run-time description throws naming the field and changes not
                    world.set_plane(PlaneId{0}, PlaneDesc{}, {0.0, NAN, 0.0});
                }),
                Catch::Contains("planes[0].velocity"));
-    CHECK_THAT(message_of([&] { world.spawn({.mass = -1.0}); }), Catch::Contains("particle.mass"));
+    CHECK_THAT(message_of([&] { world.spawn(particle_at({}, {}, -1.0)); }),
+               Catch::Contains("particle.mass"));
     CHECK_THAT(message_of([&] { world.add_force(DragDesc{-1.0}); }),
                Catch::Contains("forces[0].coefficient"));
     CHECK_THAT(message_of([&] {
@@ -320,7 +321,7 @@ TEST_CASE("a moving plane bounces a particle off its relative velocity", "[runti
     WorldDesc d;
     d.settings.dt = 1.0 / 64.0;
     d.settings.events.impact = true;
-    d.particles.push_back({.position = {0.0, 1.0, 0.0}});
+    d.particles.push_back(particle_at({0.0, 1.0, 0.0}));
     World<double> world = World<double>::create(d).value();
     const PlaneId floor = world.add_plane(PlaneDesc{{0, 0, 0}, {0, 1, 0}, 1.0, 0.0}, {0.0, u, 0.0});
     CHECK(floor == PlaneId{0});
@@ -368,7 +369,7 @@ TEMPLATE_TEST_CASE("a snapshot after run-time changes continues bit-identically"
     a.set_emitter_active(EmitterId{1}, false);
     a.emit(EmitterId{0}, 77);
     a.kill(ParticleId{3});
-    a.spawn({.position = {0.0, 4.0, 0.0}, .velocity = {1.0, 0.0, 0.0}, .mass = 2.0});
+    a.spawn(particle_at({0.0, 4.0, 0.0}, {1.0, 0.0, 0.0}, 2.0));
     const std::vector<std::uint8_t> snapshot = a.save_state();
 
     World<TestType> b = World<TestType>::create(d).value();

@@ -232,6 +232,8 @@ private:
     /// counted as dropped) when the world is full.
     bool give_birth(std::uint32_t emitter, const Emission& em, double t);
     Event death_event(std::size_t slot, double t) const;
+    /// Stores a particle in the next slot with the next id; returns the slot.
+    std::size_t append(const ParticleDesc& particle);
     void remove(std::size_t slot);
 
     WorldSettings settings_;
