@@ -42,26 +42,34 @@ public:
         count_ = 0;
     }
 
-    /// Inserts id or moves it to `slot`.
+    /// Inserts id or moves it to `slot` (keeping its mark). slot < 2^31.
     void set(std::uint32_t id, std::uint32_t slot) {
         std::size_t i = home(id);
         while (keys_[i] != kEmpty && keys_[i] != id)
             i = (i + 1) & mask_;
-        if (keys_[i] == kEmpty)
+        if (keys_[i] == kEmpty) {
             ++count_;
+            slots_[i] = 0;
+        }
         keys_[i] = id;
-        slots_[i] = slot;
+        slots_[i] = (slots_[i] & kMark) | slot;
     }
 
     std::optional<std::uint32_t> find(std::uint32_t id) const {
-        if (keys_.empty())
+        const std::size_t i = index(id);
+        if (i == kAbsent)
             return std::nullopt;
-        for (std::size_t i = home(id);; i = (i + 1) & mask_) {
-            if (keys_[i] == id)
-                return slots_[i];
-            if (keys_[i] == kEmpty)
-                return std::nullopt;
-        }
+        return slots_[i] & ~kMark;
+    }
+
+    /// A flag per entry (World::kill marks a particle that is to be removed).
+    void mark(std::uint32_t id) {
+        if (const std::size_t i = index(id); i != kAbsent)
+            slots_[i] |= kMark;
+    }
+    bool marked(std::uint32_t id) const {
+        const std::size_t i = index(id);
+        return i != kAbsent && (slots_[i] & kMark) != 0;
     }
 
     void erase(std::uint32_t id) {
@@ -91,7 +99,20 @@ public:
     std::size_t size() const { return count_; }
 
 private:
-    static constexpr std::uint32_t kEmpty = 0xffffffffu;  // ParticleId::kNone
+    static constexpr std::uint32_t kEmpty = 0xffffffffu;  // ParticleId::kNone, never stored
+    static constexpr std::uint32_t kMark = 0x80000000u;
+    static constexpr std::size_t kAbsent = ~std::size_t(0);
+
+    std::size_t index(std::uint32_t id) const {
+        if (keys_.empty())
+            return kAbsent;
+        for (std::size_t i = home(id);; i = (i + 1) & mask_) {
+            if (keys_[i] == id)
+                return i;
+            if (keys_[i] == kEmpty)
+                return kAbsent;
+        }
+    }
     std::size_t home(std::uint32_t id) const {
         // Fibonacci hashing: ids are sequential, the multiply spreads them over the table.
         return std::size_t((std::uint64_t(id) * 0x9e3779b97f4a7c15ULL) >> 32) & mask_;

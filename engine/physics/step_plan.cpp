@@ -47,8 +47,15 @@ double sub_emitter_population_bound(const WorldDesc& desc, std::size_t k,
     double bound = e.parent ? 0.0 : double(e.count) * explicit_count;
     for (std::size_t p = 0; p < desc.emitters.size(); ++p) {
         const EmitterDesc& parent = desc.emitters[p];
-        if (parent.trigger != EmitterTrigger::Continuous || (e.parent && e.parent->value != p))
+        if (e.parent && e.parent->value != p)
             continue;
+        if (parent.trigger != EmitterTrigger::Continuous) {
+            // A sub-emitter's particles as parents (a second stage): each dies or hits once
+            // within a child's life at most, if its bound is known yet (earlier emitters).
+            if (p < k)
+                bound += double(e.count) * population[p];
+            continue;
+        }
         if (e.trigger == EmitterTrigger::Impact) {
             bound += double(e.count) * population[p];
         } else {
@@ -380,8 +387,7 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     if (desc.settings.max_particles != 0) {
         plan.capacity = desc.settings.max_particles;
     } else {
-        constexpr double kDefaultCap = 1 << 20;
-        plan.capacity = std::size_t(std::min(std::ceil(capacity), kDefaultCap));
+        plan.capacity = std::size_t(std::min(std::ceil(capacity), double(kDefaultCapacity)));
     }
     plan.capacity = std::max(plan.capacity, desc.particles.size());
 

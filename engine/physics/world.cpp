@@ -107,8 +107,8 @@ void World<T>::compile() {
     const WorldDesc& desc = im.desc;
     const std::size_t old_capacity = store_.capacity();
     plan_ = make_step_plan(desc, im.spawned_traits);
-    // The capacity never shrinks (spans that game code holds stay valid); without
-    // max_particles it grows with what the emitters can keep alive.
+    // The capacity never shrinks; without max_particles it grows with what the emitters can
+    // keep alive (growing reallocates the arrays: spans into particles() are then stale).
     if (desc.settings.max_particles == 0)
         plan_.capacity = std::max(plan_.capacity, old_capacity);
     plan_.capacity = std::max(plan_.capacity, store_.count);
@@ -202,9 +202,9 @@ void World<T>::compile() {
         if (plan_.planes)
             grow_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
     }
-    im.accel_valid = std::min(im.accel_valid, store_.count);
-    if (im.explicit_count > 0 || store_.count > 0)
-        compile_springs();
+    // The forces, springs or scheme may have changed: a_n is recomputed before the next kick.
+    im.accel_valid = 0;
+    compile_springs();
 }
 
 template <typename T>
@@ -271,7 +271,7 @@ void World<T>::place_planes() {
         // Where it is now: from the point where it was set, at its velocity since (in double,
         // from the step count, so that a moving wall does not drift by a rounding a step).
         const double moved = double(steps_ - m.since) * settings_.dt;
-        const Vec3d point = p.point + moved * m.velocity;
+        const Vec3d point = m.velocity == Vec3d{} ? p.point : p.point + moved * m.velocity;
         T speed = T(dot(m.velocity, n));
         if (speed == T(0))
             speed = T(0);  // +0: a static wall's distances keep their bits
@@ -440,6 +440,8 @@ void World<T>::age() {
         }
     }
     im.accel_valid = std::min(im.accel_valid, s.count);
+    if (im.springs_moved)
+        compile_springs();
     if (im.record.death)
         spawn_triggered(deaths_from);
 }
@@ -501,7 +503,7 @@ std::uint64_t World<T>::state_hash() const {
     h.add_span(s.live(s.id));
     for (const std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz})
         h.add_span(s.live(*a));
-    if (s.has_age())
+    if (plan_.needs_age)  // not has_age(): arrays a change grew and a load left unused
         h.add_span(s.live(s.age));
     return h.value();
 }
@@ -515,6 +517,8 @@ ParticleId World<T>::spawn(const ParticleDesc& particle) {
     detail::check_particle(particle, "particle", errors);
     throw_if(errors);
     ParticleStore<T>& s = store_;
+    if (im.next_id == ParticleId::kNone)
+        return ParticleId{};  // every id has been given out
     if (s.count == s.capacity()) {
         if (settings_.max_particles != 0)
             return ParticleId{};
@@ -572,14 +576,12 @@ std::size_t World<T>::append(const ParticleDesc& p) {
     return i;
 }
 
-
 template <typename T>
 bool World<T>::kill(ParticleId id) {
     Impl& im = *impl_;
-    if (!id.valid() || !im.id_map.find(id.value))
+    if (!id.valid() || !im.id_map.find(id.value) || im.id_map.marked(id.value))
         return false;
-    if (std::find(im.pending_kills.begin(), im.pending_kills.end(), id) != im.pending_kills.end())
-        return false;
+    im.id_map.mark(id.value);  // killed: a second kill is refused in O(1)
     im.pending_kills.push_back(id);
     return true;
 }
@@ -603,7 +605,21 @@ detail::EmitterState& World<T>::emitter_state(EmitterId id) {
 
 template <typename T>
 void World<T>::emit(EmitterId emitter, std::uint32_t count) {
-    emitter_state(emitter).pending += count;
+    detail::EmitterState& e = emitter_state(emitter);
+    e.pending += count;
+    // Without max_particles the capacity makes room for the burst (up to the default capacity,
+    // as for the emitters' own bound); past it the step drops and counts the rest.
+    if (settings_.max_particles != 0)
+        return;
+    std::uint64_t pending = 0;
+    for (const detail::EmitterState& st : impl_->emitter_state)
+        pending += st.pending;
+    const std::size_t want = std::size_t(std::min<std::uint64_t>(
+        store_.size() + pending, std::max<std::size_t>(store_.capacity(), kDefaultCapacity)));
+    if (want > store_.capacity()) {
+        allocate(want);
+        compile();
+    }
 }
 
 template <typename T>
@@ -698,12 +714,19 @@ PlaneId World<T>::add_plane(const PlaneDesc& plane, const Vec3d& velocity) {
 }
 
 template <typename T>
+std::size_t World<T>::plane_index(PlaneId id) const {
+    const auto& planes = impl_->plane_state;
+    const auto it = std::find_if(planes.begin(), planes.end(),
+                                 [&](const detail::MovingPlane& m) { return m.id == id.value; });
+    if (it == planes.end())
+        throw std::out_of_range("no plane with id " + std::to_string(id.value));
+    return std::size_t(it - planes.begin());
+}
+
+template <typename T>
 void World<T>::set_plane(PlaneId id, const PlaneDesc& plane, const Vec3d& velocity) {
     Impl& im = *impl_;
-    std::vector<std::uint32_t> ids;
-    for (const detail::MovingPlane& m : im.plane_state)
-        ids.push_back(m.id);
-    const std::size_t k = index_of(ids, id.value, "plane");
+    const std::size_t k = plane_index(id);
     std::vector<DescError> errors;
     const std::string path = "planes[" + std::to_string(k) + "]";
     detail::check_plane(plane, path, errors);
@@ -718,10 +741,7 @@ void World<T>::set_plane(PlaneId id, const PlaneDesc& plane, const Vec3d& veloci
 template <typename T>
 void World<T>::remove_plane(PlaneId id) {
     Impl& im = *impl_;
-    std::vector<std::uint32_t> ids;
-    for (const detail::MovingPlane& m : im.plane_state)
-        ids.push_back(m.id);
-    const std::size_t k = index_of(ids, id.value, "plane");
+    const std::size_t k = plane_index(id);
     im.desc.planes.erase(im.desc.planes.begin() + std::ptrdiff_t(k));
     im.plane_state.erase(im.plane_state.begin() + std::ptrdiff_t(k));
     compile();

@@ -105,10 +105,15 @@ Pose pose_at(const EmitterDesc& d, const EmitterState& st, double t, double t0, 
 }  // namespace detail
 
 template <typename T>
+bool World<T>::full() const {
+    return store_.count == store_.capacity() || impl_->next_id == ParticleId::kNone;
+}
+
+template <typename T>
 bool World<T>::give_birth(std::uint32_t emitter, const Emission& em, double t) {
     Impl& im = *impl_;
     ParticleStore<T>& s = store_;
-    if (s.count == s.capacity()) {
+    if (full()) {
         ++dropped_spawns_;
         return false;
     }
@@ -167,7 +172,7 @@ StepStatus World<T>::emit() {
         // the rest at once, so the work is bounded by the capacity, not by the numbers asked.
         auto spawn_n = [&](std::uint64_t n, double at) {
             for (; n > 0; --n) {
-                if (store_.count == store_.capacity()) {
+                if (full()) {
                     dropped_spawns_ += n;
                     st.spawned += n;
                     return;
@@ -196,7 +201,7 @@ StepStatus World<T>::emit() {
         const auto b_end = std::lower_bound(b, st.bursts.end(), t1,
                                             [](const Burst& x, double t) { return x.time < t; });
         while (j < j_end || b != b_end) {
-            if (store_.count == store_.capacity()) {
+            if (full()) {
                 // Full: the rest of the step's spawns are dropped at once, however many.
                 std::uint64_t rest = j_end - j;
                 for (; b != b_end; ++b)
@@ -249,7 +254,7 @@ void World<T>::spawn_triggered(std::size_t first) {
                 d.inherit_velocity *
                 (ev.kind == EventKind::Impact ? ev.velocity_after : ev.velocity);
             for (std::uint32_t j = 0; j < d.count; ++j) {
-                if (store_.count == store_.capacity()) {
+                if (full()) {
                     dropped_spawns_ += d.count - j;
                     st.spawned += d.count - j;
                     break;
@@ -267,6 +272,8 @@ void World<T>::spawn_triggered(std::size_t first) {
 template StepStatus World<float>::emit();
 template StepStatus World<double>::emit();
 template void World<float>::spawn_triggered(std::size_t);
+template bool World<float>::full() const;
+template bool World<double>::full() const;
 template bool World<float>::give_birth(std::uint32_t, const Emission&, double);
 template bool World<double>::give_birth(std::uint32_t, const Emission&, double);
 template void World<double>::spawn_triggered(std::size_t);

@@ -586,6 +586,10 @@ template <typename T>
 bool integrate_fused(World<T>&, typename World<T>::Impl& im, ParticleStore<T>& store,
                      Integrator integrator, double) {
     const T dt = T(im.dt);
+    // Only Verlet with springs or fields keeps a_n in f (refresh_acceleration); after any other
+    // kernel f holds no valid cache, whatever it held before.
+    if (!(integrator == Integrator::Verlet && (im.springs.size() > 0 || im.terms.fields)))
+        im.accel_valid = 0;
     if (im.springs.size() > 0) {
         dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
             switch (integrator) {

@@ -85,9 +85,9 @@ struct ImpactLog {
     }
 };
 
-/// A hash of everything in a description (not WorldSettings::threads): snapshots carry the one
-/// of the description their world was created from, and a world created from another refuses
-/// them (world_snapshot.cpp).
+/// A hash of everything in a description that decides what a step computes (not the settings
+/// threads, check_finite and events): snapshots carry the one of the description their world
+/// was created from, and a world created from another refuses them (world_snapshot.cpp).
 std::uint64_t fingerprint(const WorldDesc& desc);
 
 /// The state of an emitter when it is added: at its description's pose, with nothing spawned.

@@ -6,11 +6,14 @@
 // particle arrays. One function lists the fields (io), for writing and for reading alike, so
 // the two cannot drift apart. Reading parses and checks everything before it changes the
 // world: a short, long or foreign file leaves the world as it was.
+#include <algorithm>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 #include <variant>
 
 #include "engine/core/hash.h"
+#include "engine/physics/validate_rules.h"
 #include "engine/physics/world_impl.h"
 
 namespace gust {
@@ -59,13 +62,15 @@ public:
             std::memcpy(data, in_.data() + pos_, n * sizeof(V));
         pos_ += n * sizeof(V);
     }
-    /// Reads a vector's length and sizes it; a length the rest of the input cannot hold fails
-    /// (no number in a file may make the reader allocate without bound).
+    /// Reads a vector's length and sizes it; a length the rest of the input cannot hold fails.
+    /// Every element type here encodes to at least max(4, sizeof / 8) bytes, so what a file
+    /// makes the reader allocate is bounded by 8 times its size.
     template <typename V>
     void size(std::vector<V>& v) {
         std::uint64_t n = 0;
         raw(&n, 1);
-        if (!ok_ || n > (in_.size() - pos_)) {
+        constexpr std::size_t kLeast = std::max<std::size_t>(4, sizeof(V) / 8);
+        if (!ok_ || n > (in_.size() - pos_) / kLeast) {
             ok_ = false;
             return;
         }
@@ -222,10 +227,11 @@ void io(A& a, SpringDesc& s) {
 }
 template <typename A>
 void io(A& a, WorldSettings& s) {
+    // Not threads, check_finite or events: they change what a step is watched by, not what it
+    // computes (every thread count gives the same bits), so a snapshot resumes under any.
     io(a, s.dt), io(a, s.integrator), io(a, s.seed), io(a, s.max_particles);
-    io(a, s.check_finite), io(a, s.events.birth), io(a, s.events.death), io(a, s.events.impact);
     io(a, s.contact_distance), io(a, s.contact_speed), io(a, s.cg_max_iterations);
-    io(a, s.cg_tolerance);  // not threads: every thread count gives the same bits
+    io(a, s.cg_tolerance);
 }
 
 /// The live description and the counters beside the particle arrays.
@@ -341,13 +347,25 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     Reader r(bytes);
     Header h;
     io(r, h);
+    // A capacity beyond what the world could have grown to is refused before it allocates.
+    const std::uint64_t most_capacity = std::max<std::uint64_t>(
+        {store_.capacity(), plan_.capacity, 2 * h.count + 16, kDefaultCapacity});
     if (!r.ok() || h.scalar != sizeof(T) || h.origin != im.origin || h.count > h.capacity ||
-        h.accel_valid > h.count || h.explicit_count != im.explicit_count ||
-        h.force_ids.size() != h.forces.size() || h.plane_state.size() != h.planes.size() ||
-        h.emitter_state.size() != h.emitters.size() ||
-        h.emitters.size() < im.desc.emitters.size()) {
+        h.capacity > most_capacity || h.accel_valid > h.count ||
+        h.explicit_count != im.explicit_count || h.force_ids.size() != h.forces.size() ||
+        h.plane_state.size() != h.planes.size() || h.emitter_state.size() != h.emitters.size()) {
         return false;
     }
+    // The run-time changes it carries keep the rules create() and the mutators keep.
+    std::vector<DescError> errors;
+    for (const ForceDesc& f : h.forces)
+        detail::check_force(f, "forces", errors);
+    for (const PlaneDesc& p : h.planes)
+        detail::check_plane(p, "planes", errors);
+    for (const EmitterDesc& e : h.emitters)
+        detail::check_emitter(e, h.emitters.size(), "emitters", errors);
+    if (!errors.empty())
+        return false;
     // The arrays must be exactly what is left.
     std::size_t per_particle = 11 * sizeof(T) + sizeof(std::uint32_t);
     per_particle += h.charge ? sizeof(T) : 0;
@@ -356,7 +374,10 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     if (r.remaining() / per_particle < h.count || r.remaining() != h.count * per_particle)
         return false;
 
+    // Room first: if that fails (it throws), the world is still as it was, only bigger.
+    allocate(std::size_t(h.capacity));
     // Everything checks: the world becomes the snapshot's.
+    im.events.clear();
     im.desc.forces = std::move(h.forces);
     im.force_ids = std::move(h.force_ids);
     im.next_force_id = h.next_force_id;
@@ -371,7 +392,6 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     dropped_spawns_ = h.dropped;
     failure_ = {};
     store_.count = 0;
-    allocate(h.capacity);
     compile();
     ParticleStore<T>& s = store_;
     s.count = h.count;
@@ -385,9 +405,22 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
             arrays.raw(skip.data(), s.count);  // the snapshot came from the same description)
         }
     });
+    // Arrays this world grew after the snapshot was taken hold what they would have held then:
+    // no charge, an endless life, no emitter.
+    if (!h.charge && s.has_charge())
+        std::fill_n(s.charge.begin(), s.count, T(0));
+    if (!h.age && s.has_age()) {
+        std::fill_n(s.age.begin(), s.count, T(0));
+        std::fill_n(s.lifetime.begin(), s.count, std::numeric_limits<T>::infinity());
+        std::fill_n(s.born.begin(), s.count, time());
+    }
+    if (!h.emitter && s.has_emitter())
+        std::fill_n(s.emitter.begin(), s.count, 0u);
     im.id_map.clear();
     for (std::size_t i = 0; i < s.count; ++i)
         im.id_map.set(s.id[i], std::uint32_t(i));
+    for (const ParticleId id : im.pending_kills)
+        im.id_map.mark(id.value);
     im.next_id = h.next_id;
     im.accel_valid = h.accel_valid;
     compile_springs();

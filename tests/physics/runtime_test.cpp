@@ -55,14 +55,14 @@ void require_ids_found(const World<T>& world) {
     REQUIRE(lost == 0);
 }
 
-WorldDesc still_emitter(double rate, double dt) {
+WorldDesc still_emitter(double rate, double dt, std::uint32_t max_particles = 100000) {
     WorldDesc d;
     d.settings.dt = dt;
     EmitterDesc e;
     e.rate = rate;
     e.speed = {0.0, 0.0};
     d.emitters.push_back(e);
-    d.settings.max_particles = 100000;
+    d.settings.max_particles = max_particles;
     return d;
 }
 
@@ -411,4 +411,112 @@ TEST_CASE("the steady state allocates nothing, with every event recorded", "[run
     }
     CHECK(allocation_count() == before);
     CHECK(events > 1000);
+}
+
+TEST_CASE("a force added to a Verlet world that caches a_n acts from the next kick",
+          "[runtime][forces]") {
+    // Verlet with an attractor keeps a_n in f between steps; a force change must not leave the
+    // old forces' a_n there. One step: v1 = v0 + h/2 (a(x0) + a(x1)) with the new force alone.
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.settings.integrator = Integrator::Verlet;
+    d.forces.push_back(GravityDesc{{0.0, -1.0, 0.0}});
+    EmitterDesc e;  // an emitted particle: its a_n was cached at its birth
+    e.speed = {0.0, 0.0};
+    e.bursts = {Burst{0.0, 1}};
+    d.emitters.push_back(e);
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 3);
+    REQUIRE(world.size() == 1);
+    world.set_force(ForceId{0}, GravityDesc{{0.0, 0.0, 0.0}});
+    const AttractorDesc pull{{1.0, 0.0, 0.0}, 2.0, 0.1};
+    world.add_force(pull);
+    const Vec3d x0 = position_of(world, 0), v0 = velocity_of(world, 0);
+    auto accel = [&](const Vec3d& x) {
+        const Vec3d r = pull.center - x;
+        const double s = dot(r, r) + pull.softening * pull.softening;
+        return (pull.strength / (s * std::sqrt(s))) * r;
+    };
+    run_ok(world, 1);
+    const double h = d.settings.dt;
+    const Vec3d x1 = x0 + h * (v0 + (h / 2.0) * accel(x0));
+    CHECK(distance(position_of(world, 0), x1) < 1e-15);
+    CHECK(distance(velocity_of(world, 0), v0 + (h / 2.0) * (accel(x0) + accel(x1))) < 1e-15);
+}
+
+TEST_CASE("springs follow their particles when deaths move them", "[runtime][ids]") {
+    // Particles 1 and 2 on a spring, and sparks that all die together. Particle 0 is killed
+    // after the sparks are born, so a spark takes its slot; when the sparks die, particle 2
+    // moves into that slot, and its spring must follow. 1 and 2 move exactly as the pair alone.
+    auto pair = [](bool crowded) {
+        WorldDesc d;
+        d.settings.dt = 0.01;
+        d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
+        if (crowded)
+            d.particles.push_back(particle_at({-1.0, 2.0, 0.0}));
+        d.particles.push_back(particle_at({0.0, 2.0, 0.0}));
+        d.particles.push_back(particle_at({0.5, 2.0, 0.0}, {0.0, 1.0, 0.0}));
+        const std::uint32_t a = crowded ? 1 : 0;
+        if (crowded)
+            d.springs.push_back(SpringDesc{0, 1, 0.0, 0.0, 1.0});  // no force: as if absent
+        d.springs.push_back(SpringDesc{a, a + 1, 80.0, 0.2, 0.4});
+        if (crowded) {
+            EmitterDesc sparks;
+            sparks.lifetime = {0.05, 0.05};
+            sparks.bursts = {Burst{0.0, 40}};
+            sparks.spread = std::numbers::pi;
+            d.emitters.push_back(sparks);
+        }
+        return d;
+    };
+    World<double> crowded = World<double>::create(pair(true)).value();
+    World<double> alone = World<double>::create(pair(false)).value();
+    for (int k = 0; k < 50; ++k) {
+        if (k == 1)
+            REQUIRE(crowded.kill(ParticleId{0}));
+        REQUIRE(crowded.step() == StepStatus::Ok);
+        REQUIRE(alone.step() == StepStatus::Ok);
+        for (std::uint32_t j = 0; j < 2; ++j) {
+            const std::size_t c = slot_of(crowded, j + 1), a = slot_of(alone, j);
+            REQUIRE(position_of(crowded, c) == position_of(alone, a));
+            REQUIRE(velocity_of(crowded, c) == velocity_of(alone, a));
+        }
+    }
+    CHECK(crowded.size() == 2);
+}
+
+TEST_CASE("a snapshot loads into a world that grew arrays since", "[runtime][snapshot]") {
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
+    d.particles.push_back(particle_at({0.0, 5.0, 0.0}));
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 10);
+    const std::vector<std::uint8_t> snapshot = world.save_state();
+    const std::uint64_t hash = world.state_hash();
+    EmitterDesc e;
+    e.rate = 100.0;
+    e.charge = {1.0, 1.0};
+    e.lifetime = {0.1, 0.2};
+    world.add_emitter(e);  // age, lifetime, emitter and charge arrays appear
+    run_ok(world, 30);
+    REQUIRE(world.particles().has_age());
+    REQUIRE(world.load_state(snapshot));
+    CHECK(world.state_hash() == hash);
+    CHECK(world.events().empty());
+    World<double> fresh = World<double>::create(d).value();
+    REQUIRE(fresh.load_state(snapshot));
+    run_ok(world, 100);
+    run_ok(fresh, 100);
+    CHECK(world.size() == 1);
+    CHECK(position_of(world, 0) == position_of(fresh, 0));
+}
+
+TEST_CASE("without max_particles an emit burst finds room", "[runtime][emitter]") {
+    World<double> world = World<double>::create(still_emitter(0.0, 0.01, 0)).value();
+    CHECK(world.particles().capacity() < 5000);
+    world.emit(EmitterId{0}, 5000);
+    REQUIRE(world.step() == StepStatus::Ok);
+    CHECK(world.size() == 5000);
+    CHECK(world.dropped_spawns() == 0);
 }

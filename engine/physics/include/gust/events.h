@@ -63,8 +63,9 @@ struct EventSelection {
 };
 
 /// One thing that happened in a step. World::events() lists the last step's, in an order that
-/// does not depend on the thread count: impacts by storage slot and then time, births in spawn
-/// order, deaths in removal order (see docs/physics.md, "Events").
+/// does not depend on the thread count: the deaths of killed particles, the integrated
+/// particles' impacts by storage slot and then time, the births in spawn order each followed by
+/// its own impacts, then the deaths of age (docs/physics.md, "Events").
 struct Event {
     EventKind kind = EventKind::Birth;
     ParticleId particle;

@@ -9,6 +9,10 @@
 
 namespace gust {
 
+/// particles: the most that a world without WorldSettings::max_particles reserves for its
+/// emitters (and grows to for World::emit bursts); World::spawn grows past it.
+inline constexpr std::size_t kDefaultCapacity = std::size_t(1) << 20;
+
 struct StepPlan {
     Integrator requested = Integrator::Auto;
     Integrator integrator = Integrator::Verlet;  // resolved: never Auto

@@ -158,8 +158,9 @@ public:
     /// step start along the way, at their spawn times (position linear, direction normalised
     /// linear). Replaces the emitter's path, if it had one.
     void set_emitter_transform(EmitterId emitter, const Vec3d& position, const Vec3d& direction);
-    /// An inactive emitter spawns nothing; its rate clock stops while it is off, so switching
-    /// it back on releases no backlog.
+    /// An inactive emitter's rate and scheduled bursts spawn nothing (emit() still fires, and
+    /// an inactive sub-emitter ignores its events); its rate clock stops while it is off, so
+    /// switching it back on releases no backlog.
     void set_emitter_active(EmitterId emitter, bool active);
     EmitterId add_emitter(const EmitterDesc& emitter);
 
@@ -180,8 +181,9 @@ public:
     const Failure& failure() const { return failure_; }
 
     Energy energy() const;
-    /// FNV-1a over the step count, the emitter state and ids, positions and velocities in
-    /// storage order: equal hashes mean bit-identical state.
+    /// FNV-1a over the step count, the particle count, the next id, each emitter's spawn
+    /// counter, and the ids, positions, velocities (and ages) in storage order: equal hashes
+    /// mean bit-identical particles.
     std::uint64_t state_hash() const;
 
     // --- The Witkin-Baraff solver interface over the phase-space state ------------------------
@@ -217,6 +219,9 @@ private:
     void compile_springs();
     void place_planes();
     detail::EmitterState& emitter_state(EmitterId id);
+    std::size_t plane_index(PlaneId id) const;  // throws std::out_of_range
+    /// No room for another particle: the store is full, or every id has been given out.
+    bool full() const;
 
     // The stages of step().
     void kill_pending();
