@@ -33,10 +33,11 @@ Emission sample_emission(const EmitterDesc& desc, const Vec3d& position, const V
 /// `path` is non-empty, in increasing time.
 Vec3d path_position(std::span<const PathKey> path, double t);
 
-/// How many particles a continuous emitter has released by simulated time t (s):
-/// floor(rate * elapsed), elapsed = clamp(t - start, 0, stop - start), plus every burst with
-/// time < t. A step from t0 to t1 spawns emitted_by(t1) - emitted_by(t0), so the fraction of a
-/// particle carries from step to step and the count never drifts.
+/// How many particles a continuous emitter that was never switched off has released by
+/// simulated time t (s): floor(rate * elapsed), elapsed = clamp(t - start, 0, stop - start),
+/// plus every burst with time < t, so the fraction of a particle carries from step to step and
+/// the count never drifts. World counts the same through rate_emitted on the emitter's rate
+/// clock, which stops while the emitter is off.
 std::uint64_t emitted_by(const EmitterDesc& desc, double t);
 
 /// The rate part of emitted_by for an emitter whose rate clock reads `clock` seconds (the time
