@@ -455,10 +455,12 @@ lifetime = [0.1, 0.3]
     CHECK_THAT(other.err, Catch::Contains("is not a snapshot of this scene at float precision"));
 }
 
-TEST_CASE("the hash of a run is the same on any number of threads", "[game][simulate]") {
-    TempDir dir;
-    // 30 000 particles in one burst over a floor, with drag: enough for World to split a step.
-    const std::string scene = dir.write("crowd.toml", R"([simulation]
+namespace {
+
+/// 30 000 particles in one burst over a floor, with drag: enough for World to split a step;
+/// `extra` adds keys to the emitter.
+std::string crowd_scene(const std::string& extra) {
+    return R"([simulation]
 dt = 0.005
 max_particles = 30000
 [[forces]]
@@ -478,7 +480,14 @@ spread = 3.1
 speed = [0, 6]
 mass = [0.01, 0.01]
 bursts = [{ time = 0.0, count = 30000 }]
-)");
+)" + extra;
+}
+
+}  // namespace
+
+TEST_CASE("the hash of a run is the same on any number of threads", "[game][simulate]") {
+    TempDir dir;
+    const std::string scene = dir.write("crowd.toml", crowd_scene(""));
     const Result one = run_gust(dir, {"simulate", scene, "--steps", "100", "--hash"});
     REQUIRE(one.exit_code == 0);
     CHECK_THAT(one.out, Catch::Matches("0x[0-9a-f]{16}\n"));
@@ -603,30 +612,8 @@ lifetime = [0.2, 0.2]
 
 TEST_CASE("the events file is the same bytes on 1 and 2 threads", "[game][simulate][events]") {
     TempDir dir;
-    // 30 000 particles in one burst over a floor: enough for World to split a step; lifetimes
-    // give deaths, the floor impacts.
-    const std::string scene = dir.write("crowd.toml", R"([simulation]
-dt = 0.005
-max_particles = 30000
-[[forces]]
-type = "gravity"
-[[forces]]
-type = "drag"
-coefficient = 0.001
-[[planes]]
-normal = [0, 1, 0]
-restitution = 0.5
-friction = 0.2
-[[emitters]]
-shape = "box"
-position = [0, 1, 0]
-half_extents = [1, 0.9, 1]
-spread = 3.1
-speed = [0, 6]
-mass = [0.01, 0.01]
-lifetime = [0.1, 0.4]
-bursts = [{ time = 0.0, count = 30000 }]
-)");
+    // Lifetimes give deaths, the floor impacts.
+    const std::string scene = dir.write("crowd.toml", crowd_scene("lifetime = [0.1, 0.4]\n"));
     const std::string one = (dir / "one.csv").string();
     const std::string two = (dir / "two.csv").string();
     Result r = run_gust(dir, {"simulate", scene, "--steps", "100", "--events", one});
