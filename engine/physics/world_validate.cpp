@@ -119,9 +119,12 @@ public:
             error(key, "'" + key + "' must not be the zero vector");
             return false;
         }
-        const Vec3d unit = normalized(v);
-        if (!std::isfinite(unit.x) || !std::isfinite(unit.y) || !std::isfinite(unit.z) ||
-            !(length(unit) > 0.5)) {
+        // The length first: normalising a vector whose length underflows to 0 would divide
+        // by zero (which the sanitizer build traps).
+        const double len = length(v);
+        const Vec3d unit = len > 0.0 ? v * (1.0 / len) : Vec3d{};
+        if (!(len > 0.0) || !std::isfinite(unit.x) || !std::isfinite(unit.y) ||
+            !std::isfinite(unit.z) || !(length(unit) > 0.5)) {
             error(key, "'" + key + "' = " + vector_text(v) +
                            " cannot be normalised: its length underflows or overflows");
             return false;
