@@ -183,6 +183,8 @@ void World<T>::compile() {
     const unsigned parts = im.pool ? im.pool->size() : 1;
     im.part_events.resize(parts);
     im.logs.resize(parts);
+    for (std::vector<Event>& part : im.part_events)
+        part.reserve(64);
 
     // Scratch for the chosen scheme, so that step() never allocates.
     const std::size_t cap = plan_.capacity;
@@ -230,8 +232,6 @@ void World<T>::allocate(std::size_t cap) {
     if (plan_.emitters)
         grow_all<std::uint32_t>(cap, {&s.emitter});
     im.id_map.reserve(cap);
-    for (std::vector<Event>& part : im.part_events)
-        part.reserve(64);
 }
 
 template <typename T>
