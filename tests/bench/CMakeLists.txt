@@ -1,6 +1,6 @@
 # Smoke configurations of `gust bench` (seconds each): the CSV columns and a few invariants of
 # the measured numbers, never a timing.
-gust_add_test_executable(gust_bench_tests bench main.cpp bench_test.cpp)
+gust_add_test_executable(gust_bench_tests bench bench_test.cpp)
 target_link_libraries(gust_bench_tests PRIVATE gust::bench)
 
 if(TARGET gust)
@@ -17,4 +17,6 @@ if(TARGET gust)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
   set_tests_properties("gust bench rejects an unknown benchmark with exit code 2"
     "gust bench throughput --quick writes throughput.csv" PROPERTIES LABELS bench)
+  gust_test_properties("gust bench rejects an unknown benchmark with exit code 2"
+    "gust bench throughput --quick writes throughput.csv")
 endif()

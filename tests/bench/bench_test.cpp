@@ -18,6 +18,7 @@
 #include "bench/stability_bench.h"
 #include "bench/throughput_bench.h"
 #include "bench/work_precision.h"
+#include "tests/support/skip.h"
 
 namespace gust::bench {
 namespace {
@@ -127,10 +128,8 @@ TEST_CASE("every closed form agrees with a fine-step run of a high-order integra
 
 TEST_CASE("odeint's runge_kutta4 and gust's rk4 reach the same error on the same problem",
           "[bench]") {
-    if (!odeint_available()) {
-        SUCCEED("built without Boost.Odeint");
-        return;
-    }
+    if (!odeint_available())
+        GUST_SKIP("built without Boost.Odeint (libboost-dev)");
     const auto problems = make_accuracy_problems();
     for (const char* name : {"drag_projectile", "damped_spring", "magnetic_helix", "swirl"}) {
         INFO(name);

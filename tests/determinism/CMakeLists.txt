@@ -1,7 +1,7 @@
 # Determinism: committed state hashes, snapshots, pacing (in process; physics and scene only),
 # and through the real `gust` executable when it is built (render rates need the renderer).
 find_package(tomlplusplus REQUIRED)
-set(gust_determinism_sources main.cpp committed_hash_test.cpp pacing_test.cpp)
+set(gust_determinism_sources committed_hash_test.cpp pacing_test.cpp)
 if(TARGET gust)
   list(APPEND gust_determinism_sources snapshot_file_test.cpp)
   if(GUST_BUILD_RENDER)

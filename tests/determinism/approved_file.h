@@ -11,6 +11,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cerrno>
 #include <cinttypes>
 #include <cstdint>
@@ -24,10 +25,17 @@
 
 namespace gust::test {
 
-/// True when the environment asks the tests to rewrite what they compare against.
+/// True when the environment asks the tests to rewrite what they compare against. Under CI=true
+/// the request fails the test instead: CI checks the committed values and never rewrites them
+/// (a rewrite there would pass whatever the code computes).
 inline bool update_goldens() {
     const char* v = std::getenv("UPDATE_GOLDENS");
-    return v != nullptr && std::strcmp(v, "1") == 0;
+    if (v == nullptr || std::strcmp(v, "1") != 0)
+        return false;
+    if (const char* ci = std::getenv("CI"); ci != nullptr && std::strcmp(ci, "true") == 0)
+        FAIL("UPDATE_GOLDENS=1 with CI=true: CI compares against the committed goldens and "
+             "hashes and never rewrites them; re-bless on a workstation (tests/README.md)");
+    return true;
 }
 
 /// "0x" and 16 lower-case hex digits.

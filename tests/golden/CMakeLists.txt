@@ -2,7 +2,6 @@
 # negative controls, the comparison itself, and `gust compare`. Label: golden.
 find_package(tomlplusplus REQUIRED)
 gust_add_test_executable(gust_golden_tests golden
-  main.cpp
   compare_cli_test.cpp
   golden_frame_test.cpp
   image_compare_test.cpp

@@ -12,5 +12,5 @@ add_test(NAME install.find_package_consumer
     -DGENERATOR=${CMAKE_GENERATOR}
     "-DCONSUMER_FLAGS=${gust_consumer_flags}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" RUN_SERIAL TRUE
-  PASS_REGULAR_EXPRESSION "y=5\\.000000000000")
+set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" RUN_SERIAL TRUE)
+gust_test_properties(install.find_package_consumer)

@@ -11,7 +11,16 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
     "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-run(${WORK_DIR}/build/consumer)
+# The consumer must exit 0 and print the closed-form answer: both are checked here, since
+# CTest's PASS_REGULAR_EXPRESSION alone would ignore the exit code.
+execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message(STATUS "consumer (exit ${rc}): ${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the consumer exited with ${rc}")
+endif()
+if(NOT out MATCHES "^y=5\\.000000000000")
+  message(FATAL_ERROR "the consumer printed '${out}', not y=5.000000000000")
+endif()
 # Only the public headers are installed, under include/gust/: nothing internal, no engine/ tree.
 foreach(internal gust/world_impl.h gust/plane_collision.h gust/toml_reader.h gust/hash.h engine gust/engine)
   if(EXISTS ${prefix}/include/${internal})

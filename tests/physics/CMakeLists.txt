@@ -1,7 +1,6 @@
 # The physics tests: one executable, every case registered with CTest under the label physics.
 # They need no GL, no scene parser: gust::physics alone.
 gust_add_test_executable(gust_physics_tests physics
-  main.cpp
   allocation_counter.cpp
   closed_form_test.cpp
   diagnostics_test.cpp

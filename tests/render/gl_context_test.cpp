@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "render_fixture.h"
+#include "tests/support/skip.h"
 
 using namespace gust::render;
 using gust::render::test::covered_fraction;
@@ -132,9 +133,8 @@ TEST_CASE("the OSMesa backend renders the same scene when libOSMesa is loadable"
     options.backends = {Backend::OsMesa};
     auto probe = create_context(options);
     if (!probe) {
-        WARN("OSMesa skipped: " << probe.error());
         CHECK_THAT(probe.error(), Catch::Contains("osmesa: "));
-        return;
+        GUST_SKIP("no OSMesa context here: " << probe.error());
     }
     WARN("OSMesa: " << probe.value()->description());
     probe = Result<std::unique_ptr<GlContext>>::failure("released");
@@ -151,10 +151,8 @@ TEST_CASE("the OSMesa backend renders the same scene when libOSMesa is loadable"
 TEST_CASE("the EGL device backend renders the floor scene", "[context]") {
     ContextOptions options;
     options.backends = {Backend::EglDevice};
-    if (!create_context(options)) {
-        WARN("EGL device skipped: no device context here");
-        return;
-    }
+    if (auto probe = create_context(options); !probe)
+        GUST_SKIP("no EGL device context here: " << probe.error());
     RenderFixture f(Backend::EglDevice);
     const double covered = covered_fraction(floor_scene(f), rgba8(0, 0, 0));
     CHECK(covered > 0.80);

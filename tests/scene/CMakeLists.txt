@@ -1,4 +1,4 @@
-gust_add_test_executable(gust_scene_tests scene scene_test_main.cpp
+gust_add_test_executable(gust_scene_tests scene
   closest_match_test.cpp
   bad_scene_test.cpp
   good_scene_test.cpp

@@ -8,6 +8,7 @@
 
 #include "gust/scene_loader.h"
 #include "tests/scene/scene_compare.h"
+#include "tests/support/skip.h"
 
 using namespace gust;
 using namespace gust::scene;
@@ -314,7 +315,7 @@ TEST_CASE("every demo scene in assets/scenes loads without errors or warnings", 
     }
     std::sort(files.begin(), files.end());
     if (files.empty())
-        WARN("no demo scenes under " << dir.string());
+        GUST_SKIP("no demo scenes under " << dir.string());
     for (const auto& file : files) {
         DYNAMIC_SECTION(file.filename().string()) {
             const auto result = load_scene(file.string());
