@@ -4,7 +4,13 @@ add_library(gust_physics STATIC
   step_plan.cpp
   world.cpp
   world_generic.cpp
+  world_generic_euler.cpp
+  world_generic_midpoint.cpp
+  world_generic_rk4.cpp
   world_fused.cpp
+  world_fused_symplectic_euler.cpp
+  world_fused_verlet.cpp
+  world_fused_boris.cpp
   world_implicit.cpp
   emitter.cpp
   world_emit.cpp

@@ -127,7 +127,7 @@ Mat2 step_matrix(Integrator integrator, double zeta, double h) {
     return id;
 }
 
-// Verlet and Boris as the fused kernels run them on a damped spring (world_fused.cpp), with the
+// Verlet and Boris as the fused kernels run them on a damped spring (world_fused.h), with the
 // spring damping evaluated by fixed-point passes rather than solved. Verlet carries its
 // acceleration from step to step, so its state is (x, v, a); Boris needs only (x, v). With
 // w = 1 and c = 2 zeta:

@@ -26,7 +26,7 @@ namespace detail {
 namespace {
 
 /// Advances the particle in slot i, born `tb` seconds into the step, by the rest r of it:
-/// velocity Verlet with the implicit linear half-kick (world_fused.cpp, "Velocity Verlet"),
+/// velocity Verlet with the implicit linear half-kick (world_fused.h, "Velocity Verlet"),
 /// then the walls over [tb, tb + r]. Leaves a(x, v) in f, as the Verlet kernels cache it, and
 /// returns false when the result is not finite.
 template <typename T>

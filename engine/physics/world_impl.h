@@ -18,7 +18,7 @@
 #include "gust/world.h"
 
 // On a loop over particles whose iterations each read and write only their own particle's
-// elements: GCC does not honour __restrict on struct members (Arrays<T> in world_fused.cpp) and
+// elements: GCC does not honour __restrict on struct members (Arrays<T> in world_fused.h) and
 // the generic path's stage arrays may be the store's own, so without it the compiler assumes
 // aliasing and keeps the loop scalar. Element-wise either way, so the results are the same bits.
 #if defined(__GNUC__) && !defined(__clang__)
