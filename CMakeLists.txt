@@ -5,7 +5,7 @@ option(GUST_BUILD_RENDER "Build gust::render (OpenGL through EGL/OSMesa/SDL2)" O
 option(GUST_BUILD_GAME "Build the gust executable" ${PROJECT_IS_TOP_LEVEL})
 option(GUST_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
 option(GUST_BUILD_BENCH "Require Boost.Odeint for gust bench (else its odeint:* rows need Boost found)" OFF)
-option(GUST_VALIDATE "Compile in invariant checks that cost something (the tests turn it on)" OFF)
+option(GUST_VALIDATE "Check after every step what the step must keep true, aborting on a violation (O(n) a step; the tests turn it on)" OFF)
 option(GUST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -34,6 +34,9 @@ endif()
 if(GUST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GUST_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(cmake/GustInstall.cmake)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -31,6 +33,47 @@ void grow_all(std::size_t n, std::initializer_list<std::vector<V>*> arrays) {
             a->resize(n, V(0));
     }
 }
+
+#if GUST_VALIDATE
+/// What every step must leave true, checked after each step in GUST_VALIDATE builds (the test
+/// builds of scripts/test): the arrays agree on the capacity, the id map holds exactly the live
+/// particles at their slots, and ages stay in [0, lifetime). A violation is a bug in the step:
+/// it is printed and the process aborts, so that every test that steps a world catches it,
+/// whatever that test itself checks. O(n) a step with one id-map probe a particle.
+template <typename T>
+void check_step_invariants(const ParticleStore<T>& s, const detail::IdMap& ids,
+                           std::uint64_t step) {
+    auto violated = [&](const char* what, std::size_t slot) {
+        std::fprintf(stderr, "gust: GUST_VALIDATE: after step %llu: %s (slot %zu of %zu)\n",
+                     static_cast<unsigned long long>(step), what, slot, s.count);
+        std::abort();
+    };
+    const std::size_t capacity = s.capacity();
+    if (s.count > capacity)
+        violated("more particles than the capacity", s.count);
+    for (const std::size_t size :
+         {s.y.size(), s.z.size(), s.vx.size(), s.vy.size(), s.vz.size(), s.id.size()}) {
+        if (size != capacity)
+            violated("a particle array is not of the capacity", size);
+    }
+    // The arrays the plan allocates only when the scene needs them.
+    for (const std::size_t size :
+         {s.fx.size(), s.fy.size(), s.fz.size(), s.inv_mass.size(), s.mass.size(),
+          s.charge.size(), s.age.size(), s.lifetime.size(), s.born.size(), s.emitter.size()}) {
+        if (size != 0 && size != capacity)
+            violated("an optional particle array is neither empty nor of the capacity", size);
+    }
+    if (ids.size() != s.count)
+        violated("the id map does not hold one entry a live particle", ids.size());
+    for (std::size_t i = 0; i < s.count; ++i) {
+        const auto slot = ids.find(s.id[i]);
+        if (!slot || *slot != i)
+            violated("a live particle's id does not map to its slot", i);
+        if (s.has_age() && !(s.age[i] >= T(0) && s.age[i] < s.lifetime[i]))
+            violated("a live particle's age is outside [0, lifetime)", i);
+    }
+}
+#endif
 
 /// Throws std::invalid_argument for a run-time description that breaks a rule.
 void throw_if(const std::vector<DescError>& errors) {
@@ -316,6 +359,9 @@ StepStatus World<T>::step() {
                    (e.kind == EventKind::Impact && !want.impact);
         });
     }
+#if GUST_VALIDATE
+    check_step_invariants(store_, im.id_map, steps_);
+#endif
     if (settings_.check_finite && !(checked && im.fresh_finite) && !validate())
         return StepStatus::NonFinite;
     return emitted;
