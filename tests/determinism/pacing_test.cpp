@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <optional>
 
 #include "gust/fixed_step_loop.h"
 #include "engine/core/hash.h"
@@ -43,14 +44,28 @@ FixedStepSettings loop_settings(const WorldSettings& world, Rational frame_perio
     return s;
 }
 
-/// Steps the world as the loop hands out steps, frame by frame, until it has taken `steps`.
+/// Steps the world exactly the steps the loop hands out, frame by frame, until the loop has
+/// handed out at least `steps` in all; returns that total (the world has taken every one).
 template <typename T, typename NextFrame>
-void run_frames(World<T>& world, std::uint64_t steps, NextFrame&& next_frame) {
-    while (world.steps() < steps) {
+std::uint64_t run_frames(World<T>& world, std::uint64_t steps, NextFrame&& next_frame) {
+    std::uint64_t handed_out = 0;
+    while (handed_out < steps) {
         const int n = next_frame();
-        for (int k = 0; k < n && world.steps() < steps; ++k)
+        REQUIRE(n >= 0);
+        for (int k = 0; k < n; ++k)
             REQUIRE(world.step() != StepStatus::NonFinite);
+        handed_out += std::uint64_t(n);
     }
+    REQUIRE(world.steps() == handed_out);
+    return handed_out;
+}
+
+/// The state hash of a world stepped `steps` times with no loop at all.
+template <typename T>
+std::uint64_t plain_hash(const scene::SceneDesc& sc, std::uint64_t steps) {
+    World<T> plain = World<T>::create(sc.world).value();
+    step_to(plain, steps);
+    return plain.state_hash();
 }
 
 template <typename T>
@@ -58,35 +73,46 @@ void check_pacing(const std::string& name) {
     constexpr std::uint64_t kSteps = 480;  // 2 s at dt = 1/240 s
     const scene::SceneDesc sc = load_demo(name);
 
-    World<T> plain = World<T>::create(sc.world).value();
-    step_to(plain, kSteps);
-    const std::uint64_t expected = plain.state_hash();
-
     {
-        // Offline at 144 frames/s: 5/3 steps a frame, so frames run 1 or 2 steps. (Every frame
-        // rate through `gust run` itself: render_rate_test.cpp.)
+        // Offline at 144 frames/s: 5/3 steps a frame, so frames run 1 or 2 steps, and 288
+        // frames are exactly 480 steps. (Every frame rate through `gust run` itself:
+        // render_rate_test.cpp.)
         World<T> world = World<T>::create(sc.world).value();
         FixedStepLoop loop(loop_settings(sc.world.settings, Rational::make(1, 144)));
-        run_frames(world, kSteps, [&] { return loop.advance_frame(); });
+        const std::uint64_t steps = run_frames(world, kSteps, [&] { return loop.advance_frame(); });
         INFO("offline at 144 frames/s");
-        CHECK(hex64(world.state_hash()) == hex64(expected));
+        CHECK(loop.telemetry().frames == 288);
+        CHECK(steps == kSteps);
+        CHECK(hex64(world.state_hash()) == hex64(plain_hash<T>(sc, steps)));
     }
 
+    // Realtime: the loop decides the step count from the clock; the world takes exactly those
+    // steps and must match a plain run of the same number.
     World<T> world = World<T>::create(sc.world).value();
     FixedStepLoop loop(loop_settings(sc.world.settings, Rational::make(1, 60)));
     JitterClock clock(42);
-    run_frames(world, kSteps, [&] {
+    std::optional<std::int64_t> first_frame_ns;
+    const std::uint64_t steps = run_frames(world, kSteps, [&] {
         clock.sleep_until_ns(loop.next_frame_due_ns());
+        first_frame_ns = first_frame_ns.value_or(clock.now_ns());
         return loop.advance(clock);
     });
     const LoopTelemetry& t = loop.telemetry();
-    INFO("realtime with a jittering clock: " << t.frames << " frames, " << t.min_substeps << "-"
-                                             << t.max_substeps << " steps a frame, "
-                                             << t.capped_frames << " capped");
+    // The loop's own count: the clock's time since the first frame, less the time the cap
+    // dropped, is the steps it handed out plus a remainder of less than one step.
+    const double elapsed = double(clock.now_ns() - *first_frame_ns) * 1e-9;
+    const double remainder = elapsed - t.dropped_seconds - double(steps) * sc.world.settings.dt;
+    CHECK(remainder > -1e-9);
+    CHECK(remainder < sc.world.settings.dt + 1e-9);
+    INFO("realtime with a jittering clock: " << t.frames << " frames, " << steps << " steps, "
+                                             << t.min_substeps << "-" << t.max_substeps
+                                             << " steps a frame, " << t.capped_frames
+                                             << " capped");
+    CHECK(std::uint64_t(t.steps) == steps);
     CHECK(t.min_substeps < t.max_substeps);
     CHECK(t.capped_frames > 0);
     CHECK(t.dropped_seconds > 0.0);
-    CHECK(hex64(world.state_hash()) == hex64(expected));
+    CHECK(hex64(world.state_hash()) == hex64(plain_hash<T>(sc, steps)));
 }
 
 }  // namespace

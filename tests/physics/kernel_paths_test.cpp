@@ -155,11 +155,13 @@ TEMPLATE_TEST_CASE("the uniform-mass kernels give the bits of the per-particle-m
 TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread", "[kernel][threads]",
                    float, double) {
     const FpTrapGuard traps;
-    // 20 000 particles: above the size at which World starts splitting a step.
-    for (Integrator integ : all_integrators()) {
+    // 20 000 particles: above the size at which World starts splitting a step. Only the fused
+    // kernels split their passes (docs/physics.md, "Threads"); explicit Euler, midpoint, RK4 and
+    // implicit Euler run on the calling thread whatever the setting, so a comparison of theirs
+    // could not fail and is not made.
+    for (Integrator integ :
+         {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
         for (const auto& [name, forces] : force_sets()) {
-            if (integ == Integrator::ImplicitEuler && std::string(name) != "gravity+drag")
-                continue;  // single-threaded, and slow: one case shows it is unaffected
             INFO(name_of(integ) << ", " << name);
             WorldDesc d = crowd(20000, integ);
             d.forces = forces;
