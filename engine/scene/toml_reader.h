@@ -12,7 +12,6 @@
 // its errors back to the file, so the physics rules live in one place.
 #pragma once
 
-#include <toml++/toml.h>
 #include <cstdint>
 #include <limits>
 #include <set>
@@ -22,6 +21,7 @@
 #include <vector>
 
 #include "engine/physics/validate_rules.h"
+#include "engine/scene/toml.h"
 #include "gust/diagnostic.h"
 #include "gust/scene_desc.h"
 #include "gust/vec3.h"
@@ -94,7 +94,9 @@ public:
     Location key_location(std::string_view key) const;
     Location value_location(std::string_view key) const;
 
-    /// Reports a missing required key at the table's location; true when present.
+    /// Reports a missing required key at the table's location; true when present. A key the
+    /// table misspelt (an unknown key whose "did you mean" named it) is not reported again:
+    /// the misspelling, at its own line, is the one error.
     bool require(std::string_view key);
 
     bool number(std::string_view key, double& out, const Bound& bound = kAnyNumber);
@@ -131,6 +133,8 @@ public:
     const std::string& name() const { return name_; }
 
 private:
+    /// Records `key` as failed (track_failures), with no message.
+    void mark_failed(std::string_view key);
     /// Reports an error about `key` and records the key as failed.
     void fail(std::string_view key, Location where, std::string message);
     bool read_number_node(std::string_view key, const toml::node& node, const std::string& what,
@@ -144,6 +148,8 @@ private:
     Values values_;
     std::set<std::string>* failed_ = nullptr;
     std::string prefix_;
+    /// Valid keys an unknown key of the table was reported as a misspelling of ("did you mean").
+    std::set<std::string, std::less<>> suggested_;
 };
 
 }  // namespace gust::scene

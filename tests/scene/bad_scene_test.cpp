@@ -95,6 +95,37 @@ restitution = 2.0
           "several.toml:7:15: error: 'restitution' must be in [0, 1], got 2");
 }
 
+TEST_CASE("a misspelt required key is one error, at the misspelling", "[scene][bad]") {
+    // Not "missing required key 'stiffness'" at the table header first: the unknown key that
+    // is a close match of the missing one is the whole story.
+    const auto result = gust::scene::parse_scene(R"([[particles]]
+position = [0.0, 0.0, 0.0]
+[[particles]]
+position = [1.0, 0.0, 0.0]
+[[springs]]
+a = 0
+b = 1
+stifness = 10.0
+)",
+                                                 "spring.toml");
+    REQUIRE_FALSE(result);
+    REQUIRE(result.errors.size() == 1);
+    CHECK(result.errors[0].to_string() ==
+          "spring.toml:8:1: error: unknown key 'stifness' in [[springs]]; did you mean "
+          "'stiffness'?");
+    // A missing key with no near miss is still reported where its table starts.
+    const auto missing = gust::scene::parse_scene(
+        "[[particles]]\nposition = [0.0, 0.0, 0.0]\n[[particles]]\nposition = [1.0, 0.0, 0.0]\n"
+        "[[springs]]\na = 0\nb = 1\ncolour = 1.0\n",
+        "spring.toml");
+    REQUIRE_FALSE(missing);
+    REQUIRE(missing.errors.size() == 2);
+    CHECK(missing.errors[0].to_string() ==
+          "spring.toml:5:1: error: missing required key 'stiffness' in [[springs]]");
+    CHECK_THAT(missing.errors[1].to_string(),
+               Catch::StartsWith("spring.toml:8:1: error: unknown key 'colour' in [[springs]]"));
+}
+
 TEST_CASE("a missing scene file is one located error", "[scene][bad]") {
     const auto result = gust::scene::load_scene("/nonexistent/scene.toml");
     REQUIRE_FALSE(result);
