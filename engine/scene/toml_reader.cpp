@@ -105,6 +105,7 @@ TableReader::TableReader(DiagnosticSink& sink, const toml::table& table, std::st
         std::string message = "unknown key '" + std::string(text) + "' in " + name_;
         if (auto hint = closest_match(text, keys)) {
             message += "; did you mean '" + std::string(*hint) + "'?";
+            suggested_.emplace(*hint);
         } else {
             message += " (valid keys: " + quoted_list(keys) + ")";
         }
@@ -117,9 +118,13 @@ void TableReader::track_failures(std::set<std::string>* failed, std::string pref
     prefix_ = std::move(prefix);
 }
 
-void TableReader::fail(std::string_view key, Location where, std::string message) {
+void TableReader::mark_failed(std::string_view key) {
     if (failed_ != nullptr)
         failed_->insert(prefix_ + "." + std::string(key));
+}
+
+void TableReader::fail(std::string_view key, Location where, std::string message) {
+    mark_failed(key);
     sink_.error(where, std::move(message));
 }
 
@@ -139,6 +144,10 @@ Location TableReader::value_location(std::string_view key) const {
 bool TableReader::require(std::string_view key) {
     if (has(key))
         return true;
+    if (suggested_.contains(key)) {
+        mark_failed(key);
+        return false;
+    }
     fail(key, table_location(), "missing required key '" + std::string(key) + "' in " + name_);
     return false;
 }
