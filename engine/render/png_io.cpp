@@ -1,6 +1,8 @@
 #include "engine/render/png_io.h"
 
+#include <fcntl.h>
 #include <libdeflate.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -75,41 +77,51 @@ Result<PngBytes> encode_png(const Image& image) {
     return out;
 }
 
-Status write_file_atomically(const std::filesystem::path& path,
-                             std::span<const std::uint8_t> bytes) {
+Status write_file_atomically_cause_only(const std::filesystem::path& path,
+                                        std::span<const std::uint8_t> bytes) {
     // Appended piecewise: "." + name + ".tmp" trips GCC 12's false -Wrestrict (bug 105329).
     std::string temp_name = ".";
     temp_name += path.filename().string();
     temp_name += ".tmp";
     const std::filesystem::path temp = path.parent_path() / temp_name;
-    auto fail = [&](const std::filesystem::path& where, const std::string& what, int err) {
+    auto fail = [&](const std::string& what, int err) {
         std::error_code ignored;
         std::filesystem::remove(temp, ignored);
-        return Status::failure(where.string() + ": error: " + what + ": " + std::strerror(err));
+        return Status::failure(what + ": " + std::strerror(err));
     };
-    std::FILE* file = std::fopen(temp.c_str(), "wb");
-    if (file == nullptr) {
-        return fail(temp, "cannot create", errno);
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return fail("cannot create " + temp_name, errno);
     }
-    const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), file);
-    const int write_errno = errno;
-    if (written != bytes.size()) {
-        std::fclose(file);
-        return fail(temp,
-                    "short write (" + std::to_string(written) + " of " +
-                        std::to_string(bytes.size()) + " bytes)",
-                    write_errno);
+    // write() may write less than asked (a disk filling up, a file size limit); the rest is
+    // retried, and the call after a short one reports why it stopped.
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n <= 0) {
+            const int err = n < 0 ? errno : EIO;
+            ::close(fd);
+            return fail("cannot write", err);
+        }
+        done += std::size_t(n);
     }
-    if (std::fflush(file) != 0) {
-        const int err = errno;
-        std::fclose(file);
-        return fail(temp, "flush failed", err);
-    }
-    if (std::fclose(file) != 0) {
-        return fail(temp, "close failed", errno);
+    if (::close(fd) != 0) {
+        return fail("cannot close", errno);
     }
     if (std::rename(temp.c_str(), path.c_str()) != 0) {
-        return fail(path, "cannot rename " + temp.filename().string() + " to it", errno);
+        return fail("cannot rename " + temp_name + " to it", errno);
+    }
+    return {};
+}
+
+Status write_file_atomically(const std::filesystem::path& path,
+                             std::span<const std::uint8_t> bytes) {
+    const Status status = write_file_atomically_cause_only(path, bytes);
+    if (!status) {
+        return Status::failure(path.string() + ": error: " + status.error());
     }
     return {};
 }

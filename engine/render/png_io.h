@@ -32,11 +32,20 @@ private:
 /// 8-bit RGBA PNG of `image`; fails on an empty or inconsistent image or when out of memory.
 Result<PngBytes> encode_png(const Image& image);
 
-/// Writes `bytes` to a temporary file next to `path` (".NAME.tmp"), checks every write, the
-/// flush and the close, then renames it to `path`: readers see the whole file or none.
-/// Errors: "PATH: error: ...".
+/// Writes `bytes` to a temporary file next to `path` (".NAME.tmp"), checks every write and the
+/// close, then renames it to `path`: readers see the whole file or none, and a failure removes
+/// the temporary. Errors: "PATH: error: cannot write: No space left on device".
+///
+/// Not flushed to the disk (no fsync): the file is whole for a process that is killed, not
+/// necessarily for a machine that loses power. Rejected: fsync per file, for a disk flush on
+/// every frame.
 Status write_file_atomically(const std::filesystem::path& path,
                              std::span<const std::uint8_t> bytes);
+
+/// write_file_atomically for a caller that names the file in its own words: the message of a
+/// failure is the cause alone, "cannot write: No space left on device".
+Status write_file_atomically_cause_only(const std::filesystem::path& path,
+                                        std::span<const std::uint8_t> bytes);
 
 /// encode_png + write_file_atomically.
 Status write_png(const std::filesystem::path& path, const Image& image);

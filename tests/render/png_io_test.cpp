@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 
@@ -139,16 +142,40 @@ TEST_CASE("reading a missing or corrupt PNG gives an error naming the file", "[p
 TEST_CASE("writing where no file can be made fails with the path, and leaves nothing", "[png]") {
     TempDir dir("png_unwritable");
     const Image image = noise_image(4, 4, 1);
-    const Status no_dir = write_png(dir.path() / "missing" / "a.png", image);
+    const auto missing = dir.path() / "missing" / "a.png";
+    const Status no_dir = write_png(missing, image);
     REQUIRE_FALSE(no_dir);
-    CHECK_THAT(no_dir.error(), Catch::Contains("missing/.a.png.tmp: error: cannot create"));
+    CHECK(no_dir.error() ==
+          missing.string() + ": error: cannot create .a.png.tmp: No such file or directory");
     // A directory where the file should go: the temporary is written, the rename fails.
-    std::filesystem::create_directory(dir.path() / "taken.png");
-    const Status taken = write_png(dir.path() / "taken.png", image);
+    const auto taken_path = dir.path() / "taken.png";
+    std::filesystem::create_directory(taken_path);
+    const Status taken = write_png(taken_path, image);
     REQUIRE_FALSE(taken);
-    CHECK_THAT(taken.error(), Catch::Contains("taken.png: error: cannot rename"));
+    CHECK(taken.error() ==
+          taken_path.string() + ": error: cannot rename .taken.png.tmp to it: Is a directory");
     CHECK(files_in(dir.path()) == 1);
     const Status empty = write_png(dir.path() / "empty.png", Image{});
     REQUIRE_FALSE(empty);
     CHECK_THAT(empty.error(), Catch::Contains("cannot encode a 0x0 image"));
+}
+
+TEST_CASE("a write cut short fails with the cause and leaves no file, not half of one", "[png]") {
+    // A file size limit makes write() write part of the bytes, and the next call fail (EFBIG):
+    // a real short write, even as root. SIGXFSZ would kill the process instead; ignore it.
+    TempDir dir("png_short_write");
+    const Image image = noise_image(64, 64, 5);  // 16 kB of noise: about as large encoded
+    rlimit saved = {};
+    REQUIRE(getrlimit(RLIMIT_FSIZE, &saved) == 0);
+    const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = saved;
+    small.rlim_cur = 4096;
+    REQUIRE(setrlimit(RLIMIT_FSIZE, &small) == 0);
+    const auto path = dir.path() / "cut.png";
+    const Status cut = write_png(path, image);
+    setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, old_handler);
+    REQUIRE_FALSE(cut);
+    CHECK(cut.error() == path.string() + ": error: cannot write: File too large");
+    CHECK(files_in(dir.path()) == 0);
 }
