@@ -1,8 +1,14 @@
 #include "engine/render/frame_writer.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cassert>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <system_error>
 
 #include "engine/render/png_io.h"
@@ -16,6 +22,42 @@ double ms_since(std::chrono::steady_clock::time_point start) {
         .count();
 }
 
+/// Whether `name` is one of the writer's temporaries: "." + prefix + digits + ".png.tmp", as
+/// write_file_atomically names them for frame_path().
+bool is_frame_temporary(const std::string& name, const std::string& prefix) {
+    const std::string head = "." + prefix;
+    const std::string tail = ".png.tmp";
+    if (name.size() < head.size() + 6 + tail.size() || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0) {
+        return false;
+    }
+    return std::all_of(name.begin() + std::ptrdiff_t(head.size()),
+                       name.end() - std::ptrdiff_t(tail.size()),
+                       [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+
+/// Removes the temporaries a killed run left in `directory`; their count, or why not.
+Result<std::uint64_t> remove_stale_temporaries(const std::filesystem::path& directory,
+                                               const std::string& prefix) {
+    std::uint64_t removed = 0;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(directory, ec), end; !ec && it != end;
+         it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!is_frame_temporary(name, prefix) || !it->is_regular_file(ec)) {
+            continue;
+        }
+        if (!std::filesystem::remove(it->path(), ec)) {
+            return Result<std::uint64_t>::failure("cannot remove " + name + ": " + ec.message());
+        }
+        ++removed;
+    }
+    if (ec) {
+        return Result<std::uint64_t>::failure("cannot list it: " + ec.message());
+    }
+    return removed;
+}
+
 }  // namespace
 
 void StageTime::add(double ms) {
@@ -27,17 +69,30 @@ void StageTime::add(double ms) {
 Result<std::unique_ptr<FrameWriter>> FrameWriter::create(const FrameWriterSettings& settings) {
     assert(settings.threads >= 1 && "FrameWriterSettings::threads must be >= 1");
     assert(settings.queue_capacity >= 1 && "FrameWriterSettings::queue_capacity must be >= 1");
+    using Made = Result<std::unique_ptr<FrameWriter>>;
+    const std::string where = "frame directory " + settings.directory.string() + ": ";
     std::error_code ec;
     std::filesystem::create_directories(settings.directory, ec);
     if (ec || !std::filesystem::is_directory(settings.directory)) {
-        const std::string why = ec ? ec.message() : "not a directory";
-        return Result<std::unique_ptr<FrameWriter>>::failure(
-            settings.directory.string() + ": error: cannot create the frame directory: " + why);
+        return Made::failure(
+            where + "cannot create: " + (ec ? ec.message() : std::string("not a directory")));
     }
-    return std::unique_ptr<FrameWriter>(new FrameWriter(settings));
+    // Before any frame is rendered. Root passes any permission bits, but not a read-only file
+    // system (EROFS).
+    if (::access(settings.directory.c_str(), W_OK | X_OK) != 0) {
+        return Made::failure(where + "cannot write into it: " + std::strerror(errno));
+    }
+    Result<std::uint64_t> removed = remove_stale_temporaries(settings.directory, settings.prefix);
+    if (!removed) {
+        return Made::failure(where + removed.error());
+    }
+    return std::unique_ptr<FrameWriter>(new FrameWriter(settings, removed.value()));
 }
 
-FrameWriter::FrameWriter(const FrameWriterSettings& settings) : settings_(settings) {
+FrameWriter::FrameWriter(const FrameWriterSettings& settings,
+                         std::uint64_t stale_temporaries_removed)
+    : settings_(settings) {
+    stats_.stale_temporaries_removed = stale_temporaries_removed;
     settings_.threads = settings_.threads < 1 ? 1 : settings_.threads;
     if (settings_.queue_capacity < 1) {
         settings_.queue_capacity = 1;
@@ -62,9 +117,15 @@ void FrameWriter::submit(std::uint64_t index, Image image) {
     const auto start = std::chrono::steady_clock::now();
     std::unique_lock lock(mutex_);
     assert(!stopping_ && "FrameWriter::submit after finish");
-    space_free_.wait(lock, [&] { return queue_.size() < settings_.queue_capacity; });
+    space_free_.wait(
+        lock, [&] { return !stats_.errors.empty() || queue_.size() < settings_.queue_capacity; });
     stats_.wait.add(ms_since(start));
     ++stats_.frames_submitted;
+    if (!stats_.errors.empty()) {
+        ++stats_.frames_dropped;
+        recycle(std::move(image));
+        return;
+    }
     queue_.push_back(Job{index, std::move(image)});
     lock.unlock();
     work_ready_.notify_one();
@@ -131,29 +192,48 @@ void FrameWriter::run_worker() {
         double write_ms = 0.0;
         std::size_t bytes = 0;
         if (!png) {
-            status = Status::failure(path.string() + ": error: " + png.error());
+            status = Status::failure(png.error());
         } else {
             const auto write_start = std::chrono::steady_clock::now();
-            status = write_file_atomically(path, png->bytes());
+            status = write_file_atomically_cause_only(path, png->bytes());
             write_ms = ms_since(write_start);
             bytes = png->bytes().size();
         }
 
-        std::lock_guard lock(mutex_);
-        stats_.encode.add(encode_ms);
-        if (png) {
-            stats_.write.add(write_ms);
+        {
+            std::lock_guard lock(mutex_);
+            stats_.encode.add(encode_ms);
+            if (png) {
+                stats_.write.add(write_ms);
+            }
+            if (status) {
+                ++stats_.frames_written;
+                stats_.bytes_written += bytes;
+            } else {
+                stats_.errors.push_back("frame " + std::to_string(job.index) + " (" +
+                                        path.string() + "): " + status.error());
+                drop_queue();
+            }
+            recycle(std::move(job.image));
         }
-        if (status) {
-            ++stats_.frames_written;
-            stats_.bytes_written += bytes;
-        } else {
-            stats_.errors.push_back(status.error());
+        if (!status) {
+            space_free_.notify_all();  // a submit() waiting for room goes on, to be dropped
         }
-        // Keep at most as many spare buffers as frames can be in flight.
-        if (free_images_.size() < settings_.queue_capacity + std::size_t(settings_.threads)) {
-            free_images_.push_back(std::move(job.image));
-        }
+    }
+}
+
+void FrameWriter::drop_queue() {
+    stats_.frames_dropped += queue_.size();
+    for (Job& job : queue_) {
+        recycle(std::move(job.image));
+    }
+    queue_.clear();
+}
+
+void FrameWriter::recycle(Image image) {
+    // Keep at most as many spare buffers as frames can be in flight.
+    if (free_images_.size() < settings_.queue_capacity + std::size_t(settings_.threads)) {
+        free_images_.push_back(std::move(image));
     }
 }
 

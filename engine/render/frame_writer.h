@@ -7,7 +7,14 @@
 // Written frames' buffers come back through recycled_image(): after warm-up nothing allocates.
 //
 // Errors (a full disk, a missing directory) are collected, one line each, never thrown; the
-// caller checks has_errors() to stop early and reads them all from finish().
+// caller checks has_errors() to stop early and reads them all from finish(). After the first
+// failure the frames still queued are dropped, not written: the disk that refused one frame
+// would most likely refuse them too, each with its own line. Every failed frame's temporary is
+// removed; the frames written before stay whole.
+//
+// A killed run can leave temporaries behind; create() removes those of an earlier run (names
+// ".PREFIX<digits>.png.tmp" only, never anything else), so two runs must not share a directory
+// at the same time.
 #pragma once
 
 #include <condition_variable>
@@ -49,6 +56,10 @@ struct StageTime {
 struct FrameWriterStats {
     std::uint64_t frames_submitted = 0;
     std::uint64_t frames_written = 0;
+    /// Frames submitted after a failure, or still queued at it, and so not written.
+    std::uint64_t frames_dropped = 0;
+    /// Temporary files of an earlier, killed run that create() removed.
+    std::uint64_t stale_temporaries_removed = 0;
     /// Size of the files written (unit: bytes).
     std::uint64_t bytes_written = 0;
     /// PNG encoding, per frame.
@@ -57,14 +68,16 @@ struct FrameWriterStats {
     StageTime write;
     /// Time submit() blocked on a full queue, per submitted frame.
     StageTime wait;
-    /// One line per failed frame, "PATH: error: ...", in the order they happened.
+    /// One line per failed frame, in the order they happened:
+    /// "frame 17 (DIR/frame_000017.png): cannot write: No space left on device".
     std::vector<std::string> errors;
 };
 
 class FrameWriter {
 public:
-    /// Creates the directory and starts the threads; fails with "DIR: error: ..." when the
-    /// directory cannot be made.
+    /// Creates the directory, checks that it is writable, removes the temporaries an earlier
+    /// killed run left in it, and starts the threads. Fails with "frame directory DIR: cannot
+    /// create: Not a directory" (or "cannot write into it: ...", "cannot remove ...: ...").
     static Result<std::unique_ptr<FrameWriter>> create(const FrameWriterSettings& settings);
 
     /// Finishes the queue (as finish()).
@@ -75,8 +88,8 @@ public:
     /// DIR/frame_000042.png for index 42.
     std::filesystem::path frame_path(std::uint64_t index) const;
 
-    /// Queues `image` to be written as frame `index`; blocks while the queue is full. Must not be
-    /// called after finish().
+    /// Queues `image` to be written as frame `index`; blocks while the queue is full. After a
+    /// failure the frame is dropped instead. Must not be called after finish().
     void submit(std::uint64_t index, Image image);
 
     /// The buffer of a frame already written, to read the next frame into (its size is left
@@ -94,8 +107,12 @@ public:
     FrameWriterStats finish();
 
 private:
-    explicit FrameWriter(const FrameWriterSettings& settings);
+    FrameWriter(const FrameWriterSettings& settings, std::uint64_t stale_temporaries_removed);
     void run_worker();
+    // With mutex_ held: drop_queue() drops the queued frames after a failure; recycle() keeps
+    // a frame's buffer for recycled_image().
+    void drop_queue();
+    void recycle(Image image);
 
     struct Job {
         std::uint64_t index = 0;
