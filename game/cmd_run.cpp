@@ -10,23 +10,31 @@
 // Offline (the default) every frame advances simulated time by exactly 1/fps, as fast as the
 // machine allows; --realtime paces frames to the wall clock and renders them when due. Frames
 // are written by a pool of threads, each to a temporary name and then renamed, so a killed run
-// leaves only whole frames. Exit codes: 0 done; 1 no GL context, or an I/O failure; 2 bad scene
-// or usage (nothing written); 3 the simulation became unstable.
+// leaves only whole frames. The output directory is checked before anything is rendered, and
+// temporaries a killed run left in it are removed (engine/render/frame_writer.h). A frame that
+// cannot be written stops the run: "gust run: error: frame 17 (DIR/frame_000017.png): cannot
+// write: No space left on device", exit 1. SIGINT and SIGTERM stop it too, after the frames
+// already rendered are written (exit 1). Exit codes: 0 done; 1 no GL context, an I/O failure or
+// a stop signal; 2 bad scene or usage (nothing written); 3 the simulation became unstable.
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "engine/render/frame_writer.h"
 #include "engine/render/gl_context.h"
+#include "engine/render/png_io.h"
 #include "engine/render/renderer.h"
 #include "game/cli_parse.h"
 #include "game/commands.h"
@@ -109,22 +117,48 @@ private:
     bool enabled_;
 };
 
-/// Writes --stats as JSON; false on an I/O error.
-bool write_stats(const std::string& path, const std::string& json) {
-    const std::filesystem::path final_path(path);
-    std::filesystem::path tmp = final_path;
-    tmp += ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f << json;
-        f.flush();
-        if (!f)
-            return false;
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, final_path, ec);
-    return !ec;
+// The signal that asked the run to stop, or 0. A signal handler can reach nothing but a global:
+// only the handler writes it, only the frame loop reads it.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal) {
+    g_stop_signal = signal;
 }
+
+/// While alive, SIGINT and SIGTERM stop the frame loop before its next frame instead of killing
+/// the process, so that the frames already rendered are written and no temporary is left. Each
+/// handler runs once (SA_RESETHAND): a second Ctrl-C kills as usual. A signal the caller had
+/// ignored stays ignored.
+class StopSignals {
+public:
+    StopSignals() {
+        struct sigaction action = {};
+        action.sa_handler = on_stop_signal;
+        action.sa_flags = SA_RESETHAND | SA_RESTART;
+        sigemptyset(&action.sa_mask);
+        for (std::size_t i = 0; i < kSignals.size(); ++i) {
+            sigaction(kSignals[i], nullptr, &previous_[i]);
+            if (previous_[i].sa_handler != SIG_IGN)
+                sigaction(kSignals[i], &action, nullptr);
+        }
+    }
+    ~StopSignals() {
+        for (std::size_t i = 0; i < kSignals.size(); ++i)
+            sigaction(kSignals[i], &previous_[i], nullptr);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+    /// "SIGINT" or "SIGTERM" once one arrived; nullptr before.
+    static const char* received() {
+        const int signal = g_stop_signal;
+        return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : nullptr;
+    }
+
+private:
+    static constexpr std::array<int, 2> kSignals = {SIGINT, SIGTERM};
+    std::array<struct sigaction, 2> previous_ = {};
+};
 
 template <typename T>
 int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string& name, int width,
@@ -140,6 +174,22 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     loop_settings.frame_period = Rational::make(fps->den, fps->num);
     FixedStepLoop loop(loop_settings);
 
+    const std::string out_dir = o.out.empty() ? "out/" + name : o.out;
+    render::FrameWriterSettings writer_settings;
+    writer_settings.directory = out_dir;
+    auto writer_result = render::FrameWriter::create(writer_settings);
+    if (!writer_result) {
+        error(writer_result.error());
+        return kExitFailure;
+    }
+    render::FrameWriter& writer = *writer_result.value();
+    if (const std::uint64_t stale = writer.stats().stale_temporaries_removed; stale > 0) {
+        std::fprintf(stderr,
+                     "gust run: removed %llu temporary file%s that an earlier, killed run left "
+                     "in %s\n",
+                     (unsigned long long)stale, stale == 1 ? "" : "s", out_dir.c_str());
+    }
+
     render::ContextOptions context_options;
     context_options.backends = backends;
     auto context = render::create_context(context_options);
@@ -154,15 +204,6 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         return kExitFailure;
     }
     render::Renderer& renderer = renderer_result.value();
-    const std::string out_dir = o.out.empty() ? "out/" + name : o.out;
-    render::FrameWriterSettings writer_settings;
-    writer_settings.directory = out_dir;
-    auto writer_result = render::FrameWriter::create(writer_settings);
-    if (!writer_result) {
-        error(writer_result.error());
-        return kExitFailure;
-    }
-    render::FrameWriter& writer = *writer_result.value();
     if (!o.quiet)
         std::fprintf(stderr, "gust run: %s\n", gl.description().c_str());
 
@@ -191,7 +232,13 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     const auto start = std::chrono::steady_clock::now();
     int status = kExitOk;
     bool capacity_warned = false;
+    const StopSignals stop_signals;
     for (std::uint64_t frame = 0; frame < frames; ++frame) {
+        if (const char* signal = StopSignals::received()) {
+            error(std::string("stopped by ") + signal + " before frame " + std::to_string(frame));
+            status = kExitFailure;
+            break;
+        }
         // Simulate: frame 0 shows the initial state; every later frame one frame period on.
         int steps = 0;
         if (o.realtime) {
@@ -296,7 +343,7 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     const render::FrameWriterStats ws = writer.finish();
     const double wall = ms_since(start) / 1000.0;
     for (const std::string& e : ws.errors)
-        std::fprintf(stderr, "%s\n", e.c_str());
+        error(e);
     if (!ws.errors.empty() && status == kExitOk)
         status = kExitFailure;
 
@@ -345,8 +392,11 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
             stage.simulate / n, stage.draw / n, stage.read_back / n, ws.encode.mean_ms(),
             ws.write.mean_ms(), ws.wait.total_ms / n, (unsigned long long)ws.bytes_written,
             (unsigned long long)world.state_hash(), game_json.c_str());
-        if (!write_stats(o.stats, json)) {
-            error("cannot write --stats file " + o.stats);
+        const std::string_view text(json);
+        const render::Status written = render::write_file_atomically_cause_only(
+            o.stats, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+        if (!written) {
+            error("--stats " + o.stats + ": " + written.error());
             if (status == kExitOk)
                 status = kExitFailure;
         }

@@ -8,6 +8,8 @@
 
 #include "engine/render/png_io.h"
 #include "tests/support/process.h"
+#include "tests/support/skip.h"
+#include "tests/support/tmpfs_mount.h"
 
 namespace fs = std::filesystem;
 using gust::test::run_process;
@@ -31,6 +33,31 @@ std::vector<fs::path> files_in(const fs::path& dir) {
         out.push_back(e.path());
     std::sort(out.begin(), out.end());
     return out;
+}
+
+/// Checks that `dir` holds frame files only (no temporary), each a whole PNG of `width`; their
+/// number.
+int check_whole_frames(const fs::path& dir, int width) {
+    int frames = 0;
+    for (const fs::path& f : files_in(dir)) {
+        const std::string name = f.filename().string();
+        INFO(name);
+        CHECK(name.rfind("frame_", 0) == 0);
+        const auto image = gust::render::read_png(f);
+        CHECK(image.ok());
+        if (image.ok())
+            CHECK(image.value().width == width);
+        ++frames;
+    }
+    return frames;
+}
+
+/// The frames written so far into `dir`.
+int frames_in(const fs::path& dir) {
+    int frames = 0;
+    for (const auto& f : files_in(dir))
+        frames += f.extension() == ".png";
+    return frames;
 }
 
 }  // namespace
@@ -85,7 +112,7 @@ TEST_CASE("run usage errors exit 2 and write nothing", "[run]") {
                                                {"--demo", "fountain", "--fps", "0"},
                                                {"--demo", "fountain", "--frames", "-3"},
                                                {"--demo", "fountain", "--backend", "vulkan"},
-             {"--demo", "fountain", "--seed", "-4"},
+                                               {"--demo", "fountain", "--seed", "-4"},
                                                {"--demo", "fountain", "--threads", "x"},
                                                {}}) {
         std::vector<std::string> argv = {kGust, "run", "--out", out.string()};
@@ -107,14 +134,8 @@ TEST_CASE("a render killed midway leaves only whole frames", "[run]") {
     REQUIRE(pid > 0);
     // Let it write a few frames, then kill it without warning.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < deadline) {
-        int frames = 0;
-        for (const auto& f : files_in(out))
-            frames += f.extension() == ".png";
-        if (frames >= 5)
-            break;
+    while (std::chrono::steady_clock::now() < deadline && frames_in(out) < 5)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -135,6 +156,120 @@ TEST_CASE("a render killed midway leaves only whole frames", "[run]") {
             CHECK(image.value().width == 320);
     }
     CHECK(frames >= 5);
+}
+
+TEST_CASE("a render stopped by SIGTERM writes the frames it rendered and exits 1", "[run]") {
+    const fs::path out = fresh_dir("sigterm");
+    const std::string log = (fs::temp_directory_path() / "gust_run_test_sigterm.log").string();
+    const pid_t pid =
+        gust::test::spawn_process({kGust, "run", "--demo", "fountain", "--frames", "100000",
+                                   "--size", "320x180", "--out", out.string(), "--quiet"},
+                                  log);
+    REQUIRE(pid > 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline && frames_in(out) < 5)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const std::string output = gust::test::read_text(log);
+    INFO(output);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    CHECK(output.find("gust run: error: stopped by SIGTERM before frame ") != std::string::npos);
+    CHECK(check_whole_frames(out, 320) >= 5);  // and no temporary
+}
+
+TEST_CASE("a new run into a killed run's directory removes its temporaries, and says so", "[run]") {
+    const fs::path out = fresh_dir("stale");
+    fs::create_directories(out);
+    std::ofstream(out / ".frame_000007.png.tmp") << "half a frame";
+    std::ofstream(out / ".frame_000008.png.tmp") << "half a frame";
+    std::ofstream(out / ".notes.tmp") << "not gust's";
+    const auto r = run_process({kGust, "run", "--demo", "box", "--frames", "2", "--size", "64x64",
+                                "--out", out.string(), "--quiet"});
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const std::string note =
+        "gust run: removed 2 temporary files that an earlier, killed run left in " + out.string();
+    CHECK(r.output.find(note) != std::string::npos);
+    CHECK_FALSE(fs::exists(out / ".frame_000007.png.tmp"));
+    CHECK_FALSE(fs::exists(out / ".frame_000008.png.tmp"));
+    CHECK(fs::exists(out / ".notes.tmp"));
+    CHECK(files_in(out).size() == 3);
+}
+
+TEST_CASE("run into a full disk exits 1 naming the frame and the cause, and leaves whole frames",
+          "[run]") {
+    const fs::path dir = fresh_dir("full_disk");
+    // 256 kB: about 15 frames of the fountain at 320x180 (10-20 kB each).
+    const gust::test::TmpfsMount disk(dir / "disk", 256 * 1024);
+    if (!disk.error().empty())
+        GUST_SKIP("cannot mount a small tmpfs: " << disk.error());
+    const fs::path out = disk.path() / "frames";
+    const fs::path stats = dir / "stats.json";  // off the full disk
+    const auto r =
+        run_process({kGust, "run", "--demo", "fountain", "--frames", "1000", "--size", "320x180",
+                     "--out", out.string(), "--stats", stats.string(), "--quiet"});
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    // "gust run: error: frame 17 (DIR/frame_000017.png): cannot write: No space left on device"
+    const std::string head = "gust run: error: frame ";
+    const auto at = r.output.find(head);
+    REQUIRE(at != std::string::npos);
+    const int frame = std::stoi(r.output.substr(at + head.size()));
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", frame);
+    CHECK(r.output.find(head + std::to_string(frame) + " (" + (out / name).string() +
+                        "): cannot write: No space left on device\n") == at);
+    const int frames = check_whole_frames(out, 320);  // and no temporary
+    CHECK(frames >= 3);
+    CHECK(frames <= frame + 1);  // at most the frame beside the failed one after it
+    // It stopped rendering soon after (the fountain takes 8 steps a frame at 30 fps): a few
+    // frames in flight and queued, not the 1000 asked for.
+    const std::string json = gust::test::read_text(stats.string());
+    const auto steps_at = json.find("\"steps\": ");
+    REQUIRE(steps_at != std::string::npos);
+    CHECK(std::stoi(json.substr(steps_at + 9)) <= 8 * (frame + 10));
+}
+
+TEST_CASE("run into a directory it cannot create exits 1 before rendering, naming it", "[run]") {
+    const fs::path dir = fresh_dir("not_a_dir");
+    fs::create_directories(dir);
+    std::ofstream(dir / "file") << "x";  // as root too: no directory can be made under a file
+    const fs::path out = dir / "file" / "frames";
+    const auto r = run_process({kGust, "run", "--demo", "box", "--frames", "3", "--size", "64x64",
+                                "--out", out.string(), "--quiet"});
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output == "gust run: error: frame directory " + out.string() +
+                          ": cannot create: Not a directory\n");
+}
+
+TEST_CASE("run into a read-only directory exits 1 before rendering, naming it", "[run]") {
+    const fs::path dir = fresh_dir("read_only");
+    const gust::test::TmpfsMount disk(dir / "ro", 64 * 1024, /*read_only=*/true);
+    if (!disk.error().empty())
+        GUST_SKIP("cannot mount a read-only tmpfs: " << disk.error());
+    const auto r = run_process({kGust, "run", "--demo", "box", "--frames", "3", "--size", "64x64",
+                                "--out", disk.path().string(), "--quiet"});
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output == "gust run: error: frame directory " + disk.path().string() +
+                          ": cannot write into it: Read-only file system\n");
+}
+
+TEST_CASE("run with an unwritable --stats file exits 1 with the cause", "[run]") {
+    const fs::path out = fresh_dir("stats_unwritable");
+    const fs::path stats = out / "missing" / "stats.json";
+    const auto r = run_process({kGust, "run", "--demo", "box", "--frames", "2", "--size", "64x64",
+                                "--out", out.string(), "--stats", stats.string(), "--quiet"});
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("gust run: error: --stats " + stats.string() +
+                        ": cannot create .stats.json.tmp: No such file or directory\n") !=
+          std::string::npos);
+    CHECK(files_in(out).size() == 2);  // the frames, and nothing of the --stats file
 }
 
 TEST_CASE("run writes its telemetry as JSON with --stats", "[run]") {
