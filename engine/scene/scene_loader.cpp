@@ -14,7 +14,6 @@
 // reports all of a file's mistakes, in file order.
 #include "gust/scene_loader.h"
 
-#include <toml++/toml.h>
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -26,6 +25,7 @@
 
 #include "engine/scene/closest_match.h"
 #include "engine/scene/stiff_spring_check.h"
+#include "engine/scene/toml.h"
 #include "engine/scene/toml_reader.h"
 #include "gust/world.h"
 
@@ -768,7 +768,7 @@ LoadResult parse_scene(std::string_view text, const std::string& path, const Loa
     DiagnosticSink sink(path);
     toml::table root;
     try {
-        root = toml::parse(text, path);
+        root = parse_toml(text, path);
     } catch (const toml::parse_error& e) {
         sink.error(location_of(e.source()), syntax_message(e.description()));
         return LoadResult{std::nullopt, sink.take_errors()};
