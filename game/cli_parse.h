@@ -30,6 +30,13 @@ inline std::optional<unsigned> parse_threads(const std::string& text) {
     return unsigned(*n);
 }
 
+/// The shortest text that reads back as `value` (1e300, 0.001), for messages.
+inline std::string shortest(double value) {
+    char buffer[32];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return std::string(buffer, result.ptr);
+}
+
 inline std::string threads_error(const std::string& text) {
     return "--threads must be a whole number from 0 (one per hardware thread) to " +
            std::to_string(kMaxThreads) + " (got '" + text + "')";

@@ -67,12 +67,6 @@ void error(const std::string& message) {
     std::fprintf(stderr, "gust simulate: error: %s\n", message.c_str());
 }
 
-std::string shortest(double value) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.17g", value);
-    return buffer;
-}
-
 /// A file written under a temporary name in the same directory and renamed into place by
 /// commit(); removed when dropped uncommitted. Nothing half-written is ever seen at `path`.
 class AtomicFile {
@@ -109,12 +103,18 @@ public:
     bool commit() {
         if (!wanted())
             return true;
+        // The cause is the errno of the call that failed: fflush's, else fclose's.
+        errno = 0;
         const bool written = std::fflush(file_) == 0 && !std::ferror(file_);
         const int write_errno = errno;
+        errno = 0;
         const bool closed = std::fclose(file_) == 0;
+        const int close_errno = errno;
         file_ = nullptr;
         if (!written || !closed) {
-            error("cannot write '" + path_ + "': " + std::strerror(write_errno));
+            const int cause = !written ? write_errno : close_errno;
+            error("cannot write '" + path_ + "': " +
+                  (cause != 0 ? std::strerror(cause) : "an I/O error"));
             return false;
         }
         if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
@@ -130,18 +130,6 @@ private:
     std::string temp_;
     std::FILE* file_ = nullptr;
 };
-
-/// The number of steps that covers `duration`: the smallest N with N dt >= T, where an N dt
-/// within 1e-9 relative of T counts as reaching it (so 1 s at dt = 0.01 s is 100 steps, not
-/// 101 because 0.01 is not exact in binary).
-std::uint64_t steps_for(double duration, double dt) {
-    const double n = duration / dt;
-    const double nearest = std::round(n);
-    if (std::abs(n - nearest) <= 1e-9 * std::max(1.0, nearest)) {
-        return static_cast<std::uint64_t>(nearest);
-    }
-    return static_cast<std::uint64_t>(std::ceil(n));
-}
 
 void write_energy_row(std::FILE* file, std::uint64_t step, double t, const Energy& e) {
     std::fprintf(file, "%llu,%.17g,%.17g,%.17g,%.17g\n", static_cast<unsigned long long>(step), t,
@@ -350,9 +338,15 @@ int simulate(const SimulateOptions& o) {
         std::fprintf(stderr, "%s\n", d.to_string().c_str());
     }
     const double dt = scene.world.settings.dt;
-    const std::uint64_t steps = o.has_steps      ? steps_given
-                                : o.has_duration ? steps_for(o.duration, dt)
-                                                 : steps_for(scene.duration, dt);
+    // The scene's own duration was checked against 2^53 steps by the loader.
+    const std::optional<std::uint64_t> covering =
+        scene::steps_covering(o.has_duration ? o.duration : scene.duration, dt);
+    if (!o.has_steps && !covering) {
+        error("--duration " + shortest(o.duration) + " is more than 2^53 steps of dt = " +
+              shortest(dt) + " s");
+        return kExitBadInput;
+    }
+    const std::uint64_t steps = o.has_steps ? steps_given : *covering;
     try {
         return o.precision == "float" ? run_world<float>(scene, steps, o)
                                       : run_world<double>(scene, steps, o);

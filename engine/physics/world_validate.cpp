@@ -202,7 +202,10 @@ void check_settings(const WorldSettings& s, std::size_t explicit_particles,
         c.error("integrator", "'integrator' = " + std::to_string(static_cast<int>(s.integrator)) +
                                   " is not one of the Integrator enumerators");
     }
-    if (s.max_particles != 0 && s.max_particles < explicit_particles) {
+    if (s.max_particles > kMaxCapacity) {
+        c.error("max_particles", "'max_particles' must be <= " + std::to_string(kMaxCapacity) +
+                                     ", got " + std::to_string(s.max_particles));
+    } else if (s.max_particles != 0 && s.max_particles < explicit_particles) {
         c.error("max_particles", "'max_particles' = " + std::to_string(s.max_particles) +
                                      " is less than the " + std::to_string(explicit_particles) +
                                      " explicit particles");
@@ -286,7 +289,7 @@ void check_emitter(const EmitterDesc& e, std::size_t emitter_count, const std::s
                             trigger_name(e.trigger) + "'), got " + format_number(e.rate) +
                             ": it spawns only at its parent's events");
     } else {
-        c.number("rate", e.rate, kNonNegative);
+        c.number("rate", e.rate, Bound{0.0, kMaxEmitterRate});
     }
     if (sub && !e.bursts.empty()) {
         c.error("bursts", std::string("a sub-emitter (trigger '") + trigger_name(e.trigger) +

@@ -248,8 +248,10 @@ private:
         }
         // Not physics: how long `gust simulate` runs, checked here.
         double duration = 0.0;
-        if (r.number("duration", duration) && r.check("duration", duration, kPositive))
+        if (r.number("duration", duration) && r.check("duration", duration, kPositive)) {
             scene_.duration = duration;
+            duration_at_ = r.value_location("duration");
+        }
         r.number("contact_distance", s.contact_distance);
         r.number("contact_speed", s.contact_speed);
         std::uint64_t iterations = 0;
@@ -270,6 +272,14 @@ private:
             s.seed = *options_.seed;
         if (options_.threads)
             s.threads = *options_.threads;
+        // The duration in steps of the dt that will run (an invalid dt is validate()'s error).
+        const double dt = s.dt;
+        if (duration_at_ && dt > 0.0 && std::isfinite(dt) &&
+            !steps_covering(scene_.duration, dt)) {
+            sink_.error(*duration_at_, "'duration' = " + format_number(scene_.duration) +
+                                           " s is more than 2^53 steps of dt = " +
+                                           format_number(dt) + " s");
+        }
     }
 
     // --- [[particles]] ----------------------------------------------------------------------
@@ -760,9 +770,22 @@ private:
     SceneDesc& scene_;
     const LoadOptions& options_;
     std::set<std::string> failed_;  // "particles[2].position": keys whose read failed
+    std::optional<Location> duration_at_;  // [simulation] duration's value, when the file gives it
 };
 
 }  // namespace
+
+std::optional<std::uint64_t> steps_covering(double duration, double dt) {
+    if (!(duration >= 0.0 && dt > 0.0 && std::isfinite(duration) && std::isfinite(dt)))
+        return std::nullopt;
+    const double n = duration / dt;
+    if (!(n <= kMaxDurationSteps))
+        return std::nullopt;
+    const double nearest = std::round(n);
+    if (std::abs(n - nearest) <= 1e-9 * std::max(1.0, nearest))
+        return static_cast<std::uint64_t>(nearest);
+    return static_cast<std::uint64_t>(std::ceil(n));
+}
 
 LoadResult parse_scene(std::string_view text, const std::string& path, const LoadOptions& options) {
     DiagnosticSink sink(path);

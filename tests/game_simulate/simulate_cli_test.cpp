@@ -389,6 +389,8 @@ TEST_CASE("usage errors exit 2 and write nothing", "[game][simulate]") {
         {{"simulate", scene, "--steps", "-1"}, "--steps must be a whole number >= 0, got '-1'"},
         {{"simulate", scene, "--steps", "1e3"}, "--steps must be a whole number"},
         {{"simulate", scene, "--duration", "-2"}, "--duration must be a finite number"},
+        {{"simulate", scene, "--duration", "1e300"}, "--duration 1e+300 is more than 2^53 steps"},
+        {{"simulate", scene, "--dt", "1e-300", "--duration", "1"}, "is more than 2^53 steps"},
         {{"simulate", scene, "--threads", "-1"}, "--threads must be a whole number from 0"},
         {{"simulate", scene, "--threads", "257"}, "to 256 (got '257')"},
         {{"simulate", scene, "--frobnicate"}, "frobnicate"},

@@ -329,4 +329,48 @@ TEST_CASE("a full capacity is reported and counted, not a crash", "[emitter]") {
     CHECK(world.dropped_spawns() > 0);
 }
 
+TEST_CASE("a full world's step costs the capacity, not the rate", "[emitter][bounded]") {
+    // Dropped spawns are counted at once, not one by one: at 1e15 a second a step used to run
+    // forever. A hang here fails on the test's time limit. The highest rate a description may
+    // give, for 100 simulated seconds of a 100-particle world whose particles keep dying:
+    const FpTrapGuard traps;
+    EmitterDesc e;
+    e.rate = kMaxEmitterRate;
+    e.lifetime = {0.5, 0.5};
+    World<double> world = World<double>::create(emitter_world(e, 1.0 / 60.0, 100)).value();
+    for (int k = 0; k < 6000; ++k)
+        REQUIRE(world.step() == StepStatus::CapacityReached);
+    CHECK(world.size() == 100);
+    // Every due spawn is a particle (ids are consecutive) or counted as dropped.
+    const ParticleStore<double>& s = world.particles();
+    const std::uint32_t newest = *std::max_element(s.id.begin(), s.id.begin() + s.size());
+    CHECK(std::uint64_t(newest) + 1 + world.dropped_spawns() == emitted_by(e, world.time()));
+    CHECK(world.dropped_spawns() > std::uint64_t(99'000'000'000));
+    // A higher rate is refused: its count could not stay exact.
+    e.rate = 1e15;
+    const auto refused = World<double>::create(emitter_world(e, 1.0 / 60.0, 100));
+    REQUIRE_FALSE(refused.ok());
+    CHECK(refused.errors().front().path == "emitters[0].rate");
+}
+
+TEST_CASE("a sub-emitter of 2^32 - 1 a death fills the world and stops there",
+          "[emitter][bounded]") {
+    const FpTrapGuard traps;
+    EmitterDesc parent;
+    parent.rate = 600.0;
+    parent.lifetime = {0.02, 0.02};
+    WorldDesc d = emitter_world(parent, 1.0 / 60.0, 5000);
+    EmitterDesc child;
+    child.trigger = EmitterTrigger::Death;
+    child.parent = EmitterId{0};
+    child.count = 0xffffffffu;
+    child.lifetime = {1.0, 1.0};
+    d.emitters.push_back(child);
+    World<double> world = World<double>::create(d).value();
+    for (int k = 0; k < 30; ++k)
+        REQUIRE(world.step() != StepStatus::NonFinite);
+    CHECK(world.size() == 5000);
+    CHECK(world.dropped_spawns() > std::uint64_t(1) << 32);
+}
+
 }  // namespace gust::test

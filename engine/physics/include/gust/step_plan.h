@@ -12,6 +12,9 @@ namespace gust {
 /// particles: the most that a world without WorldSettings::max_particles reserves for its
 /// emitters (and grows to for World::emit bursts); World::spawn grows past it.
 inline constexpr std::size_t kDefaultCapacity = std::size_t(1) << 20;
+/// particles: the most WorldSettings::max_particles may ask for (134 217 728: 10.7 GB of
+/// particle arrays in double), so that no number in a description allocates without bound.
+inline constexpr std::size_t kMaxCapacity = std::size_t(1) << 27;
 
 struct StepPlan {
     Integrator requested = Integrator::Auto;

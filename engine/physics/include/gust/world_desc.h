@@ -128,6 +128,11 @@ struct Burst {
     std::uint32_t count = 0;  // particles
 };
 
+/// particles/s: the most an emitter's rate may be. Its count of due spawns (an exact integer
+/// below 2^63) then holds for 292 years of simulated time, and a world (at most 2^27 particles)
+/// is full within a step at any rate near it: a higher one could only drop more.
+inline constexpr double kMaxEmitterRate = 1e9;
+
 /// Spawns particles. Every random choice is counter_hash(seed, emitter index, spawn index, draw),
 /// so the k-th particle of an emitter is the same whatever the step size or frame rate.
 /// Velocities point within `spread` of `direction` (uniform over the spherical cap), for every
@@ -146,7 +151,7 @@ struct EmitterDesc {
     double radius = 0.0;                   // m, for sphere, sphere surface and disc
     Vec3d half_extents{0.5, 0.5, 0.5};     // m, for box
     double spread = 0.0;                   // rad in [0, pi], half-angle of the velocity cone
-    double rate = 0.0;                     // particles/s, >= 0; the fraction carries between steps
+    double rate = 0.0;  // particles/s in [0, kMaxEmitterRate]; the fraction carries between steps
     std::vector<Burst> bursts;             // extra particles at given times
     double start = 0.0;                    // s, emission begins
     double stop = kInfinity;               // s, emission ends

@@ -4,7 +4,9 @@
 // at the line that caused them. docs/scene-format.md documents every key.
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -103,6 +105,17 @@ struct SceneSource {
     std::vector<TableSource> planes;
     std::vector<TableSource> emitters;
 };
+
+/// The most steps a duration may come to (2^53: beyond it a step count is no longer exact as
+/// a double, and the run would take centuries). A longer [simulation] duration is a located
+/// error, a longer --duration a command-line one.
+inline constexpr double kMaxDurationSteps = 9007199254740992.0;
+
+/// The steps that cover `duration` at `dt`: the smallest N with N dt >= duration, where an N dt
+/// within 1e-9 relative of it counts as reaching it (so 1 s at dt = 0.01 s is 100 steps, not
+/// 101 because 0.01 is not exact in binary). nullopt when that is more than kMaxDurationSteps
+/// or the numbers are not finite and >= 0 (dt > 0).
+std::optional<std::uint64_t> steps_covering(double duration, double dt);
 
 struct SceneDesc {
     WorldDesc world;
