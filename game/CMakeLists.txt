@@ -1,13 +1,11 @@
 find_package(CLI11 REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/GustEmbed.cmake)
 
-# The demo scenes, in name order (the order `gust run --help` lists them).
-set(gust_demo_scenes
-  assets/scenes/aurora.toml
-  assets/scenes/box.toml
-  assets/scenes/cloth.toml
-  assets/scenes/fountain.toml
-  assets/scenes/tornado.toml)
+# The demo scenes: every file of assets/scenes/, so that a new one is a demo (and gets its golden
+# frame and hash tests, which enumerate the demos) without a list to keep. CONFIGURE_DEPENDS:
+# a file added or removed re-runs CMake at the next build.
+file(GLOB gust_demo_scenes RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/assets/scenes/*.toml)
 
 # The game glue: demo scenes and, with the renderer, the World -> draw-call adapter.
 add_library(gust_game STATIC demo_scenes.cpp fireworks.cpp)
