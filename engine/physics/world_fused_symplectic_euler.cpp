@@ -1,9 +1,0 @@
-// Symplectic Euler's kernels (world_fused.h), in a translation unit of their own.
-#include "engine/physics/world_fused.h"
-
-namespace gust::detail::fused {
-
-template GUST_FUSED_SCHEME(Integrator::SymplecticEuler, float);
-template GUST_FUSED_SCHEME(Integrator::SymplecticEuler, double);
-
-}  // namespace gust::detail::fused
