@@ -1,0 +1,63 @@
+// libFuzzer target: bytes as scene text -> the scene loader (parse_scene, no file written) ->
+// World<double>::create -> ten steps. What it checks besides the sanitizers and libFuzzer's
+// time and memory limits:
+//   - every error the loader reports has a place in the file (no command-line options here);
+//   - a scene the loader accepts builds a World (the loader promises that validate() passed);
+//   - the depth bound parse_toml checks before toml++ parses (engine/scene/toml.h) is at least
+//     the depth of the tree toml++ builds, whenever toml++ accepts the text.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "engine/scene/toml.h"
+#include "gust/scene_loader.h"
+#include "gust/world.h"
+
+namespace {
+
+/// Depth as toml_nesting counts it: the root's values at 1, an array's elements one deeper.
+std::size_t depth_of(const toml::node& node, std::size_t depth) {
+    std::size_t deepest = depth;
+    if (const toml::table* table = node.as_table()) {
+        for (auto&& [key, value] : *table)
+            deepest = std::max(deepest, depth_of(value, depth + 1));
+    } else if (const toml::array* array = node.as_array()) {
+        for (const toml::node& element : *array)
+            deepest = std::max(deepest, depth_of(element, depth + 1));
+    }
+    return deepest;
+}
+
+void check_depth_bound(std::string_view text) {
+    toml::table root;
+    try {
+        root = gust::scene::parse_toml(text, "fuzz.toml");
+    } catch (const toml::parse_error&) {
+        return;
+    }
+    if (depth_of(root, 0) > gust::scene::toml_nesting(text).depth)
+        __builtin_trap();  // toml_nesting under-estimated: the depth check can be bypassed
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string_view text(reinterpret_cast<const char*>(data), size);
+    check_depth_bound(text);
+
+    const gust::scene::LoadResult loaded = gust::scene::parse_scene(text, "fuzz.toml");
+    if (!loaded) {
+        for (const gust::scene::Diagnostic& e : loaded.errors) {
+            if (!e.location.known())
+                __builtin_trap();  // an error about the file that does not say where
+        }
+        return 0;
+    }
+    auto made = gust::World<double>::create(loaded.scene->world);
+    if (!made.ok())
+        __builtin_trap();  // the loader accepted a description validate() rejects
+    gust::World<double> world = std::move(made).value();
+    for (int i = 0; i < 10; ++i)
+        (void)world.step();
+    return 0;
+}
