@@ -4,6 +4,7 @@ gust_add_test_executable(gust_scene_tests scene
   good_scene_test.cpp
   round_trip_test.cpp
   stiff_spring_test.cpp
+  toml_defect_test.cpp
   validate_location_test.cpp)
 target_link_libraries(gust_scene_tests PRIVATE gust::scene)
 target_compile_definitions(gust_scene_tests PRIVATE
