@@ -291,6 +291,50 @@ void for_each_array(ParticleStore<T>& s, bool charge, bool age, bool emitter, Fn
     fn(s.emitter, emitter);
 }
 
+/// Element i of the array of `V` that starts `offset` bytes into `bytes`.
+template <typename V>
+V element(std::span<const std::uint8_t> bytes, std::size_t offset, std::size_t i) {
+    V v;
+    std::memcpy(&v, bytes.data() + offset + i * sizeof(V), sizeof(V));
+    return v;
+}
+
+/// Whether the particle arrays of a snapshot (`arrays`, in for_each_array's order, exactly the
+/// header's count long) hold what every step keeps true (world.cpp, check_step_invariants):
+/// one distinct id a particle, each below next_id; ages in [0, lifetime); emitter indices of
+/// the snapshot's emitters. Read from the bytes, before the world changes.
+template <typename T>
+bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h) {
+    const std::size_t n = std::size_t(h.count);
+    std::size_t offset = 11 * n * sizeof(T);  // x, y, z, vx, vy, vz, fx, fy, fz, inv_mass, mass
+    std::vector<std::uint32_t> ids(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        ids[i] = element<std::uint32_t>(arrays, offset, i);
+        if (ids[i] >= h.next_id)
+            return false;
+    }
+    std::sort(ids.begin(), ids.end());
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+        return false;
+    offset += n * sizeof(std::uint32_t) + (h.charge ? n * sizeof(T) : 0);
+    if (h.age) {
+        const std::size_t lifetimes = offset + n * sizeof(T);
+        for (std::size_t i = 0; i < n; ++i) {
+            const T age = element<T>(arrays, offset, i);
+            if (!(age >= T(0) && age < element<T>(arrays, lifetimes, i)))
+                return false;
+        }
+        offset = lifetimes + n * sizeof(T) + n * sizeof(double);
+    }
+    if (h.emitter) {
+        for (std::size_t i = 0; i < n; ++i) {
+            if (element<std::uint32_t>(arrays, offset, i) > h.emitters.size())
+                return false;
+        }
+    }
+    return true;
+}
+
 }  // namespace
 
 std::uint64_t detail::fingerprint(const WorldDesc& desc) {
@@ -372,6 +416,8 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     per_particle += h.age ? 2 * sizeof(T) + sizeof(double) : 0;
     per_particle += h.emitter ? sizeof(std::uint32_t) : 0;
     if (r.remaining() / per_particle < h.count || r.remaining() != h.count * per_particle)
+        return false;
+    if (!particles_consistent<T>(r.rest(), h))
         return false;
 
     // Room first: if that fails (it throws), the world is still as it was, only bigger.

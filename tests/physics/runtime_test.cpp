@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -519,4 +521,53 @@ TEST_CASE("without max_particles an emit burst finds room", "[runtime][emitter]"
     REQUIRE(world.step() == StepStatus::Ok);
     CHECK(world.size() == 5000);
     CHECK(world.dropped_spawns() == 0);
+}
+
+TEST_CASE("a snapshot whose particles break the step's invariants is refused, the world kept",
+          "[runtime][snapshot]") {
+    // Found by tests/fuzz's fuzz_snapshot: duplicate ids and ages past the lifetime loaded, and
+    // the next step broke (the id map, find, kill; GUST_VALIDATE aborted).
+    EmitterDesc e;
+    e.rate = 200.0;
+    e.lifetime = {0.5, 0.5};
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.particles.push_back(particle_at({0.0, 5.0, 0.0}));
+    d.emitters.push_back(e);
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 20);
+    const std::vector<std::uint8_t> good = world.save_state();
+    const std::uint64_t hash = world.state_hash();
+    const ParticleStore<double>& s = world.particles();
+    REQUIRE((s.has_age() && s.has_emitter() && !s.has_charge()));
+    const std::size_t n = s.size();
+    REQUIRE(n > 2);
+    // The arrays end the snapshot: x..mass (11 of double), id, age, lifetime, born, emitter.
+    const std::size_t arrays = good.size() - n * (11 * 8 + 4 + 3 * 8 + 4);
+    const std::size_t ids = arrays + 11 * n * 8;
+    const std::size_t ages = ids + n * 4;
+    auto put = [](std::vector<std::uint8_t>& bytes, std::size_t at, auto value) {
+        std::memcpy(bytes.data() + at, &value, sizeof value);
+    };
+    struct Case {
+        const char* what;
+        std::function<void(std::vector<std::uint8_t>&)> corrupt;
+    };
+    const std::vector<Case> cases = {
+        {"two particles with one id", [&](auto& b) { put(b, ids + 4, s.id[0]); }},
+        {"an id never handed out", [&](auto& b) { put(b, ids, std::uint32_t(1u << 30)); }},
+        // (slot 0 is the explicit particle, which lives forever; the last one was emitted)
+        {"an age past the lifetime", [&](auto& b) { put(b, ages + (n - 1) * 8, 0.75); }},
+        {"a negative age", [&](auto& b) { put(b, ages, -0.01); }},
+        {"an emitter that does not exist", [&](auto& b) { put(b, ages + 3 * n * 8, 7u); }},
+    };
+    for (const Case& c : cases) {
+        INFO(c.what);
+        std::vector<std::uint8_t> bad = good;
+        c.corrupt(bad);
+        CHECK_FALSE(world.load_state(bad));
+        CHECK(world.state_hash() == hash);
+    }
+    REQUIRE(world.load_state(good));  // the bytes were right where the test put them
+    run_ok(world, 10);
 }
