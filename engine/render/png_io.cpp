@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 #include <system_error>
 
 namespace {
@@ -134,19 +135,84 @@ Status write_png(const std::filesystem::path& path, const Image& image) {
     return write_file_atomically(path, png->bytes());
 }
 
+namespace {
+
+/// The largest side of a PNG that read_png decodes: the largest frame gust writes (gust run
+/// --size), 1 GiB of RGBA.
+constexpr std::uint32_t kMaxReadSide = 16384;
+/// The largest PNG file read_png reads.
+constexpr std::size_t kMaxReadBytes = std::size_t(1) << 30;
+
+std::uint32_t big_endian32(const unsigned char* p) {
+    return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 |
+           std::uint32_t(p[3]);
+}
+
+/// Why the chunk structure of `png` is not one read_png decodes, or "" when it is: every
+/// chunk's length must fit in the bytes left, since stb_image trusts it (a second IDAT whose
+/// length read 1.4e9 made it reserve 2 GiB before it found the data missing; found by
+/// tests/fuzz's fuzz_png), and the image must be at most kMaxReadSide on a side.
+std::string chunk_problem(const std::vector<unsigned char>& png) {
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (png.size() < 8 || std::memcmp(png.data(), kSignature, 8) != 0)
+        return "no PNG signature";
+    for (std::size_t at = 8;;) {
+        if (png.size() - at < 12)
+            return "the file ends inside the chunk at byte " + std::to_string(at);
+        const std::uint32_t length = big_endian32(&png[at]);
+        const std::string type(reinterpret_cast<const char*>(&png[at + 4]), 4);
+        if (length > png.size() - at - 12) {
+            return "chunk '" + type + "' at byte " + std::to_string(at) + " claims " +
+                   std::to_string(length) + " bytes, more than the file holds";
+        }
+        if (at == 8) {
+            if (type != "IHDR" || length < 8)
+                return "the first chunk is not a header (IHDR)";
+            const std::uint32_t w = big_endian32(&png[at + 8]), h = big_endian32(&png[at + 12]);
+            if (w > kMaxReadSide || h > kMaxReadSide) {
+                return std::to_string(w) + "x" + std::to_string(h) + " is larger than " +
+                       std::to_string(kMaxReadSide) + " on a side";
+            }
+        }
+        at += 12 + std::size_t(length);
+        if (type == "IEND")
+            return "";
+    }
+}
+
+}  // namespace
+
 Result<Image> read_png(const std::filesystem::path& path) {
+    auto fail = [&](const std::string& why) {
+        return Result<Image>::failure(path.string() + ": error: " + why);
+    };
     std::FILE* file = std::fopen(path.c_str(), "rb");
-    if (file == nullptr) {
-        return Result<Image>::failure(path.string() +
-                                      ": error: cannot open: " + std::strerror(errno));
+    if (file == nullptr)
+        return fail(std::string("cannot open: ") + std::strerror(errno));
+    std::vector<unsigned char> png;
+    unsigned char chunk[1 << 16];
+    bool too_large = false;
+    for (std::size_t n; (n = std::fread(chunk, 1, sizeof chunk, file)) > 0;) {
+        if (png.size() + n > kMaxReadBytes) {
+            too_large = true;
+            break;
+        }
+        png.insert(png.end(), chunk, chunk + n);
     }
-    int width = 0, height = 0, channels = 0;
-    stbi_uc* pixels = stbi_load_from_file(file, &width, &height, &channels, 4);
+    const bool read_error = std::ferror(file) != 0;
+    const int read_errno = errno;
     std::fclose(file);
-    if (pixels == nullptr) {
-        return Result<Image>::failure(path.string() + ": error: not a readable PNG (" +
-                                      stbi_failure_reason() + ")");
-    }
+    if (read_error)
+        return fail(std::string("cannot read: ") + std::strerror(read_errno));
+    if (too_large)
+        return fail("not a readable PNG (larger than 1 GiB)");
+    if (const std::string problem = chunk_problem(png); !problem.empty())
+        return fail("not a readable PNG (" + problem + ")");
+    int width = 0, height = 0, channels = 0;
+    stbi_uc* pixels = stbi_load_from_memory(png.data(), int(png.size()), &width, &height,
+                                            &channels, 4);
+    if (pixels == nullptr)
+        return fail(std::string("not a readable PNG (") + stbi_failure_reason() + ")");
     Image image;
     image.width = width;
     image.height = height;

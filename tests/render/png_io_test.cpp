@@ -139,6 +139,37 @@ TEST_CASE("reading a missing or corrupt PNG gives an error naming the file", "[p
     CHECK_THAT(corrupt.error(), Catch::StartsWith(path.string() + ": error: not a readable PNG"));
 }
 
+TEST_CASE("a PNG whose chunk lengths lie or whose size is beyond any frame is refused unread",
+          "[png]") {
+    // Found by tests/fuzz's fuzz_png: stb_image trusts a chunk's length, and a 144-byte file
+    // whose second IDAT claimed 1.4e9 bytes made it reserve 2 GiB.
+    TempDir dir("png_lengths");
+    const Result<PngBytes> encoded = encode_png(noise_image(3, 2, 7));
+    REQUIRE(encoded);
+    const std::vector<unsigned char> good(encoded->bytes().begin(), encoded->bytes().end());
+    auto read_bytes = [&](const std::vector<unsigned char>& bytes) {
+        const auto path = dir.path() / "lying.png";
+        std::ofstream(path, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        return read_png(path);
+    };
+    REQUIRE(read_bytes(good));
+    // The chunk after the 8-byte signature and the 25-byte IHDR is the IDAT.
+    std::vector<unsigned char> lying = good;
+    REQUIRE(std::string(lying.begin() + 37, lying.begin() + 41) == "IDAT");
+    lying[33] = 0x52, lying[34] = 0x44, lying[35] = 0x2a, lying[36] = 0x49;  // 1 380 198 985
+    const auto refused = read_bytes(lying);
+    REQUIRE_FALSE(refused);
+    CHECK_THAT(refused.error(),
+               Catch::Contains("not a readable PNG (chunk 'IDAT' at byte 33 claims 1380198985 "
+                               "bytes, more than the file holds)"));
+    std::vector<unsigned char> huge = good;  // IHDR width 16385
+    huge[16] = 0, huge[17] = 0, huge[18] = 0x40, huge[19] = 0x01;
+    const auto too_wide = read_bytes(huge);
+    REQUIRE_FALSE(too_wide);
+    CHECK_THAT(too_wide.error(), Catch::Contains("16385x2 is larger than 16384 on a side"));
+}
+
 TEST_CASE("writing where no file can be made fails with the path, and leaves nothing", "[png]") {
     TempDir dir("png_unwritable");
     const Image image = noise_image(4, 4, 1);
