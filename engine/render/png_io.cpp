@@ -151,7 +151,8 @@ std::uint32_t big_endian32(const unsigned char* p) {
 /// Why the chunk structure of `png` is not one read_png decodes, or "" when it is: every
 /// chunk's length must fit in the bytes left, since stb_image trusts it (a second IDAT whose
 /// length read 1.4e9 made it reserve 2 GiB before it found the data missing; found by
-/// tests/fuzz's fuzz_png), and the image must be at most kMaxReadSide on a side.
+/// tests/fuzz's fuzz_png), no IDAT may be empty, and the image must be at most kMaxReadSide on
+/// a side.
 std::string chunk_problem(const std::vector<unsigned char>& png) {
     static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (png.size() < 8 || std::memcmp(png.data(), kSignature, 8) != 0)
@@ -174,6 +175,10 @@ std::string chunk_problem(const std::vector<unsigned char>& png) {
                        std::to_string(kMaxReadSide) + " on a side";
             }
         }
+        // stb_image copies a zero-length IDAT into its still unallocated buffer (memcpy from
+        // a null pointer, undefined; found by fuzz_png). An encoder never needs one.
+        if (type == "IDAT" && length == 0)
+            return "an empty IDAT chunk at byte " + std::to_string(at);
         at += 12 + std::size_t(length);
         if (type == "IEND")
             return "";

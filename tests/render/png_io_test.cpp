@@ -163,6 +163,11 @@ TEST_CASE("a PNG whose chunk lengths lie or whose size is beyond any frame is re
     CHECK_THAT(refused.error(),
                Catch::Contains("not a readable PNG (chunk 'IDAT' at byte 33 claims 1380198985 "
                                "bytes, more than the file holds)"));
+    std::vector<unsigned char> empty = good;  // the IDAT's length 0, its data left behind
+    empty[33] = empty[34] = empty[35] = empty[36] = 0;
+    const auto no_data = read_bytes(empty);
+    REQUIRE_FALSE(no_data);
+    CHECK_THAT(no_data.error(), Catch::Contains("an empty IDAT chunk at byte 33"));
     std::vector<unsigned char> huge = good;  // IHDR width 16385
     huge[16] = 0, huge[17] = 0, huge[18] = 0x40, huge[19] = 0x01;
     const auto too_wide = read_bytes(huge);
