@@ -43,9 +43,10 @@ void grow_all(std::size_t n, std::initializer_list<std::vector<V>*> arrays) {
 template <typename T>
 void check_step_invariants(const ParticleStore<T>& s, const detail::IdMap& ids,
                            std::uint64_t step) {
-    auto violated = [&](const char* what, std::size_t slot) {
-        std::fprintf(stderr, "gust: GUST_VALIDATE: after step %llu: %s (slot %zu of %zu)\n",
-                     static_cast<unsigned long long>(step), what, slot, s.count);
+    // `value`: the slot, or the size, that breaks the rule.
+    auto violated = [&](const char* what, std::size_t value) {
+        std::fprintf(stderr, "gust: GUST_VALIDATE: after step %llu: %s (%zu; %zu particles)\n",
+                     static_cast<unsigned long long>(step), what, value, s.count);
         std::abort();
     };
     const std::size_t capacity = s.capacity();
