@@ -113,8 +113,8 @@ public:
         file_ = nullptr;
         if (!written || !closed) {
             const int cause = !written ? write_errno : close_errno;
-            error("cannot write '" + path_ + "': " +
-                  (cause != 0 ? std::strerror(cause) : "an I/O error"));
+            error("cannot write '" + path_ +
+                  "': " + (cause != 0 ? std::strerror(cause) : "an I/O error"));
             return false;
         }
         if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
@@ -342,8 +342,8 @@ int simulate(const SimulateOptions& o) {
     const std::optional<std::uint64_t> covering =
         scene::steps_covering(o.has_duration ? o.duration : scene.duration, dt);
     if (!o.has_steps && !covering) {
-        error("--duration " + shortest(o.duration) + " is more than 2^53 steps of dt = " +
-              shortest(dt) + " s");
+        error("--duration " + shortest(o.duration) +
+              " is more than 2^53 steps of dt = " + shortest(dt) + " s");
         return kExitBadInput;
     }
     const std::uint64_t steps = o.has_steps ? steps_given : *covering;

@@ -59,8 +59,8 @@ void check_step_invariants(const ParticleStore<T>& s, const detail::IdMap& ids,
     }
     // The arrays the plan allocates only when the scene needs them.
     for (const std::size_t size :
-         {s.fx.size(), s.fy.size(), s.fz.size(), s.inv_mass.size(), s.mass.size(),
-          s.charge.size(), s.age.size(), s.lifetime.size(), s.born.size(), s.emitter.size()}) {
+         {s.fx.size(), s.fy.size(), s.fz.size(), s.inv_mass.size(), s.mass.size(), s.charge.size(),
+          s.age.size(), s.lifetime.size(), s.born.size(), s.emitter.size()}) {
         if (size != 0 && size != capacity)
             violated("an optional particle array is neither empty nor of the capacity", size);
     }

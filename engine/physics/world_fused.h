@@ -615,8 +615,7 @@ bool fused_scheme(typename World<T>::Impl& im, ParticleStore<T>& store, T dt) {
     return im.uniform_mass ? run.template operator()<true>() : run.template operator()<false>();
 }
 
-#define GUST_FUSED_SCHEME(I, T) \
-    bool fused_scheme<I, T>(World<T>::Impl&, ParticleStore<T>&, T)
+#define GUST_FUSED_SCHEME(I, T) bool fused_scheme<I, T>(World<T>::Impl&, ParticleStore<T>&, T)
 extern template GUST_FUSED_SCHEME(Integrator::SymplecticEuler, float);
 extern template GUST_FUSED_SCHEME(Integrator::SymplecticEuler, double);
 extern template GUST_FUSED_SCHEME(Integrator::Verlet, float);

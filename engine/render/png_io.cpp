@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <vector>
 #include <system_error>
+#include <vector>
 
 namespace {
 
@@ -214,8 +214,8 @@ Result<Image> read_png(const std::filesystem::path& path) {
     if (const std::string problem = chunk_problem(png); !problem.empty())
         return fail("not a readable PNG (" + problem + ")");
     int width = 0, height = 0, channels = 0;
-    stbi_uc* pixels = stbi_load_from_memory(png.data(), int(png.size()), &width, &height,
-                                            &channels, 4);
+    stbi_uc* pixels =
+        stbi_load_from_memory(png.data(), int(png.size()), &width, &height, &channels, 4);
     if (pixels == nullptr)
         return fail(std::string("not a readable PNG (") + stbi_failure_reason() + ")");
     Image image;

@@ -274,11 +274,10 @@ private:
             s.threads = *options_.threads;
         // The duration in steps of the dt that will run (an invalid dt is validate()'s error).
         const double dt = s.dt;
-        if (duration_at_ && dt > 0.0 && std::isfinite(dt) &&
-            !steps_covering(scene_.duration, dt)) {
-            sink_.error(*duration_at_, "'duration' = " + format_number(scene_.duration) +
-                                           " s is more than 2^53 steps of dt = " +
-                                           format_number(dt) + " s");
+        if (duration_at_ && dt > 0.0 && std::isfinite(dt) && !steps_covering(scene_.duration, dt)) {
+            sink_.error(*duration_at_,
+                        "'duration' = " + format_number(scene_.duration) +
+                            " s is more than 2^53 steps of dt = " + format_number(dt) + " s");
         }
     }
 
@@ -769,7 +768,7 @@ private:
     DiagnosticSink& sink_;
     SceneDesc& scene_;
     const LoadOptions& options_;
-    std::set<std::string> failed_;  // "particles[2].position": keys whose read failed
+    std::set<std::string> failed_;         // "particles[2].position": keys whose read failed
     std::optional<Location> duration_at_;  // [simulation] duration's value, when the file gives it
 };
 

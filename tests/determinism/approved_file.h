@@ -33,8 +33,9 @@ inline bool update_goldens() {
     if (v == nullptr || std::strcmp(v, "1") != 0)
         return false;
     if (const char* ci = std::getenv("CI"); ci != nullptr && std::strcmp(ci, "true") == 0)
-        FAIL("UPDATE_GOLDENS=1 with CI=true: CI compares against the committed goldens and "
-             "hashes and never rewrites them; re-bless on a workstation (tests/README.md)");
+        FAIL(
+            "UPDATE_GOLDENS=1 with CI=true: CI compares against the committed goldens and "
+            "hashes and never rewrites them; re-bless on a workstation (tests/README.md)");
     return true;
 }
 

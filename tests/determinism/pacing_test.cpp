@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <optional>
 
-#include "gust/fixed_step_loop.h"
 #include "engine/core/hash.h"
+#include "gust/fixed_step_loop.h"
 #include "tests/determinism/demo_worlds.h"
 
 namespace {
@@ -106,8 +106,7 @@ void check_pacing(const std::string& name) {
     CHECK(remainder < sc.world.settings.dt + 1e-9);
     INFO("realtime with a jittering clock: " << t.frames << " frames, " << steps << " steps, "
                                              << t.min_substeps << "-" << t.max_substeps
-                                             << " steps a frame, " << t.capped_frames
-                                             << " capped");
+                                             << " steps a frame, " << t.capped_frames << " capped");
     CHECK(std::uint64_t(t.steps) == steps);
     CHECK(t.min_substeps < t.max_substeps);
     CHECK(t.capped_frames > 0);

@@ -159,8 +159,7 @@ TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread", 
     // kernels split their passes (docs/physics.md, "Threads"); explicit Euler, midpoint, RK4 and
     // implicit Euler run on the calling thread whatever the setting, so a comparison of theirs
     // could not fail and is not made.
-    for (Integrator integ :
-         {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
         for (const auto& [name, forces] : force_sets()) {
             INFO(name_of(integ) << ", " << name);
             WorldDesc d = crowd(20000, integ);

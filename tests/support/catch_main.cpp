@@ -12,8 +12,12 @@ namespace {
 std::atomic<bool> g_skipped{false};
 }  // namespace
 
-void mark_skipped() { g_skipped.store(true); }
-bool any_skipped() { return g_skipped.load(); }
+void mark_skipped() {
+    g_skipped.store(true);
+}
+bool any_skipped() {
+    return g_skipped.load();
+}
 
 }  // namespace gust::test
 

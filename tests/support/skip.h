@@ -19,9 +19,9 @@ bool any_skipped();
 }  // namespace gust::test
 
 /// Ends the current TEST_CASE as skipped, with the reason in the output (WARN).
-#define GUST_SKIP(reason)                                  \
-    do {                                                   \
-        ::gust::test::mark_skipped();                      \
-        WARN("SKIPPED: " << reason);                       \
-        return;                                            \
+#define GUST_SKIP(reason)             \
+    do {                              \
+        ::gust::test::mark_skipped(); \
+        WARN("SKIPPED: " << reason);  \
+        return;                       \
     } while (false)

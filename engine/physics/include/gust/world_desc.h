@@ -151,7 +151,7 @@ struct EmitterDesc {
     double radius = 0.0;                   // m, for sphere, sphere surface and disc
     Vec3d half_extents{0.5, 0.5, 0.5};     // m, for box
     double spread = 0.0;                   // rad in [0, pi], half-angle of the velocity cone
-    double rate = 0.0;  // particles/s in [0, kMaxEmitterRate]; the fraction carries between steps
+    double rate = 0.0;                     // particles/s, <= kMaxEmitterRate; fraction carried
     std::vector<Burst> bursts;             // extra particles at given times
     double start = 0.0;                    // s, emission begins
     double stop = kInfinity;               // s, emission ends
