@@ -24,7 +24,9 @@ namespace {
 /// The text, a byte at a time, with toml++'s line and column (a column per code point).
 class Cursor {
 public:
-    explicit Cursor(std::string_view text) : text_(text) {}
+    /// A UTF-8 byte order mark at the start is skipped, as toml++ skips it (before 1:1).
+    explicit Cursor(std::string_view text)
+        : text_(text), pos_(text.starts_with("\xEF\xBB\xBF") ? 3 : 0) {}
 
     bool done() const { return pos_ >= text_.size(); }
     char peek(std::size_t ahead = 0) const {
@@ -43,7 +45,7 @@ public:
 
 private:
     std::string_view text_;
-    std::size_t pos_ = 0;
+    std::size_t pos_;
     std::uint32_t line_ = 1;
     std::uint32_t column_ = 1;
 };

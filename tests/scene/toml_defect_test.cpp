@@ -138,6 +138,11 @@ TEST_CASE("the depth scan counts key segments and brackets, not dots in strings 
     // Two levels a header segment (it may name an array of tables), one a key segment, one an
     // array: the inline table is c's second element (6), its d.e at 8.
     CHECK(toml_nesting("[a.b]\nc = [[1.0], {d.e = 2}]\n").depth == 8);
+    // After a byte order mark, which toml++ skips, the header is still a header.
+    const gust::scene::TomlNesting after_bom = toml_nesting("\xEF\xBB\xBF[a.b]\nc.d = 1\n");
+    CHECK(after_bom.depth == 6);
+    CHECK(after_bom.line == 2);
+    CHECK(after_bom.column == 3);
     // Multi-line strings, an escaped quote.
     CHECK(toml_nesting("s = '''\n[a.b.c.d.e]\n'''\nt = \"\"\"x\\\"\"\"\"\n").depth == 1);
     // The demo scenes stay far from the limit.
