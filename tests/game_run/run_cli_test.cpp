@@ -60,6 +60,20 @@ int frames_in(const fs::path& dir) {
     return frames;
 }
 
+/// Starts `gust run` of the fountain for 100 000 frames into `out` (output to `log`) and returns
+/// once it has written five frames (or after a minute): a run to interrupt.
+pid_t start_long_render(const fs::path& out, const std::string& log) {
+    const pid_t pid =
+        gust::test::spawn_process({kGust, "run", "--demo", "fountain", "--frames", "100000",
+                                   "--size", "320x180", "--out", out.string(), "--quiet"},
+                                  log);
+    REQUIRE(pid > 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline && frames_in(out) < 5)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return pid;
+}
+
 }  // namespace
 
 TEST_CASE("run writes exactly N valid PNG frames of the requested size", "[run]") {
@@ -127,15 +141,8 @@ TEST_CASE("run usage errors exit 2 and write nothing", "[run]") {
 TEST_CASE("a render killed midway leaves only whole frames", "[run]") {
     const fs::path out = fresh_dir("killed");
     const std::string log = (fs::temp_directory_path() / "gust_run_test_killed.log").string();
-    const pid_t pid =
-        gust::test::spawn_process({kGust, "run", "--demo", "fountain", "--frames", "100000",
-                                   "--size", "320x180", "--out", out.string(), "--quiet"},
-                                  log);
-    REQUIRE(pid > 0);
     // Let it write a few frames, then kill it without warning.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < deadline && frames_in(out) < 5)
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const pid_t pid = start_long_render(out, log);
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -161,14 +168,7 @@ TEST_CASE("a render killed midway leaves only whole frames", "[run]") {
 TEST_CASE("a render stopped by SIGTERM writes the frames it rendered and exits 1", "[run]") {
     const fs::path out = fresh_dir("sigterm");
     const std::string log = (fs::temp_directory_path() / "gust_run_test_sigterm.log").string();
-    const pid_t pid =
-        gust::test::spawn_process({kGust, "run", "--demo", "fountain", "--frames", "100000",
-                                   "--size", "320x180", "--out", out.string(), "--quiet"},
-                                  log);
-    REQUIRE(pid > 0);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < deadline && frames_in(out) < 5)
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const pid_t pid = start_long_render(out, log);
     kill(pid, SIGTERM);
     int status = 0;
     waitpid(pid, &status, 0);
