@@ -7,6 +7,7 @@
 // the two cannot drift apart. Reading parses and checks everything before it changes the
 // world: a short, long or foreign file leaves the world as it was.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -301,10 +302,11 @@ V element(std::span<const std::uint8_t> bytes, std::size_t offset, std::size_t i
 
 /// Whether the particle arrays of a snapshot (`arrays`, in for_each_array's order, exactly the
 /// header's count long) hold what every step keeps true (world.cpp, check_step_invariants):
-/// one distinct id a particle, each below next_id; ages in [0, lifetime); emitter indices of
-/// the snapshot's emitters. Read from the bytes, before the world changes.
+/// one distinct id a particle, each below next_id; ages in [0, lifetime) and birth times no later
+/// than the snapshot's time `now` (the next step's age, now + dt - born, must not be negative);
+/// emitter indices of the snapshot's emitters. Read from the bytes, before the world changes.
 template <typename T>
-bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h) {
+bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h, double now) {
     const std::size_t n = std::size_t(h.count);
     std::size_t offset = 11 * n * sizeof(T);  // x, y, z, vx, vy, vz, fx, fy, fz, inv_mass, mass
     std::vector<std::uint32_t> ids(n);
@@ -319,12 +321,16 @@ bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h)
     offset += n * sizeof(std::uint32_t) + (h.charge ? n * sizeof(T) : 0);
     if (h.age) {
         const std::size_t lifetimes = offset + n * sizeof(T);
+        const std::size_t births = lifetimes + n * sizeof(T);
         for (std::size_t i = 0; i < n; ++i) {
             const T age = element<T>(arrays, offset, i);
             if (!(age >= T(0) && age < element<T>(arrays, lifetimes, i)))
                 return false;
+            const double born = element<double>(arrays, births, i);
+            if (!(std::isfinite(born) && born <= now))
+                return false;
         }
-        offset = lifetimes + n * sizeof(T) + n * sizeof(double);
+        offset = births + n * sizeof(double);
     }
     if (h.emitter) {
         for (std::size_t i = 0; i < n; ++i) {
@@ -417,7 +423,7 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     per_particle += h.emitter ? sizeof(std::uint32_t) : 0;
     if (r.remaining() / per_particle < h.count || r.remaining() != h.count * per_particle)
         return false;
-    if (!particles_consistent<T>(r.rest(), h))
+    if (!particles_consistent<T>(r.rest(), h, double(h.steps) * settings_.dt))
         return false;
 
     // Room first: if that fails (it throws), the world is still as it was, only bigger.

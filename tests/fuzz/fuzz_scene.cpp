@@ -5,15 +5,23 @@
 //   - a scene the loader accepts builds a World (the loader promises that validate() passed);
 //   - the depth bound parse_toml checks before toml++ parses (engine/scene/toml.h) is at least
 //     the depth of the tree toml++ builds, whenever toml++ accepts the text.
+// A valid scene may ask for up to 2^27 particles (kMaxCapacity), and its emitters may fill what
+// it asks for: bounded work, but minutes in this build (ASan, -O1), which libFuzzer would report
+// as a timeout. The world is therefore built with at most kFuzzCapacity particles (or the scene's
+// explicit ones, if more): every path still runs, on fewer particles.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
 #include "engine/scene/toml.h"
 #include "gust/scene_loader.h"
+#include "gust/step_plan.h"
 #include "gust/world.h"
 
 namespace {
+
+constexpr std::size_t kFuzzCapacity = 4096;
 
 /// Depth as toml_nesting counts it: the root's values at 1, an array's elements one deeper.
 std::size_t depth_of(const toml::node& node, std::size_t depth) {
@@ -53,7 +61,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         return 0;
     }
-    auto made = gust::World<double>::create(loaded.scene->world);
+    gust::WorldDesc desc = loaded.scene->world;
+    if (gust::make_step_plan(desc).capacity > kFuzzCapacity)
+        desc.settings.max_particles = std::uint32_t(std::max(kFuzzCapacity, desc.particles.size()));
+    auto made = gust::World<double>::create(desc);
     if (!made.ok())
         __builtin_trap();  // the loader accepted a description validate() rejects
     gust::World<double> world = std::move(made).value();

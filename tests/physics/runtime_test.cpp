@@ -525,8 +525,9 @@ TEST_CASE("without max_particles an emit burst finds room", "[runtime][emitter]"
 
 TEST_CASE("a snapshot whose particles break the step's invariants is refused, the world kept",
           "[runtime][snapshot]") {
-    // Found by tests/fuzz's fuzz_snapshot: duplicate ids and ages past the lifetime loaded, and
-    // the next step broke (the id map, find, kill; GUST_VALIDATE aborted).
+    // Found by tests/fuzz's fuzz_snapshot: duplicate ids, ages past the lifetime and births after
+    // the snapshot's time loaded, and the next step broke (the id map, find, kill; the next age
+    // negative; GUST_VALIDATE aborted).
     EmitterDesc e;
     e.rate = 200.0;
     e.lifetime = {0.5, 0.5};
@@ -546,6 +547,7 @@ TEST_CASE("a snapshot whose particles break the step's invariants is refused, th
     const std::size_t arrays = good.size() - n * (11 * 8 + 4 + 3 * 8 + 4);
     const std::size_t ids = arrays + 11 * n * 8;
     const std::size_t ages = ids + n * 4;
+    const std::size_t births = ages + 2 * n * 8;
     auto put = [](std::vector<std::uint8_t>& bytes, std::size_t at, auto value) {
         std::memcpy(bytes.data() + at, &value, sizeof value);
     };
@@ -560,6 +562,9 @@ TEST_CASE("a snapshot whose particles break the step's invariants is refused, th
         {"an age past the lifetime", [&](auto& b) { put(b, ages + (n - 1) * 8, 0.75); }},
         {"a negative age", [&](auto& b) { put(b, ages, -0.01); }},
         {"an emitter that does not exist", [&](auto& b) { put(b, ages + 3 * n * 8, 7u); }},
+        // 20 steps of 0.01 s: born after 0.2 s is in the future; the step would make age < 0
+        {"a birth after the snapshot's time", [&](auto& b) { put(b, births, 0.2 + 0.03); }},
+        {"a birth that is not a number", [&](auto& b) { put(b, births, std::nan("")); }},
     };
     for (const Case& c : cases) {
         INFO(c.what);
