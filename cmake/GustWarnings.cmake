@@ -2,7 +2,10 @@
 # some targets and not others: the determinism contract (docs/determinism.md) depends on it.
 add_library(gust_flags INTERFACE)
 target_compile_options(gust_flags INTERFACE
-  $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno>)
+  $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno>
+  # Clang cannot always honour the kernels' vectorisation hints (below -O2, never) and warns at
+  # every such loop.
+  $<$<COMPILE_LANG_AND_ID:CXX,Clang>:-Wno-pass-failed>)
 if(GUST_VALIDATE)
   target_compile_definitions(gust_flags INTERFACE GUST_VALIDATE=1)
 endif()

@@ -3,7 +3,7 @@
 # or "all" (the default).
 
 gust_packages_physics=(
-  cmake ninja-build g++ pkg-config
+  cmake ninja-build g++ pkg-config ccache
   libtomlplusplus-dev libcli11-dev catch2
 )
 gust_packages_render=(
@@ -35,3 +35,15 @@ gust_install_deps() {
   "${sudo[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
+
+# CMake arguments that compile through ccache, which the scripts' trees share (their cache is
+# ~/.cache/ccache): the physics-only build of scripts/test-physics-only compiles what
+# scripts/test compiled, with the same flags. Paths are hashed relative to the checkout, so a
+# tree under another name hits the cache too.
+gust_compiler_launcher() {
+  if command -v ccache >/dev/null; then
+    echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
+  fi
+}
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}

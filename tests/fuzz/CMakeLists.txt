@@ -1,30 +1,36 @@
-# libFuzzer targets (GUST_FUZZ=ON, Clang only; scripts/fuzz configures, builds and runs them):
+# libFuzzer targets (GUST_FUZZ=ON, with Clang and GUST_SANITIZE; scripts/fuzz builds and runs
+# them in the tree of scripts/test-sanitize, configured by scripts/lib/sanitize.sh):
 #   fuzz_scene     bytes as scene text -> the scene loader -> World<double> -> ten steps
 #   fuzz_snapshot  bytes -> World::load_state on a world of a fixed scene -> a step
 #   fuzz_png       bytes -> render::read_png, the reader behind `gust compare`
-# The targets are built with -fsanitize=fuzzer,address,undefined; the gust libraries they link
-# with -fsanitize=fuzzer-no-link,address,undefined (coverage without libFuzzer's main), both
-# with -fno-sanitize-recover=all, so that any sanitizer report ends the run. Physics only: the
-# PNG target compiles engine/render/png_io.cpp itself instead of linking gust::render and GL.
+# Everything has gust_flags' ASan and UBSan with -fno-sanitize-recover=all, so that any report
+# ends the run; the targets add -fsanitize=fuzzer, the libraries' sources -fsanitize=fuzzer-no-link
+# (coverage without libFuzzer's main). The PNG target compiles engine/render/png_io.cpp itself
+# instead of linking gust::render and GL.
 # make_snapshot_corpus writes real snapshots of the fuzz_snapshot scene (scripts/fuzz adds them
 # to the seed corpus, so a change of the snapshot format still seeds the fuzzer well).
-if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "GUST_FUZZ needs Clang and its libFuzzer (scripts/fuzz installs them)")
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT GUST_SANITIZE)
+  message(FATAL_ERROR "GUST_FUZZ needs Clang and GUST_SANITIZE=ON (scripts/lib/sanitize.sh "
+    "configures the tree scripts/test-sanitize and scripts/fuzz share)")
 endif()
 
-set(gust_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all
-  -fno-omit-frame-pointer)
-# At -O1 Clang cannot honour the kernels' vectorisation hints and says so at every loop.
-set(gust_fuzz_quiet -Wno-pass-failed)
+# Coverage for libFuzzer in the libraries' own sources, except the generated kernel units
+# (engine/physics/CMakeLists.txt): the same tree runs the whole suite under the sanitizers, whose
+# long runs are in those kernels, and the plan that picks a kernel is instrumented.
 foreach(lib IN ITEMS gust_core gust_physics gust_scene)
-  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${gust_fuzz_sanitizers}
-    ${gust_fuzz_quiet})
+  get_target_property(sources ${lib} SOURCES)
+  get_target_property(dir ${lib} SOURCE_DIR)
+  list(FILTER sources EXCLUDE REGEX "/kernels/world_[a-z]+_[A-Za-z0-9]+_(float|double)\\.cpp$")
+  list(TRANSFORM sources PREPEND "${dir}/" REGEX "^[^/]")
+  set_source_files_properties(${sources} TARGET_DIRECTORY ${lib} PROPERTIES
+    COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endforeach()
 
+# The sanitizers come from gust_flags (GUST_SANITIZE).
 function(gust_fuzz_target name)
   add_executable(${name} ${ARGN})
-  target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${gust_fuzz_sanitizers} ${gust_fuzz_quiet})
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:gust_flags>)
 endfunction()
@@ -47,8 +53,6 @@ target_include_directories(fuzz_png SYSTEM PRIVATE ${GUST_FUZZ_STB_INCLUDE_DIR})
 target_link_libraries(fuzz_png PRIVATE gust::core PkgConfig::GUST_FUZZ_DEFLATE)
 
 add_executable(make_snapshot_corpus make_snapshot_corpus.cpp)
-target_compile_options(make_snapshot_corpus PRIVATE ${gust_fuzz_sanitizers} ${gust_fuzz_quiet})
-target_link_options(make_snapshot_corpus PRIVATE -fsanitize=address,undefined)
 target_include_directories(make_snapshot_corpus PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(make_snapshot_corpus PRIVATE gust::scene gust::physics
   $<BUILD_INTERFACE:gust_flags>)
