@@ -174,6 +174,22 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     loop_settings.frame_period = Rational::make(fps->den, fps->num);
     FixedStepLoop loop(loop_settings);
 
+    // The GL context and the renderer first: a machine without GL gets its error before the
+    // frame directory is made, and is left nothing.
+    render::ContextOptions context_options;
+    context_options.backends = backends;
+    auto context = render::create_context(context_options);
+    if (!context) {
+        error(context.error());
+        return kExitFailure;
+    }
+    render::GlContext& gl = *context.value();
+    auto renderer_result = render::Renderer::create(gl);
+    if (!renderer_result) {
+        error(renderer_result.error());
+        return kExitFailure;
+    }
+
     const std::string out_dir = o.out.empty() ? "out/" + name : o.out;
     render::FrameWriterSettings writer_settings;
     writer_settings.directory = out_dir;
@@ -188,20 +204,6 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
                      "gust run: removed %llu temporary file%s that an earlier, killed run left "
                      "in %s\n",
                      (unsigned long long)stale, stale == 1 ? "" : "s", out_dir.c_str());
-    }
-
-    render::ContextOptions context_options;
-    context_options.backends = backends;
-    auto context = render::create_context(context_options);
-    if (!context) {
-        error(context.error());
-        return kExitFailure;
-    }
-    render::GlContext& gl = *context.value();
-    auto renderer_result = render::Renderer::create(gl);
-    if (!renderer_result) {
-        error(renderer_result.error());
-        return kExitFailure;
     }
     render::Renderer& renderer = renderer_result.value();
     if (!o.quiet)

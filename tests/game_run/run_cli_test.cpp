@@ -117,6 +117,19 @@ TEST_CASE("run of a bad scene writes no frame and exits 2 with a located error",
     CHECK_FALSE(fs::exists(out));
 }
 
+TEST_CASE("a run that gets no GL context exits 1 and leaves no frame directory", "[run]") {
+    // Mesa finds no driver under LIBGL_DRIVERS_PATH, so EGL (the only backend asked for) fails
+    // to initialise: the error comes before the frame directory is made.
+    const fs::path out = fresh_dir("no_gl") / "frames";
+    const auto r =
+        run_process({"/usr/bin/env", "LIBGL_DRIVERS_PATH=/nonexistent", kGust, "run", "--demo",
+                     "fountain", "--backend", "egl", "--frames", "2", "--out", out.string()});
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("gust run: error: no OpenGL 3.3 core context") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+}
+
 TEST_CASE("run usage errors exit 2 and write nothing", "[run]") {
     const fs::path out = fresh_dir("usage");
     for (const std::vector<std::string>& args :
