@@ -412,8 +412,12 @@ bool World<T>::integrate() {
     const bool impacts = im.record.impact && !im.planes.empty();
     for (std::size_t p = 0; p < im.logs.size(); ++p) {
         im.part_events[p].clear();
-        im.logs[p] = {&im.part_events[p], store_.id.data(),
-                      store_.has_emitter() ? store_.emitter.data() : nullptr, steps_ + 1, t};
+        im.logs[p] = {&im.part_events[p],
+                      store_.id.data(),
+                      store_.has_emitter() ? store_.emitter.data() : nullptr,
+                      steps_ + 1,
+                      t,
+                      double(steps_ + 1) * settings_.dt};
     }
     im.impact_logs = impacts ? im.logs.data() : nullptr;
     bool checked = false;

@@ -149,7 +149,7 @@ bool World<T>::give_birth(std::uint32_t emitter, const Emission& em, double t) {
         e.source = EmitterId{emitter};
         im.events.push_back(e);
     }
-    detail::ImpactLog<T> log{&im.events, s.id.data(), s.emitter.data(), steps_ + 1, t0};
+    detail::ImpactLog<T> log{&im.events, s.id.data(), s.emitter.data(), steps_ + 1, t0, t1};
     const bool impacts = im.record.impact && !im.planes.empty();
     im.fresh_finite &=
         detail::advance_fresh<T>(im, s, i, T(t1 - t), T(t - t0), impacts ? &log : nullptr);

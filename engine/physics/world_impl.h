@@ -65,6 +65,7 @@ struct ImpactLog {
     const std::uint32_t* emitters = nullptr;  // ParticleStore::emitter, null without emitters
     std::uint64_t step = 0;                   // the step being taken, counted from 1
     double t0 = 0.0;                          // s, the time at its start
+    double t1 = 0.0;                          // s, the time at its end, (steps + 1) dt
 
     /// An impact of the particle in `slot` at `at` seconds into the step.
     void record(std::size_t slot, T at, const Vec3<T>& x, const Vec3<T>& v_before,
@@ -73,7 +74,9 @@ struct ImpactLog {
         e.kind = EventKind::Impact;
         e.particle = ParticleId{ids[slot]};
         e.step = step;
-        e.time = t0 + double(at);
+        // No later than the step's end: `at` is in T, and the step h = T(dt) may round above dt
+        // (a sub-emitter's particle born after t1 would start with a negative age).
+        e.time = std::min(t0 + double(at), t1);
         e.position = Vec3d(x);
         e.velocity = Vec3d(v_before);
         e.normal = Vec3d(p.normal);

@@ -302,8 +302,9 @@ V element(std::span<const std::uint8_t> bytes, std::size_t offset, std::size_t i
 
 /// Whether the particle arrays of a snapshot (`arrays`, in for_each_array's order, exactly the
 /// header's count long) hold what every step keeps true (world.cpp, check_step_invariants):
-/// one distinct id a particle, each below next_id; ages in [0, lifetime) and birth times no later
-/// than the snapshot's time `now` (the next step's age, now + dt - born, must not be negative);
+/// one distinct id a particle, each below next_id; ages in [0, lifetime) and finite birth times
+/// no later than the snapshot's time `now` (as every step leaves them: a birth is in the step
+/// that makes it, at its end at the latest);
 /// emitter indices of the snapshot's emitters. Read from the bytes, before the world changes.
 template <typename T>
 bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h, double now) {

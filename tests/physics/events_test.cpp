@@ -226,3 +226,44 @@ TEST_CASE("an impact sub-emitter spawns at the contact point and flies the rest 
     }
     CHECK(seen);
 }
+
+TEST_CASE("an impact at the very end of a float step is no later than the step, nor its splash",
+          "[events][subemitter]") {
+    // In float the step is h = float(1/60) = 0.016666668, above dt = 1/60. A particle 3 m above
+    // the floor at 180 m/s down meets it at 3/180 = h into the step, in float, and ends it 2e-7 m
+    // inside: the impact's time t0 + h would fall after the step's end t1 = dt, and a splash
+    // born then would start with a negative age. Both are at t1, the end of the step, at most.
+    const double dt = 1.0 / 60.0;
+    REQUIRE(double(float(dt)) > dt);
+    WorldDesc d;
+    d.settings.dt = dt;
+    d.settings.events.impact = true;
+    d.settings.events.birth = true;
+    d.planes.push_back(PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 1.0, 0.0});
+    ParticleDesc p = particle_at({0.0, 3.0, 0.0});
+    p.velocity = {0.0, -180.0, 0.0};
+    d.particles.push_back(p);
+    EmitterDesc splash;
+    splash.trigger = EmitterTrigger::Impact;
+    splash.count = 2;
+    splash.speed = {0.0, 0.0};
+    splash.lifetime = {1.0, 1.0};
+    d.emitters.push_back(splash);
+    d.settings.max_particles = 16;
+    World<float> world = World<float>::create(d).value();
+    REQUIRE(world.step() == StepStatus::Ok);
+    std::size_t impacts = 0, births = 0;
+    for (const Event& e : world.events()) {
+        CHECK(e.time <= world.time());
+        impacts += e.kind == EventKind::Impact;
+        births += e.kind == EventKind::Birth;
+    }
+    CHECK(impacts == 1);
+    CHECK(births == 2);
+    // A snapshot of this state loads (load_state refuses births after its time).
+    World<float> other = World<float>::create(d).value();
+    CHECK(other.load_state(world.save_state()));
+    REQUIRE(world.step() == StepStatus::Ok);
+    for (std::size_t i = 1; i < world.particles().size(); ++i)
+        CHECK(world.particles().age[i] >= 0.0f);
+}
