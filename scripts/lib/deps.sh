@@ -37,8 +37,9 @@ gust_install_deps() {
 }
 
 # CMake arguments that compile through ccache, which the scripts' trees share (their cache is
-# ~/.cache/ccache): the physics-only build of scripts/test-physics-only compiles what
-# scripts/test compiled, with the same flags. Paths are hashed relative to the checkout, so a
+# ~/.cache/ccache): the physics-only tree of scripts/test-physics-only compiles most of what
+# scripts/test compiled with the same flags (the libraries, the kernels, most tests; not the
+# files whose defines name their build tree). Paths are hashed relative to the checkout, so a
 # tree under another name hits the cache too.
 gust_compiler_launcher() {
   if command -v ccache >/dev/null; then

@@ -4,11 +4,19 @@
 # committed state hashes must hold at -O1 under Clang too). Sourced; needs scripts/lib/deps.sh.
 #   gust_configure_sanitized BUILD [CMAKE ARGS...]
 
-gust_packages_physics+=(clang libclang-rt-dev)
+# Clang, its libFuzzer, and what the PNG target compiles without the render library.
+gust_packages_physics+=(clang libclang-rt-dev libstb-dev libdeflate-dev)
 
 gust_configure_sanitized() {
   local build=$1
   shift
+  # CC and CXX count only at a tree's first configure: a tree configured with another compiler
+  # (scripts/test-sanitize built with GCC before) is configured afresh.
+  if [ -f "$build/CMakeCache.txt" ] &&
+    ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++$' "$build/CMakeCache.txt"; then
+    echo "scripts: $build was configured with another compiler; configuring it afresh with Clang" >&2
+    rm -rf "$build/CMakeCache.txt" "$build/CMakeFiles"
+  fi
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
     -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_C_FLAGS_DEBUG="-O1 -g1" -DGUST_SANITIZE=ON \
     -DGUST_FUZZ=ON -DGUST_VALIDATE=ON -DGUST_TEST_TIMEOUT=1500 $(gust_compiler_launcher) "$@"
