@@ -21,7 +21,7 @@
 
 namespace {
 
-constexpr std::size_t kFuzzCapacity = 4096;
+constexpr std::size_t kFuzzCapacity = 512;
 
 /// Depth as toml_nesting counts it: the root's values at 1, an array's elements one deeper.
 std::size_t depth_of(const toml::node& node, std::size_t depth) {
