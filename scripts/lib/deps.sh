@@ -40,11 +40,14 @@ gust_install_deps() {
 # ~/.cache/ccache): the physics-only tree of scripts/test-physics-only compiles most of what
 # scripts/test compiled with the same flags (the libraries, the kernels, most tests; not the
 # files whose defines name their build tree). Paths are hashed relative to the checkout, so a
-# tree under another name hits the cache too.
+# tree under another name hits the cache too. Without ccache, or without a cache directory it
+# can write, the trees compile directly.
 gust_compiler_launcher() {
-  if command -v ccache >/dev/null; then
-    echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
-  fi
+  command -v ccache >/dev/null || return 0
+  local dir
+  dir=$(ccache --get-config cache_dir 2>/dev/null) || return 0
+  { mkdir -p "$dir" && [ -w "$dir" ]; } 2>/dev/null || return 0
+  echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
 }
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
