@@ -417,7 +417,7 @@ bool World<T>::integrate() {
                       store_.has_emitter() ? store_.emitter.data() : nullptr,
                       steps_ + 1,
                       t,
-                      double(steps_ + 1) * settings_.dt};
+                      time_after(steps_ + 1)};
     }
     im.impact_logs = impacts ? im.logs.data() : nullptr;
     bool checked = false;
@@ -480,7 +480,7 @@ void World<T>::age() {
     // The age is (k dt - born), k the steps completed, each rounded once (a running sum of dt
     // would drift by a rounding a step and move deaths across step boundaries). A particle
     // dies at the end of the step in which its age reaches its lifetime.
-    const double now = double(steps_ + 1) * settings_.dt;
+    const double now = time_after(steps_ + 1);
     const std::size_t deaths_from = im.events.size();
     for (std::size_t i = s.count; i-- > 0;) {
         s.age[i] = T(now - s.born[i]);

@@ -118,7 +118,7 @@ bool World<T>::give_birth(std::uint32_t emitter, const Emission& em, double t) {
         return false;
     }
     const double t0 = time();
-    const double t1 = double(steps_ + 1) * settings_.dt;
+    const double t1 = time_after(steps_ + 1);
     const std::size_t i = s.count++;
     s.x[i] = T(em.position.x);
     s.y[i] = T(em.position.y);
@@ -161,7 +161,7 @@ StepStatus World<T>::emit() {
     Impl& im = *impl_;
     const double dt = settings_.dt;
     const double t0 = time();
-    const double t1 = double(steps_ + 1) * dt;
+    const double t1 = time_after(steps_ + 1);
     const std::uint64_t dropped_before = dropped_spawns_;
     const bool cache_complete = im.accel_valid >= store_.count;
 

@@ -424,7 +424,7 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     per_particle += h.emitter ? sizeof(std::uint32_t) : 0;
     if (r.remaining() / per_particle < h.count || r.remaining() != h.count * per_particle)
         return false;
-    if (!particles_consistent<T>(r.rest(), h, double(h.steps) * settings_.dt))
+    if (!particles_consistent<T>(r.rest(), h, time_after(h.steps)))
         return false;
 
     // Room first: if that fails (it throws), the world is still as it was, only bigger.

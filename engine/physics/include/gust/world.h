@@ -132,7 +132,7 @@ public:
     const StepPlan& plan() const { return plan_; }
     const ParticleStore<T>& particles() const { return store_; }
     std::size_t size() const { return store_.size(); }
-    double time() const { return double(steps_) * settings_.dt; }
+    double time() const { return time_after(steps_); }
     std::uint64_t steps() const { return steps_; }
     /// Spawns dropped because the capacity was full, since the world was built.
     std::uint64_t dropped_spawns() const { return dropped_spawns_; }
@@ -210,6 +210,9 @@ public:
     struct Impl;
 
 private:
+    /// s, the time after `steps` steps: k dt rounded once, never a running sum. Every step-end
+    /// time (ages, births, impacts, the snapshot check) comes from here, so they agree to the bit.
+    double time_after(std::uint64_t steps) const { return double(steps) * settings_.dt; }
     /// Builds from a description that validate() accepts: only create() calls it.
     explicit World(const WorldDesc& desc);
     /// (Re)builds the plan, the compiled forces, planes and springs, and the arrays and
