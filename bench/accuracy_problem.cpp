@@ -45,6 +45,13 @@ private:
     std::function<Vec3d(std::size_t, double)> exact_;
 };
 
+/// a = g for every particle of the batch: the acceleration of the problems that only fall.
+template <typename T>
+void falling(T* a) {
+    for (std::size_t i = 0; i < kBatch; ++i)
+        a[i] = T(0), a[kBatch + i] = T(-kG), a[2 * kBatch + i] = T(0);
+}
+
 /// CRTP glue: the two virtual acceleration() overloads call Derived::accel<T>.
 template <typename Derived>
 class Problem : public AccuracyProblem {
@@ -419,13 +426,158 @@ public:
     }
     template <typename T>
     void accel(const T*, const T*, T* a) const {
-        for (std::size_t i = 0; i < kBatch; ++i)
-            a[i] = T(0), a[kBatch + i] = T(-kG), a[2 * kBatch + i] = T(0);
+        falling(a);
     }
 
 private:
     std::vector<double> heights_;
 };
+
+// --- sphere_drop, capsule_drop ----------------------------------------------------------------
+// Dropped from rest at (x, h, z) onto a solid collider, a particle falls freely until its path
+// meets the surface at height y_c(x, z): the first impact is at t* = sqrt(2 (h - y_c) / g).
+// A run's impact time is read from its states: after the first step whose velocity is not the
+// free fall's, the impact is where the exact parabola through the step's end state, traced
+// back, meets the surface (bisection on the signed distance over that step).
+class FirstImpact final : public ErrorMeasure {
+public:
+    FirstImpact(std::vector<double> exact, std::function<double(const Vec3d&)> distance)
+        : exact_(std::move(exact)),
+          distance_(std::move(distance)),
+          measured_(exact_.size(), kInfinity),
+          last_v_(exact_.size()) {}
+    bool per_step() const override { return true; }
+    void observe(double t, const BatchState& s) override {
+        const double h = t - last_t_;
+        for (std::size_t i = 0; i < s.size() && h > 0.0; ++i) {
+            const Vec3d v = s.velocity(i);
+            const Vec3d free = last_v_[i] + h * kGravity;
+            if (std::isinf(measured_[i]) && length(v - free) > 1e-6 * (1.0 + length(free))) {
+                // Back along the post-impact parabola x(tau) = x + v tau + g tau^2 / 2 from
+                // tau = 0 (outside) to tau = -h (inside: the impact was within the step).
+                const Vec3d x = s.position(i);
+                auto at = [&](double tau) { return x + tau * v + (tau * tau / 2.0) * kGravity; };
+                double inside = -h, outside = 0.0;
+                for (int k = 0; k < 200 && inside < outside; ++k) {
+                    const double mid = (inside + outside) / 2.0;
+                    if (mid <= inside || mid >= outside)
+                        break;
+                    (distance_(at(mid)) < 0.0 ? inside : outside) = mid;
+                }
+                measured_[i] = t + outside;
+            }
+            last_v_[i] = v;
+        }
+        last_t_ = t;
+    }
+    double finish(double t, const BatchState& s) override {
+        observe(t, s);
+        double worst = 0.0;
+        for (std::size_t i = 0; i < exact_.size(); ++i) {
+            const double e = std::abs(measured_[i] - exact_[i]);
+            worst = std::isfinite(e) ? std::max(worst, e) : kInfinity;
+        }
+        return worst;
+    }
+
+private:
+    std::vector<double> exact_;
+    std::function<double(const Vec3d&)> distance_;
+    std::vector<double> measured_;  // s, the first impact time of each particle
+    std::vector<Vec3d> last_v_;     // the particles start at rest
+    double last_t_ = 0.0;
+};
+
+/// A drop onto one solid collider: `surface_height(x, z)` the height at which a vertical fall
+/// meets it, `distance(x)` its signed distance.
+template <typename Shape>
+class Drop : public Problem<Drop<Shape>> {
+public:
+    Drop(std::string_view name, ColliderDesc collider, std::vector<ParticleDesc> particles)
+        : name_(name), collider_(std::move(collider)), particles_(std::move(particles)) {}
+    std::string_view name() const override { return name_; }
+    std::string_view error_meaning() const override {
+        return "largest error of the first impact time, s";
+    }
+    double duration() const override { return 1.0; }
+    bool has_walls() const override { return true; }
+    bool separable() const override { return true; }
+    WorldDesc desc() const override {
+        WorldDesc d;
+        d.particles = particles_;
+        d.forces = {GravityDesc{kGravity}};
+        d.colliders = {collider_};
+        return d;
+    }
+    std::unique_ptr<ErrorMeasure> measure() const override {
+        std::vector<double> exact;
+        for (const ParticleDesc& p : particles_) {
+            const Vec3d x = p.position;
+            exact.push_back(std::sqrt(2.0 * (x.y - Shape::surface_height(collider_, x)) / kG));
+        }
+        return std::make_unique<FirstImpact>(
+            exact, [c = collider_](const Vec3d& x) { return Shape::distance(c, x); });
+    }
+    template <typename T>
+    void accel(const T*, const T*, T* a) const {
+        falling(a);
+    }
+
+private:
+    std::string_view name_;
+    ColliderDesc collider_;
+    std::vector<ParticleDesc> particles_;
+};
+
+/// A sphere of radius 1 about the origin; drops from 1.5 to 2.5 m at up to 0.8 m off its axis.
+struct SphereShape {
+    static double surface_height(const ColliderDesc& c, const Vec3d& x) {
+        const double r = std::get<SphereDesc>(c).radius;
+        return std::sqrt(r * r - x.x * x.x - x.z * x.z);
+    }
+    static double distance(const ColliderDesc& c, const Vec3d& x) {
+        const SphereDesc& s = std::get<SphereDesc>(c);
+        return length(x - s.center) - s.radius;
+    }
+};
+
+/// A capsule along z from (0, 0, -1) to (0, 0, 1) of radius 0.5; drops onto its cylinder and
+/// its caps.
+struct CapsuleShape {
+    static double surface_height(const ColliderDesc& c, const Vec3d& x) {
+        const CapsuleDesc& k = std::get<CapsuleDesc>(c);
+        const double beyond = std::max(0.0, std::abs(x.z) - k.b.z);  // past an end, along z
+        return std::sqrt(k.radius * k.radius - x.x * x.x - beyond * beyond);
+    }
+    static double distance(const ColliderDesc& c, const Vec3d& x) {
+        const CapsuleDesc& k = std::get<CapsuleDesc>(c);
+        const double z = std::clamp(x.z, k.a.z, k.b.z);
+        return length(x - Vec3d{0.0, 0.0, z}) - k.radius;
+    }
+};
+
+std::unique_ptr<AccuracyProblem> sphere_drop() {
+    std::vector<ParticleDesc> particles;
+    for (std::size_t i = 0; i < kBatch; ++i) {
+        const double rho = uniform(8, i, 0, 0.0, 0.8);
+        const double angle = uniform(8, i, 1, 0.0, 2.0 * std::numbers::pi);
+        ParticleDesc& p = particles.emplace_back();
+        p.position = {rho * std::cos(angle), uniform(8, i, 2, 1.5, 2.5), rho * std::sin(angle)};
+    }
+    return std::make_unique<Drop<SphereShape>>("sphere_drop", SphereDesc{{0, 0, 0}, 1.0},
+                                               std::move(particles));
+}
+
+std::unique_ptr<AccuracyProblem> capsule_drop() {
+    std::vector<ParticleDesc> particles;
+    for (std::size_t i = 0; i < kBatch; ++i) {
+        ParticleDesc& p = particles.emplace_back();
+        p.position = {uniform(9, i, 0, -0.3, 0.3), uniform(9, i, 1, 1.5, 2.5),
+                      uniform(9, i, 2, -1.3, 1.3)};
+    }
+    return std::make_unique<Drop<CapsuleShape>>(
+        "capsule_drop", CapsuleDesc{{0, 0, -1}, {0, 0, 1}, 0.5}, std::move(particles));
+}
 
 // --- slide ------------------------------------------------------------------------------------
 // On a floor with Coulomb friction mu, a particle sliding at speed s0 decelerates at mu g and
@@ -469,8 +621,7 @@ public:
     }
     template <typename T>
     void accel(const T*, const T*, T* a) const {
-        for (std::size_t i = 0; i < kBatch; ++i)
-            a[i] = T(0), a[kBatch + i] = T(-kG), a[2 * kBatch + i] = T(0);
+        falling(a);
     }
 
 private:
@@ -580,6 +731,8 @@ std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems() {
     out.push_back(std::make_unique<MagneticHelix>());
     out.push_back(std::make_unique<Bounce>());
     out.push_back(std::make_unique<Slide>());
+    out.push_back(sphere_drop());
+    out.push_back(capsule_drop());
     out.push_back(std::make_unique<Swirl>());
     return out;
 }

@@ -16,6 +16,10 @@
 //   bounce           drops onto a floor with restitution 0.8: the impact times
 //                    t1 = sqrt(2 h0 / g), t(k+1) = t(k) + 2 e^k g t1 / g. Error: the largest
 //                    error of the first three impact times, s.
+//   sphere_drop      drops onto a solid sphere, and onto a capsule's cylinder and caps
+//   capsule_drop     (capsule_drop): the first impact at t* = sqrt(2 (h - y_c) / g), y_c where
+//                    the vertical fall meets the surface. Error: the largest first impact
+//                    time error, s.
 //   slide            sliding on a floor with Coulomb friction: the stop at v0^2 / (2 mu g).
 //                    Error: the largest distance from the exact stopping point at T, m.
 //   swirl            a linear swirling inflow (the tornado field with tightness 0 inside its

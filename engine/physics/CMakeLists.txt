@@ -37,6 +37,7 @@ add_library(gust_physics STATIC
   emitter.cpp
   world_emit.cpp
   world_snapshot.cpp
+  world_colliders.cpp
   events.cpp
   world_validate.cpp
   ${gust_fused_units}

@@ -1,5 +1,6 @@
-// Walls: swept point-plane collision and resting contact for one particle over one step.
-// Internal to gust::physics; see docs/physics.md, "Walls".
+// Walls: swept point-plane collision and resting contact for one particle over one step, the
+// pieces of the wall stage (collide(), in collision.h, which applies them to the planes and
+// to the colliders' tangent planes). Internal to gust::physics; see docs/physics.md, "Walls".
 //
 // The integrator first moves the particle as if no wall existed, from (x0, v0) to (x1, v1).
 // Over the step the motion is taken as the parabola x(s) = x0 + v0 s + a s^2 / 2 with
@@ -29,6 +30,7 @@
 #include <limits>
 #include <span>
 
+#include "gust/events.h"
 #include "gust/vec3.h"
 
 namespace gust::detail {
@@ -40,7 +42,8 @@ struct Plane {
     T restitution = 0;
     T friction = 0;
     T speed = 0;           // m/s along the normal (+0 for a wall that does not move)
-    std::uint32_t id = 0;  // PlaneId, for impact events
+    std::uint32_t id = 0;  // PlaneId (or the collider's id, for a collider's plane), for events
+    ColliderRef::Kind kind = ColliderRef::Kind::Plane;  // what its impact events name
 };
 
 template <typename T>
@@ -162,170 +165,6 @@ T time_of_impact(T d0, T vn, T an, T h, T d_end) {
     if (!(s >= T(0) && s <= h))
         s = h * d0 / (d0 - d_end);  // chord
     return std::clamp(s, T(0), h);
-}
-
-/// A collide() caller that does not record impacts.
-struct NoImpacts {
-    template <typename... Args>
-    void operator()(const Args&...) const {}
-};
-
-/// Applies every wall to one particle's step. (x0, v0) is the state at the start of the step,
-/// (x1, v1) the integrator's unconstrained result, replaced by the constrained one; the step
-/// covers [tb, tb + h] of the world's step (tb = 0 but for a particle born inside it), which
-/// is where the moving walls are measured. Returns true when a wall changed the motion.
-///
-/// Stage 1, contacts: every wall the particle touches (|d0| < eps, |N.v0 - speed| < eps_v)
-/// and the step's acceleration presses it into (N.a < 0), up to three, together: the normal
-/// parts of x0, v0 and a are removed for each (with two walls the motion left is along their
-/// common line, with three there is none), the friction bounds add up, and the particle slides
-/// or stays (slide()). Stage 2, impacts: the remaining path is swept against every wall,
-/// earliest impact first, bouncing and flying on as often as it takes (kMaxEvents). Each
-/// impact faster than eps_v is passed to on_impact(time in the step, contact point, velocity
-/// before, velocity after, plane).
-template <typename T, typename OnImpact = NoImpacts>
-bool collide(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h, Vec3<T> x0,
-             Vec3<T> v0, Vec3<T>& x1, Vec3<T>& v1, T tb = T(0), OnImpact&& on_impact = {}) {
-    constexpr int kMaxContacts = 3;
-    // A particle at 1000 m/s in a 2 m box at 60 Hz meets about 25 walls a step.
-    constexpr int kMaxEvents = 64;
-    Vec3<T> a = (v1 - v0) * (T(1) / h);
-    bool changed = false;
-
-    // Stage 1: resting and sliding contacts.
-    const Plane<T>* touching[kMaxContacts] = {};
-    int contacts = 0;
-    T limit = T(0);
-    for (const Plane<T>& p : planes) {
-        if (contacts == kMaxContacts)
-            break;
-        const T d0 = signed_distance(p, x0, tb);
-        const T an = dot(a, p.normal);
-        if (std::abs(d0) < contact_distance(p, x0, tol.distance) &&
-            std::abs(dot(p.normal, v0) - p.speed) < tol.speed && an < T(0)) {
-            touching[contacts++] = &p;
-            limit += p.friction * -an;  // the contact force cancels -an: Coulomb bound k_f |f_N|
-            a -= an * p.normal;
-            v0 -= dot(v0, p.normal) * p.normal;
-            x0 -= d0 * p.normal;
-        }
-    }
-    if (contacts > 0) {
-        if (contacts == 2) {
-            // Removing one normal part can bring back some of the other when the walls are not
-            // perpendicular: keep the component along their common line.
-            Vec3<T> line = cross(touching[0]->normal, touching[1]->normal);
-            const T len = length(line);
-            if (len > T(1e-6)) {
-                line = line * (T(1) / len);
-                a = dot(a, line) * line;
-                v0 = dot(v0, line) * line;
-            }
-        } else if (contacts == 3) {
-            a = Vec3<T>{};
-            v0 = Vec3<T>{};
-        }
-        for (int pass = 0; pass < (contacts > 1 ? 4 : 1); ++pass) {
-            for (int k = 0; k < contacts; ++k)
-                x0 = project_onto(*touching[k], x0, tb);
-        }
-        slide(h, x0, v0, a, limit, x1, v1);
-        for (int pass = 0; pass < (contacts > 1 ? 4 : 1); ++pass) {
-            for (int k = 0; k < contacts; ++k)
-                x1 = project_onto(*touching[k], x1, tb + h);
-        }
-        for (int k = 0; k < contacts; ++k) {
-            if (touching[k]->speed != T(0)) {  // riding on a moving wall
-                v0 += touching[k]->speed * touching[k]->normal;
-                v1 += touching[k]->speed * touching[k]->normal;
-            }
-        }
-        a = (v1 - v0) * (T(1) / h);  // the constrained path, for the impact stage
-        changed = true;
-    }
-
-    // Stage 2: impacts, earliest first, flying the rest of the step after each bounce.
-    T start = T(0);
-    for (int event = 0; event < kMaxEvents; ++event) {
-        const Plane<T>* hit = nullptr;
-        T hit_time = h;
-        for (const Plane<T>& p : planes) {
-            const T d_end = signed_distance(p, x1, tb + h);
-            if (d_end >= T(0))
-                continue;
-            // Ending on the wall within the contact tolerances, slowly, is contact, not an
-            // impact: the particle is put back on the wall and stops pressing into it.
-            const T vn_end = dot(p.normal, v1) - p.speed;
-            if (d_end > -contact_distance(p, x1, tol.distance) && vn_end > -tol.speed) {
-                x1 -= d_end * p.normal;
-                if (vn_end < T(0))
-                    v1 -= vn_end * p.normal;
-                changed = true;
-                continue;
-            }
-            const T d0 = signed_distance(p, x0, tb + start);
-            const T vn = dot(p.normal, v0) - p.speed;
-            const T s = time_of_impact(d0, vn, dot(p.normal, a), h - start, d_end);
-            if (hit == nullptr || s < hit_time) {
-                hit = &p;
-                hit_time = s;
-            }
-        }
-        if (hit == nullptr)
-            return changed;
-        changed = true;
-        const Plane<T>& p = *hit;
-        const T at = tb + start + hit_time;  // the time of impact in the step
-        const Vec3<T> xc =
-            project_onto(p, x0 + hit_time * v0 + (hit_time * hit_time / T(2)) * a, at);
-        const Vec3<T> vc = v0 + hit_time * a;
-        const T vn = dot(vc, p.normal);
-        const T approach = vn - p.speed;  // the normal velocity relative to the wall
-        const Vec3<T> vt = vc - vn * p.normal;
-        Vec3<T> bounced = vc;
-        if (approach < T(0)) {
-            bounced = p.speed == T(0) ? vt - p.restitution * vn * p.normal
-                                      : vt + (p.speed - p.restitution * approach) * p.normal;
-        }
-        const T remaining = (h - start) - hit_time;
-        if (std::abs(dot(bounced, p.normal) - p.speed) < tol.speed) {
-            // Too slow to leave: it comes to rest on (or slides along) the wall instead of
-            // bouncing ever smaller; the contact force cancels the push into the wall.
-            bounced = p.speed == T(0) ? vt : vt + p.speed * p.normal;
-            if (contact_motion(p, remaining, xc, bounced, a, x1, v1, at)) {
-                a -= dot(a, p.normal) * p.normal;
-            } else {
-                x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
-                v1 = bounced + remaining * a;
-            }
-        } else {
-            x1 = xc + remaining * bounced + (remaining * remaining / T(2)) * a;
-            v1 = bounced + remaining * a;
-        }
-        if (approach <= -tol.speed)
-            on_impact(at, xc, vc, bounced, p);
-        x0 = xc;
-        v0 = bounced;
-        start += hit_time;
-    }
-    // Out of events (a particle wedged in an acute corner at huge speed): put it back outside
-    // every wall and take away the velocity into them.
-    for (int pass = 0; pass < 4; ++pass) {
-        bool outside = true;
-        for (const Plane<T>& p : planes) {
-            const T d = signed_distance(p, x1, tb + h);
-            if (d < T(0)) {
-                outside = false;
-                x1 -= d * p.normal;
-                const T vn = dot(v1, p.normal) - p.speed;
-                if (vn < T(0))
-                    v1 -= vn * p.normal;
-            }
-        }
-        if (outside)
-            break;
-    }
-    return changed;
 }
 
 }  // namespace gust::detail

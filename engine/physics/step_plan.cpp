@@ -311,6 +311,7 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     plan.magnetic_field = plan.magnetic ? field : Vec3d{};
     plan.springs = !desc.springs.empty();
     plan.planes = !desc.planes.empty();
+    plan.colliders = !desc.colliders.empty();
     plan.emitters = !desc.emitters.empty();
     // A lifetime range whose max is infinite never ends (sample_emission gives infinity).
     for (const EmitterDesc& e : desc.emitters)
@@ -430,6 +431,7 @@ std::string StepPlan::describe() const {
     flag("attractors:", attractors);
     flag("springs:", springs);
     flag("planes:", planes);
+    flag("colliders:", colliders);
     flag("emitters:", emitters);
     flag("charge array:", needs_charge);
     flag("age arrays:", needs_age);

@@ -9,6 +9,9 @@
 // "emitters[0].lifetime[0]", "emitters[0].bursts[2].time", "emitters[0].path[3]"). Messages
 // name the field the same way ("'restitution' must be in [0, 1], got 1.5"), so the scene
 // loader shows them unchanged beside the file:line:col it finds for the path.
+//
+// A collider's fields are checked by their schema's FieldRule (gust/colliders.h), walked
+// generically: a grid's rows and elements extend the path as "heights[3]" and "heights[3][2]".
 #pragma once
 
 #include <cstddef>
@@ -39,6 +42,12 @@ inline constexpr Bound kPositive{0.0, std::numeric_limits<double>::infinity(), t
 inline constexpr Bound kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
 inline constexpr Bound kUnitInterval{0.0, 1.0, false, false};
 
+/// The most samples a heightfield may have along each side: a heightfield holds at most
+/// 4096 x 4096 heights (128 MiB of doubles), so no description makes a collider's storage, or a
+/// step's search of its cells, unbounded. validate() enforces it, and the scene loader copies no
+/// grid larger.
+inline constexpr std::size_t kMaxHeightfieldSide = 4096;
+
 /// The shortest decimal text that reads back as `value`; "nan", "inf", "-inf".
 std::string format_number(double value);
 
@@ -48,6 +57,11 @@ void check_particle(const ParticleDesc& particle, const std::string& path,
                     std::vector<DescError>& out);
 void check_force(const ForceDesc& force, const std::string& path, std::vector<DescError>& out);
 void check_plane(const PlaneDesc& plane, const std::string& path, std::vector<DescError>& out);
+/// Every field of the collider by its schema's rule: numbers finite, then Positive, NonNegative,
+/// UnitInterval, AllPositive (each component) and Grid (at least 2 x 2 and at most
+/// kMaxHeightfieldSide a side, rows of equal length).
+void check_collider(const ColliderDesc& collider, const std::string& path,
+                    std::vector<DescError>& out);
 /// `emitter_count`: how many emitters the world has with this one, so that parent <
 /// emitter_count.
 void check_emitter(const EmitterDesc& emitter, std::size_t emitter_count, const std::string& path,

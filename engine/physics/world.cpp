@@ -15,6 +15,7 @@
 #include "engine/core/hash.h"
 #include "engine/physics/emitter.h"
 #include "engine/physics/validate_rules.h"
+#include "engine/physics/world_checks.h"
 #include "engine/physics/world_impl.h"
 
 namespace gust {
@@ -76,11 +77,8 @@ void check_step_invariants(const ParticleStore<T>& s, const detail::IdMap& ids,
 }
 #endif
 
-/// Throws std::invalid_argument for a run-time description that breaks a rule.
-void throw_if(const std::vector<DescError>& errors) {
-    if (!errors.empty())
-        throw std::invalid_argument(format_errors(errors));
-}
+using detail::check_velocity;  // engine/physics/world_checks.h, shared with world_colliders.cpp
+using detail::throw_if;
 
 /// The index of an id in a vector of ids, or throws std::out_of_range.
 std::size_t index_of(const std::vector<std::uint32_t>& ids, std::uint32_t id, const char* what) {
@@ -88,12 +86,6 @@ std::size_t index_of(const std::vector<std::uint32_t>& ids, std::uint32_t id, co
     if (it == ids.end())
         throw std::out_of_range(std::string("no ") + what + " with id " + std::to_string(id));
     return std::size_t(it - ids.begin());
-}
-
-/// A plane's velocity: finite (the one run-time value that no description holds).
-void check_velocity(const Vec3d& v, const std::string& path, std::vector<DescError>& out) {
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-        out.push_back({path, "'velocity' must be finite"});
 }
 
 bool any_charge(const WorldDesc& d, const SpawnedTraits& spawned) {
@@ -126,6 +118,8 @@ World<T>::World(const WorldDesc& desc) : settings_(desc.settings), impl_(std::ma
         im.force_ids.push_back(im.next_force_id++);
     for (std::size_t k = 0; k < desc.planes.size(); ++k)
         im.plane_state.push_back({im.next_plane_id++, {}, 0});
+    for (const ColliderDesc& c : desc.colliders)
+        im.collider_state.push_back({im.next_collider_id[c.index()]++, {}, 0});
     for (const EmitterDesc& e : desc.emitters)
         im.emitter_state.push_back(detail::new_emitter_state(e));
 
@@ -198,8 +192,9 @@ void World<T>::compile() {
     fs.magnetic = cast<T>(plan_.magnetic_field);
     im.terms = {plan_.gravity, plan_.drag, plan_.magnetic, plan_.fields || plan_.attractors};
 
-    im.tolerances = {T(settings_.contact_distance), T(settings_.contact_speed)};
+    im.walls.tol = {T(settings_.contact_distance), T(settings_.contact_speed)};
     place_planes();
+    place_colliders();
 
     for (std::size_t e = 0; e < desc.emitters.size(); ++e) {
         im.emitter_state[e].bursts = desc.emitters[e].bursts;
@@ -241,12 +236,12 @@ void World<T>::compile() {
         grow_all<T>(3 * cap,
                     {&im.cg_r, &im.cg_z, &im.cg_p, &im.cg_q, &im.cg_x, &im.cg_b, &im.cg_diag});
         grow_all<T>(cap, {&im.cg_damping});
-        if (plan_.planes)
-            grow_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
+        if (plan_.planes || plan_.colliders)
+            grow_all<T>(6 * cap, {&im.start});
     } else if (plan_.springs) {
         grow_all<T>(cap, {&im.sx, &im.sy, &im.sz, &im.hx, &im.hy, &im.hz});
-        if (plan_.planes)
-            grow_all<T>(cap, {&im.px0, &im.py0, &im.pz0, &im.pvx0, &im.pvy0, &im.pvz0});
+        if (plan_.planes || plan_.colliders)
+            grow_all<T>(6 * cap, {&im.start});
     }
     // The forces, springs or scheme may have changed: a_n is recomputed before the next kick.
     im.accel_valid = 0;
@@ -307,10 +302,10 @@ void World<T>::compile_springs() {
 template <typename T>
 void World<T>::place_planes() {
     Impl& im = *impl_;
-    im.planes.clear();
+    im.walls.planes.clear();
     for (std::size_t k = 0; k < im.desc.planes.size(); ++k) {
         const PlaneDesc& p = im.desc.planes[k];
-        const detail::MovingPlane& m = im.plane_state[k];
+        const detail::Motion& m = im.plane_state[k];
         const Vec3d n = normalized(p.normal);
         // Where it is now: from the point where it was set, at its velocity since (in double,
         // from the step count, so that a moving wall does not drift by a rounding a step).
@@ -319,8 +314,21 @@ void World<T>::place_planes() {
         T speed = T(dot(m.velocity, n));
         if (speed == T(0))
             speed = T(0);  // +0: a static wall's distances keep their bits
-        im.planes.push_back(
+        im.walls.planes.push_back(
             {cast<T>(point), cast<T>(n), T(p.restitution), T(p.friction), speed, m.id});
+    }
+}
+
+template <typename T>
+void World<T>::place_colliders() {
+    Impl& im = *impl_;
+    im.walls.colliders.clear();
+    for (std::size_t k = 0; k < im.desc.colliders.size(); ++k) {
+        const detail::Motion& m = im.collider_state[k];
+        // Where it is now, as for planes: from where it was set, in double, from the step count.
+        const double moved = double(steps_ - m.since) * settings_.dt;
+        const Vec3d offset = m.velocity == Vec3d{} ? Vec3d{} : moved * m.velocity;
+        im.walls.colliders.add(im.desc.colliders[k], {offset, m.velocity, m.id});
     }
 }
 
@@ -335,8 +343,12 @@ StepStatus World<T>::step() {
     im.events.clear();
     im.fresh_finite = true;
     if (std::any_of(im.plane_state.begin(), im.plane_state.end(),
-                    [](const detail::MovingPlane& m) { return m.velocity != Vec3d{}; })) {
+                    [](const detail::Motion& m) { return m.velocity != Vec3d{}; })) {
         place_planes();
+    }
+    if (std::any_of(im.collider_state.begin(), im.collider_state.end(),
+                    [](const detail::Motion& m) { return m.velocity != Vec3d{}; })) {
+        place_colliders();
     }
     kill_pending();
     const bool checked = integrate();
@@ -409,7 +421,7 @@ bool World<T>::integrate() {
     const double t = time();
     // One impact log per range of the kernel's split, each into a buffer of its own; merged
     // in range order they list the impacts by slot, whatever the thread count.
-    const bool impacts = im.record.impact && !im.planes.empty();
+    const bool impacts = im.record.impact && im.walls.any();
     for (std::size_t p = 0; p < im.logs.size(); ++p) {
         im.part_events[p].clear();
         im.logs[p] = {&im.part_events[p],
@@ -462,9 +474,7 @@ void World<T>::remove(std::size_t slot) {
         if (!a.empty())
             a[slot] = a[last];
     };
-    move(s.x), move(s.y), move(s.z), move(s.vx), move(s.vy), move(s.vz);
-    move(s.fx), move(s.fy), move(s.fz), move(s.inv_mass), move(s.mass), move(s.id);
-    move(s.charge), move(s.age), move(s.lifetime), move(s.born), move(s.emitter);
+    s.for_each_array(move);
     im.id_map.set(s.id[slot], std::uint32_t(slot));
     // A particle without a cached acceleration moved into a slot that has one.
     if (last >= im.accel_valid && slot < im.accel_valid)
@@ -768,7 +778,7 @@ template <typename T>
 std::size_t World<T>::plane_index(PlaneId id) const {
     const auto& planes = impl_->plane_state;
     const auto it = std::find_if(planes.begin(), planes.end(),
-                                 [&](const detail::MovingPlane& m) { return m.id == id.value; });
+                                 [&](const detail::Motion& m) { return m.id == id.value; });
     if (it == planes.end())
         throw std::out_of_range("no plane with id " + std::to_string(id.value));
     return std::size_t(it - planes.begin());

@@ -49,8 +49,8 @@ bool advance_fresh(typename World<T>::Impl& im, ParticleStore<T>& s, std::size_t
             const Vec3<T> fp = position_force<G, F>(fs, x1, m);
             Vec3<T> v1 = implicit_half_kick<D, M, F>(half, inv_m, c, q, fs.magnetic,
                                                      v_half + (half * inv_m) * fp);
-            if (!im.planes.empty()) {
-                collide<T>(im.planes, im.tolerances, r, x, v, x1, v1, tb,
+            if (im.walls.any()) {
+                collide<T>(im.walls, r, x, v, x1, v1, tb,
                            [&](T at, const Vec3<T>& xc, const Vec3<T>& vb, const Vec3<T>& va,
                                const Plane<T>& p) {
                                if (log != nullptr)
@@ -150,7 +150,7 @@ bool World<T>::give_birth(std::uint32_t emitter, const Emission& em, double t) {
         im.events.push_back(e);
     }
     detail::ImpactLog<T> log{&im.events, s.id.data(), s.emitter.data(), steps_ + 1, t0, t1};
-    const bool impacts = im.record.impact && !im.planes.empty();
+    const bool impacts = im.record.impact && im.walls.any();
     im.fresh_finite &=
         detail::advance_fresh<T>(im, s, i, T(t1 - t), T(t - t0), impacts ? &log : nullptr);
     return true;

@@ -66,6 +66,7 @@ struct Arrays {
     void set_pos(std::size_t i, const Vec3<T>& p) const { x[i] = p.x, y[i] = p.y, z[i] = p.z; }
     void set_vel(std::size_t i, const Vec3<T>& v) const { vx[i] = v.x, vy[i] = v.y, vz[i] = v.z; }
     void set_force(std::size_t i, const Vec3<T>& f) const { fx[i] = f.x, fy[i] = f.y, fz[i] = f.z; }
+    StateView<T> state() const { return {{x, y, z, vx, vy, vz}}; }
 };
 
 template <typename T, bool Uniform>
@@ -99,29 +100,11 @@ Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
 /// Its impacts go to the log of range `part` when the step records them.
 template <typename T, bool U, typename OnChange>
 void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::size_t begin,
-           std::size_t end, const StartState<T>& s0, OnChange&& on_change, unsigned part) {
+           std::size_t end, const StateView<const T>& s0, OnChange&& on_change, unsigned part) {
     collide_range<T>(
-        im.planes, im.tolerances, h, StateRef<T>{a.x, a.y, a.z, a.vx, a.vy, a.vz}, begin, end, s0,
-        [&](std::size_t i) { return a.pinned(i); }, on_change,
-        im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
+        im.walls, h, a.state(), begin, end, s0, [&](std::size_t i) { return a.pinned(i); },
+        on_change, im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
 }
-
-/// A block-local copy of the step-start state.
-template <typename T>
-struct BlockStart {
-    std::array<T, kBlock> x, y, z, vx, vy, vz;
-    template <bool U>
-    void save(const Arrays<T, U>& a, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const std::size_t k = i - begin;
-            x[k] = a.x[i], y[k] = a.y[i], z[k] = a.z[i];
-            vx[k] = a.vx[i], vy[k] = a.vy[i], vz[k] = a.vz[i];
-        }
-    }
-    StartState<T> view() const {
-        return {x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data()};
-    }
-};
 
 /// special_bits (world_impl.h) of a particle's state.
 template <typename T>
@@ -155,7 +138,7 @@ ThreadPool* pool_for(const typename World<T>::Impl& im, std::size_t n) {
 template <typename T, bool U, typename Update, typename OnWall>
 bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& arrays, std::size_t n,
                     T h, const Update& update, const OnWall& on_wall) {
-    const bool walls_on = !im.planes.empty();
+    const bool walls_on = im.walls.any();
     std::atomic<bool> finite{true};
     auto pass = [&]<bool Check>() {
         parallel_ranges(
@@ -168,11 +151,11 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     if constexpr (Check)
                         bad_after_wall |= special(a.pos(i), a.vel(i));
                 };
-                BlockStart<T> start;
+                BlockState<T, kBlock> start;
                 for (std::size_t begin = first; begin < last; begin += kBlock) {
                     const std::size_t end = std::min(last, begin + kBlock);
                     if (walls_on)
-                        start.save(a, begin, end);
+                        copy_state<T>(a.state(), begin, end, start.view(), 0);
                     // The arrays never alias: lets GCC vectorise despite the struct of pointers.
                     GUST_IVDEP
                     for (std::size_t i = begin; i < end; ++i) {
@@ -436,24 +419,18 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
 
 template <typename T>
 void save_start(typename World<T>::Impl& im, const Arrays<T, false>& a, std::size_t n) {
-    for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
-        std::copy(a.x + b, a.x + e, im.px0.data() + b);
-        std::copy(a.y + b, a.y + e, im.py0.data() + b);
-        std::copy(a.z + b, a.z + e, im.pz0.data() + b);
-        std::copy(a.vx + b, a.vx + e, im.pvx0.data() + b);
-        std::copy(a.vy + b, a.vy + e, im.pvy0.data() + b);
-        std::copy(a.vz + b, a.vz + e, im.pvz0.data() + b);
-    });
+    const StateView<T> start = start_view<T>(im);
+    for_ranges<T>(im, n,
+                  [&](std::size_t b, std::size_t e) { copy_state<T>(a.state(), b, e, start, b); });
 }
 
 /// Walls of the multi-pass kernels, from the whole step-start state saved by save_start.
 template <typename T, typename OnChange>
 void walls_after_passes(typename World<T>::Impl& im, const Arrays<T, false>& a, std::size_t n, T h,
                         OnChange&& on_change) {
+    const StateView<T> start = start_view<T>(im);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e, unsigned part) {
-        const StartState<T> s0{im.px0.data() + b,  im.py0.data() + b,  im.pz0.data() + b,
-                               im.pvx0.data() + b, im.pvy0.data() + b, im.pvz0.data() + b};
-        walls<T>(im, a, h, b, e, s0, on_change, part);
+        walls<T>(im, a, h, b, e, start.from(b), on_change, part);
     });
 }
 
@@ -463,7 +440,7 @@ void symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, 
     const std::size_t n = s.count;
     const ForceView<T> fs = im.forces.view();
     spring_forces<T>(im, s, a.vx, a.vy, a.vz);
-    if (!im.planes.empty())
+    if (im.walls.any())
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
         GUST_IVDEP
@@ -477,7 +454,7 @@ void symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, 
             a.set_pos(i, x + h * v1);
         }
     });
-    if (!im.planes.empty())
+    if (im.walls.any())
         walls_after_passes(im, a, n, h, kNoRefresh);
 }
 
@@ -490,7 +467,7 @@ void verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const std::size_t n = s.count;
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
-    if (!im.planes.empty())
+    if (im.walls.any())
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
         GUST_IVDEP
@@ -527,7 +504,7 @@ void verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             a.set_force(i, acc);
         }
     });
-    if (!im.planes.empty()) {
+    if (im.walls.any()) {
         walls_after_passes(im, a, n, h, [&](std::size_t i) {
             const T q = M ? a.charge[i] : T(0);
             const Vec3<T> f =
@@ -546,7 +523,7 @@ void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
     const BorisKicks<T, D, M, F, false> kick{a, fs, h, half_h};
-    if (!im.planes.empty())
+    if (im.walls.any())
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
         GUST_IVDEP
@@ -581,7 +558,7 @@ void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             a.set_pos(i, a.pos(i) + half_h * v1);
         }
     });
-    if (!im.planes.empty())
+    if (im.walls.any())
         walls_after_passes(im, a, n, h, kNoRefresh);
 }
 

@@ -40,37 +40,6 @@ using Impl = typename World<T>::Impl;
 /// Particles a block of the wall stage (step_independent), as in the fused kernels.
 constexpr std::size_t kBlock = 128;
 
-/// Six arrays of n: positions x, y, z and velocities vx, vy, vz (the blocks of a 6n-vector, or
-/// the store's arrays).
-template <typename T>
-struct StateArrays {
-    T* a[6];
-
-    Vec3<T> pos(std::size_t i) const { return {a[0][i], a[1][i], a[2][i]}; }
-    Vec3<T> vel(std::size_t i) const { return {a[3][i], a[4][i], a[5][i]}; }
-    void set(std::size_t i, const Vec3<T>& x, const Vec3<T>& v) const {
-        a[0][i] = x.x, a[1][i] = x.y, a[2][i] = x.z;
-        a[3][i] = v.x, a[4][i] = v.y, a[5][i] = v.z;
-    }
-};
-
-template <typename T>
-StateArrays<T> store_arrays(ParticleStore<T>& s) {
-    return {{s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data()}};
-}
-
-template <typename T>
-StateRef<T> state_ref(const StateArrays<T>& s) {
-    return {s.a[0], s.a[1], s.a[2], s.a[3], s.a[4], s.a[5]};
-}
-
-/// The blocks of a 6n-vector of scratch.
-template <typename T>
-StateArrays<T> blocks(std::vector<T>& y, std::size_t n) {
-    T* p = y.data();
-    return {{p, p + n, p + 2 * n, p + 3 * n, p + 4 * n, p + 5 * n}};
-}
-
 /// The per-particle data every stage reads.
 template <typename T>
 struct Particle {
@@ -97,7 +66,7 @@ template <Integrator I, bool G, bool D, bool M, bool F, bool Walls, typename T>
 void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
     const std::size_t n = s.count;
     const ForceSet<T>& fs = im.forces;
-    const StateArrays<T> y = store_arrays(s);
+    const StateView<T> y = state_of(s);
     T* fx = s.fx.data();
     T* fy = s.fy.data();
     T* fz = s.fz.data();
@@ -110,7 +79,7 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
     const std::size_t block = Walls ? kBlock : n;
     for (std::size_t b = 0; b < n; b += block) {
         const std::size_t e = std::min(n, b + block);
-        [[maybe_unused]] T start[Walls ? 6 : 1][Walls ? kBlock : 1];  // x0, v0 of the block
+        [[maybe_unused]] BlockState<T, Walls ? kBlock : 1> start;  // x0, v0 of the block
         GUST_IVDEP
         for (std::size_t i = b; i < e; ++i) {
             const Particle<T> p{mass[i], inv_mass[i], M ? charge[i] : T(0)};
@@ -138,18 +107,14 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
                 x1 = x0 + sixth * (v0 + T(2) * v2 + T(2) * v3 + v4);
                 v1 = v0 + sixth * (a1 + T(2) * a2 + T(2) * a3 + a4);
             }
-            if constexpr (Walls) {
-                const std::size_t j = i - b;
-                start[0][j] = x0.x, start[1][j] = x0.y, start[2][j] = x0.z;
-                start[3][j] = v0.x, start[4][j] = v0.y, start[5][j] = v0.z;
-            }
+            if constexpr (Walls)
+                start.view().set(i - b, x0, v0);
             y.set(i, x1, v1);
             fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
         }
         if constexpr (Walls) {
             collide_range<T>(
-                im.planes, im.tolerances, h, state_ref(y), b, e,
-                StartState<T>{start[0], start[1], start[2], start[3], start[4], start[5]},
+                im.walls, h, y, b, e, start.view(),
                 [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {},
                 im.impact_logs);
         }
@@ -162,7 +127,7 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
 /// (it holds the last step's forces); the last one leaves each particle's force in f. The
 /// others store +0 there instead: the clearing the next stage needs, without a pass of its own.
 template <bool First, bool Last, bool G, bool D, bool M, bool F, typename T, typename Fn>
-void spring_stage(Impl<T>& im, ParticleStore<T>& s, const StateArrays<T>& st, Fn&& fn) {
+void spring_stage(Impl<T>& im, ParticleStore<T>& s, const StateView<T>& st, Fn&& fn) {
     const std::size_t n = s.count;
     const ForceSet<T>& fs = im.forces;
     T* fx = s.fx.data();
@@ -196,8 +161,8 @@ void spring_stage(Impl<T>& im, ParticleStore<T>& s, const StateArrays<T>& st, Fn
 template <Integrator I, bool G, bool D, bool M, bool F, bool Walls, typename T>
 void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
     const std::size_t n = s.count;
-    const StateArrays<T> y = store_arrays(s);
-    const StateArrays<T> yt = blocks(im.yt, n);
+    const StateView<T> y = state_of(s);
+    const StateView<T> yt = blocks(im.yt.data(), n);
     const T* inv_mass = s.inv_mass.data();
     const T half = h / T(2);
     // The last stage: y1 = y0 + c k element by element, into the store; with walls into im.yt
@@ -224,7 +189,7 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
             });
     } else {
         // sum holds k1, then k1 + 2 k2, then k1 + 2 k2 + 2 k3: the order of the weighted sum.
-        const StateArrays<T> sum = blocks(im.k1, n);
+        const StateView<T> sum = blocks(im.k1.data(), n);
         const T sixth = h / T(6);
         spring_stage<true, false, G, D, M, F>(
             im, s, y, [&](std::size_t i, const Vec3<T>& x0, const Vec3<T>& v0, const Vec3<T>& a1) {
@@ -250,9 +215,8 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
     if constexpr (Walls) {
         // y1 is in im.yt, y0 still in the store: the walls take it from y0, then y1 goes in.
         collide_range<T>(
-            im.planes, im.tolerances, h, state_ref(yt), 0, n,
-            StartState<T>{y.a[0], y.a[1], y.a[2], y.a[3], y.a[4], y.a[5]},
-            [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {}, im.impact_logs);
+            im.walls, h, yt, 0, n, y, [&](std::size_t i) { return inv_mass[i] == T(0); },
+            [](std::size_t) {}, im.impact_logs);
         for (int k = 0; k < 6; ++k)
             std::copy_n(yt.a[k], n, y.a[k]);
     }
@@ -261,7 +225,7 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
 /// One step of scheme I: the kernel for the scene's terms, springs and walls.
 template <Integrator I, typename T>
 void step_scheme(Impl<T>& im, ParticleStore<T>& s, T h) {
-    const bool walls = !im.planes.empty();
+    const bool walls = im.walls.any();
     const bool springs = im.springs.size() != 0;
     dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
         if (springs) {

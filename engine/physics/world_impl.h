@@ -5,15 +5,16 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <span>
 #include <type_traits>
 #include <vector>
 
 #include "engine/core/thread_pool.h"
+#include "engine/physics/collision.h"
 #include "engine/physics/force_set.h"
 #include "engine/physics/id_map.h"
-#include "engine/physics/plane_collision.h"
 #include "engine/physics/spring_set.h"
 #include "gust/world.h"
 
@@ -33,9 +34,9 @@ namespace gust {
 
 namespace detail {
 
-/// A plane of the live description as it moves: PlaneDesc::point is where it was at step
-/// `since`, and it moves at `velocity` from then on.
-struct MovingPlane {
+/// A plane or collider of the live description as it moves: its description's position is
+/// where it was at step `since`, and it moves at `velocity` from then on.
+struct Motion {
     std::uint32_t id = 0;
     Vec3d velocity;  // m/s (only the part along the normal matters)
     std::uint64_t since = 0;
@@ -80,7 +81,7 @@ struct ImpactLog {
         e.position = Vec3d(x);
         e.velocity = Vec3d(v_before);
         e.normal = Vec3d(p.normal);
-        e.collider = {ColliderRef::Kind::Plane, p.id};
+        e.collider = {p.kind, p.id};
         e.velocity_after = Vec3d(v_after);
         if (emitters != nullptr && emitters[slot] != 0)
             e.source = EmitterId{emitters[slot] - 1};
@@ -109,17 +110,18 @@ struct World<T>::Impl {
     detail::ForceSet<T> forces;
     detail::Terms terms;
     detail::SpringSet<T> springs;
-    std::vector<detail::Plane<T>> planes;
-    detail::ContactTolerances<T> tolerances;
+    detail::Walls<T> walls;  // the planes and colliders where they are, and the tolerances
 
     // --- The live description: what create() was given, with every run-time change ---------
-    WorldDesc desc;                        // settings, explicit particles, springs, and the rest
-    std::uint64_t origin = 0;              // fingerprint() of the description create() was given
-    std::vector<std::uint32_t> force_ids;  // ForceId of desc.forces[k]
-    std::vector<detail::MovingPlane> plane_state;     // of desc.planes[k]: id, velocity, when set
+    WorldDesc desc;                           // settings, explicit particles, springs, and the rest
+    std::uint64_t origin = 0;                 // fingerprint() of the description create() was given
+    std::vector<std::uint32_t> force_ids;     // ForceId of desc.forces[k]
+    std::vector<detail::Motion> plane_state;  // of desc.planes[k]: id, velocity, when set
+    std::vector<detail::Motion> collider_state;       // of desc.colliders[k]: id in its kind, ...
     std::vector<detail::EmitterState> emitter_state;  // of desc.emitters[e] (EmitterId e)
     std::uint32_t next_force_id = 0;
     std::uint32_t next_plane_id = 0;
+    std::array<std::uint32_t, kColliderKinds> next_collider_id{};  // by collider_kind_index
     SpawnedTraits spawned_traits;  // what World::spawn brought in that the description had not
 
     std::uint32_t next_id = 0;
@@ -156,7 +158,7 @@ struct World<T>::Impl {
     std::vector<T> k1, yt;      // generic integrators: 6 * capacity each (RK4's k sum, stage state)
     std::vector<T> sx, sy, sz;  // spring force of the fused kernels
     std::vector<T> hx, hy, hz;  // half-step velocities (Verlet with damped springs)
-    std::vector<T> px0, py0, pz0, pvx0, pvy0, pvz0;  // step-start state (multi-pass + walls)
+    std::vector<T> start;       // 6 * capacity: the step-start state (multi-pass + walls)
     std::vector<T> cg_r, cg_z, cg_p, cg_q, cg_x, cg_b, cg_diag;  // implicit Euler: 3 * capacity
     std::vector<T> cg_damping;                                   // implicit Euler: capacity
     std::vector<detail::SpringJacobian<T>> jacobians;            // implicit Euler: per spring
@@ -194,61 +196,103 @@ bool all_finite(const T* p, std::size_t n) {
     return none_special(acc);
 }
 
-/// Six SoA arrays of particle state: positions x, y, z and velocities vx, vy, vz.
+/// Six arrays of particle state, n elements each: positions x, y, z and velocities vx, vy, vz.
+/// The store's arrays (state_of), a block of scratch or the blocks of a 6n-vector (blocks): the
+/// one view of a state that every stage takes. StateView<const T> only reads.
 template <typename T>
-struct StateRef {
-    T* x;
-    T* y;
-    T* z;
-    T* vx;
-    T* vy;
-    T* vz;
-    Vec3<T> pos(std::size_t i) const { return {x[i], y[i], z[i]}; }
-    Vec3<T> vel(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+struct StateView {
+    using Scalar = std::remove_const_t<T>;
+    T* a[6];
+
+    Vec3<Scalar> pos(std::size_t i) const { return {a[0][i], a[1][i], a[2][i]}; }
+    Vec3<Scalar> vel(std::size_t i) const { return {a[3][i], a[4][i], a[5][i]}; }
+    void set(std::size_t i, const Vec3<Scalar>& x, const Vec3<Scalar>& v) const {
+        a[0][i] = x.x, a[1][i] = x.y, a[2][i] = x.z;
+        a[3][i] = v.x, a[4][i] = v.y, a[5][i] = v.z;
+    }
+    /// The same arrays from element k on.
+    StateView from(std::size_t k) const {
+        return {{a[0] + k, a[1] + k, a[2] + k, a[3] + k, a[4] + k, a[5] + k}};
+    }
+    operator StateView<const Scalar>() const { return {{a[0], a[1], a[2], a[3], a[4], a[5]}}; }
 };
 
-/// The same, read only: the step-start state of the wall stage.
 template <typename T>
-struct StartState {
-    const T* x;
-    const T* y;
-    const T* z;
-    const T* vx;
-    const T* vy;
-    const T* vz;
+StateView<T> state_of(ParticleStore<T>& s) {
+    return {{s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data()}};
+}
+
+/// Six consecutive blocks of n at p: a 6n-vector of scratch.
+template <typename T>
+StateView<T> blocks(T* p, std::size_t n) {
+    return {{p, p + n, p + 2 * n, p + 3 * n, p + 4 * n, p + 5 * n}};
+}
+
+/// Copies particles [b, e) of `from` into `to` from element `at` on: how every kernel keeps
+/// the step-start state that the wall stage sweeps from.
+template <typename T>
+void copy_state(const StateView<const T>& from, std::size_t b, std::size_t e,
+                const StateView<T>& to, std::size_t at) {
+    for (int k = 0; k < 6; ++k)
+        std::copy(from.a[k] + b, from.a[k] + e, to.a[k] + at);
+}
+
+/// The step-start state of a block of N particles, on the stack: the one-pass kernels' walls.
+template <typename T, std::size_t N>
+struct BlockState {
+    std::array<T, 6 * N> data;
+    StateView<T> view() { return blocks(data.data(), N); }
 };
 
 /// The wall stage of every integrator: the particles [begin, end) of `now` (their end-of-step
 /// state, indexed by slot) against their step-start state `s0` (indexed from begin), skipping
 /// those for which skip(i) holds (the pinned ones). collide() changes a particle only if, for
 /// some wall, it starts in contact (d(x0) below the contact distance) or ends behind it
-/// (d(x1) < 0, measured to where a moving wall is at the end); every other particle would come
-/// back unchanged. That test runs first, branch-free over sub-blocks, so it vectorises, and
-/// only the rare particle that passes it goes through collide(): the same bits as calling
-/// collide() on every particle. Each changed particle is passed to on_change(i), so a kernel
-/// can refresh its caches; its impacts go to `log` when there is one.
+/// (d(x1) < 0, measured to where a moving wall is at the end), or if a collider's may_touch()
+/// holds for its path; every other particle would come back unchanged. That test runs first,
+/// branch-free over sub-blocks for the planes, so it vectorises, and only the rare particle
+/// that passes it goes through collide(): the same bits as calling collide() on every
+/// particle. Each changed particle is passed to on_change(i), so a kernel can refresh its
+/// caches; its impacts go to `log` when there is one.
 template <typename T, typename Skip, typename OnChange>
-void collide_range(std::span<const Plane<T>> planes, const ContactTolerances<T>& tol, T h,
-                   const StateRef<T>& now, std::size_t begin, std::size_t end,
-                   const StartState<T>& s0, const Skip& skip, OnChange&& on_change,
-                   const ImpactLog<T>* log) {
+void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::size_t begin,
+                   std::size_t end, const StateView<const T>& s0, const Skip& skip,
+                   OnChange&& on_change, const ImpactLog<T>* log) {
     using Mask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
     constexpr std::size_t kSub = 128;
+    const ContactTolerances<T>& tol = walls.tol;
+    const bool shapes = !walls.colliders.only_faces();
     std::array<Mask, kSub> near;
     for (std::size_t first = begin; first < end; first += kSub) {
         const std::size_t len = std::min(kSub, end - first);
         const std::size_t at = first - begin;  // index of `first` in s0
         std::fill_n(near.begin(), len, Mask(0));
-        for (const Plane<T>& p : planes) {
+        walls.for_each_plane([&](const Plane<T>& p) {
             // d(x1) - speed h < 0 as d(x1) < speed h: the same test but where the subtraction
             // would flush a tiny difference to zero, where it only lets one more particle by.
             const T moved = p.speed * h;
             GUST_IVDEP
             for (std::size_t k = 0; k < len; ++k) {
                 const Vec3<T> x1 = now.pos(first + k);
-                const Vec3<T> x0{s0.x[at + k], s0.y[at + k], s0.z[at + k]};
+                const Vec3<T> x0 = s0.pos(at + k);
                 near[k] |= Mask(signed_distance(p, x1) < moved) |
                            Mask(signed_distance(p, x0) < contact_distance(p, x0, tol.distance));
+            }
+        });
+        if (shapes) {
+            for (std::size_t k = 0; k < len; ++k) {
+                if (near[k] != 0)
+                    continue;
+                const Vec3<T> x1 = now.pos(first + k);
+                const Vec3<T> x0 = s0.pos(at + k);
+                const Vec3<T> v0 = s0.vel(at + k);
+                // The parabola's sag |v1 - v0| h / 8, and the contact band with its rounding.
+                const T reach = (h / T(8)) * length(now.vel(first + k) - v0) + tol.distance +
+                                T(16) * std::numeric_limits<T>::epsilon() * (l1(x0) + l1(x1));
+                walls.for_each_shape([&](const auto& c, ShapeRef) {
+                    if (near[k] == 0 && may_touch(c, x0, x1 - h * c.velocity, reach))
+                        near[k] = 1;
+                });
             }
         }
         Mask any = 0;
@@ -263,20 +307,25 @@ void collide_range(std::span<const Plane<T>> planes, const ContactTolerances<T>&
             const std::size_t j = at + k;
             Vec3<T> x = now.pos(i);
             Vec3<T> v = now.vel(i);
-            const Vec3<T> x0{s0.x[j], s0.y[j], s0.z[j]};
-            const Vec3<T> v0{s0.vx[j], s0.vy[j], s0.vz[j]};
+            const Vec3<T> x0 = s0.pos(j);
+            const Vec3<T> v0 = s0.vel(j);
             const auto impact = [&](T t, const Vec3<T>& xc, const Vec3<T>& vb, const Vec3<T>& va,
                                     const Plane<T>& p) {
                 if (log != nullptr)
                     log->record(i, t, xc, vb, va, p);
             };
-            if (collide(planes, tol, h, x0, v0, x, v, T(0), impact)) {
-                now.x[i] = x.x, now.y[i] = x.y, now.z[i] = x.z;
-                now.vx[i] = v.x, now.vy[i] = v.y, now.vz[i] = v.z;
+            if (collide(walls, h, x0, v0, x, v, T(0), impact)) {
+                now.set(i, x, v);
                 on_change(i);
             }
         }
     }
+}
+
+/// The step-start state of the kernels that keep one for the whole store (Impl::start).
+template <typename T>
+StateView<T> start_view(typename World<T>::Impl& im) {
+    return blocks(im.start.data(), im.start.size() / 6);
 }
 
 /// Fused kernels (world_fused.cpp). Returns true when the kernel checked every particle's

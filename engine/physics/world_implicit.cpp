@@ -51,13 +51,8 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     const ForceSet<T>& fs = im.forces;
     const SpringSet<T>& springs = im.springs;
 
-    if (!im.planes.empty()) {
-        std::copy_n(s.x.data(), n, im.px0.data());
-        std::copy_n(s.y.data(), n, im.py0.data());
-        std::copy_n(s.z.data(), n, im.pz0.data());
-        std::copy_n(s.vx.data(), n, im.pvx0.data());
-        std::copy_n(s.vy.data(), n, im.pvy0.data());
-        std::copy_n(s.vz.data(), n, im.pvz0.data());
+    if (im.walls.any()) {
+        copy_state<T>(state_of(s), 0, n, start_view<T>(im), 0);
     }
 
     // f0 = f(x0, v0), into the force accumulators.
@@ -197,13 +192,9 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
         s.z[i] += h * v1.z;
     }
 
-    if (!im.planes.empty()) {
+    if (im.walls.any()) {
         collide_range<T>(
-            im.planes, im.tolerances, h,
-            StateRef<T>{s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data()},
-            0, n,
-            StartState<T>{im.px0.data(), im.py0.data(), im.pz0.data(), im.pvx0.data(),
-                          im.pvy0.data(), im.pvz0.data()},
+            im.walls, h, state_of(s), 0, n, start_view<T>(im),
             [&](std::size_t i) { return !free(i); }, [](std::size_t) {}, im.impact_logs);
     }
     im.accel_valid = 0;

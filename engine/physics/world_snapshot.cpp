@@ -1,12 +1,14 @@
 // Snapshots: World::save_state and load_state.
 //
 // A snapshot holds what a world created from the original description needs to continue bit
-// for bit: the live description as run-time changes left it (forces, planes with their
-// motion, emitters with their state), the pending kills and what spawns brought in, then the
+// for bit: the live description as run-time changes left it (forces, planes and colliders with
+// their motion, emitters with their state), the pending kills and what spawns brought in, then the
 // particle arrays. One function lists the fields (io), for writing and for reading alike, so
-// the two cannot drift apart. Reading parses and checks everything before it changes the
-// world: a short, long or foreign file leaves the world as it was.
+// the two cannot drift apart; a collider's fields are its schema's (gust/colliders.h), so a new
+// kind needs nothing here. Reading parses and checks everything before it changes the world: a
+// short, long or foreign file leaves the world as it was.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -21,7 +23,7 @@ namespace gust {
 namespace {
 
 constexpr std::uint32_t kSnapshotMagic = 0x54535547;  // "GUST"
-constexpr std::uint32_t kSnapshotVersion = 3;
+constexpr std::uint32_t kSnapshotVersion = 4;         // 4: colliders
 
 class Writer {
 public:
@@ -115,6 +117,11 @@ template <typename A>
 void io(A& a, PathKey& k) {
     io(a, k.time), io(a, k.position);
 }
+template <typename A, typename V, std::size_t N>
+void io(A& a, std::array<V, N>& v) {
+    for (V& item : v)
+        io(a, item);
+}
 template <typename A, typename V>
 void io(A& a, std::vector<V>& v) {
     a.size(v);
@@ -163,28 +170,38 @@ void io(A& a, AttractorDesc& f) {
     io(a, f.center), io(a, f.strength), io(a, f.softening);
 }
 
+/// A collider: the fields of its schema, in order.
+template <typename A, typename Desc>
+requires requires {
+    ColliderSchema<Desc>::fields;
+}
+void io(A& a, Desc& d) {
+    for_each_field(d, [&a](const auto&, auto& value) { io(a, value); });
+}
+
 /// The alternative with index `index`, default-constructed, or false past the last one.
-template <std::size_t I = 0>
-bool emplace_index(ForceDesc& f, std::size_t index) {
-    if constexpr (I < std::variant_size_v<ForceDesc>) {
+template <typename Variant, std::size_t I = 0>
+bool emplace_index(Variant& v, std::size_t index) {
+    if constexpr (I < std::variant_size_v<Variant>) {
         if (index == I) {
-            f.emplace<I>();
+            v.template emplace<I>();
             return true;
         }
-        return emplace_index<I + 1>(f, index);
+        return emplace_index<Variant, I + 1>(v, index);
     }
     return false;
 }
 
-template <typename A>
-void io(A& a, ForceDesc& f) {
-    std::uint32_t index = std::uint32_t(f.index());
+/// A variant (ForceDesc, ColliderDesc): the alternative's index, then the alternative.
+template <typename A, typename... Alt>
+void io(A& a, std::variant<Alt...>& v) {
+    std::uint32_t index = std::uint32_t(v.index());
     io(a, index);
-    if (A::kReading && !emplace_index(f, index)) {
+    if (A::kReading && !emplace_index(v, index)) {
         a.fail();
         return;
     }
-    std::visit([&](auto& alt) { io(a, alt); }, f);
+    std::visit([&](auto& alt) { io(a, alt); }, v);
 }
 
 template <typename A>
@@ -192,7 +209,7 @@ void io(A& a, PlaneDesc& p) {
     io(a, p.point), io(a, p.normal), io(a, p.restitution), io(a, p.friction);
 }
 template <typename A>
-void io(A& a, detail::MovingPlane& m) {
+void io(A& a, detail::Motion& m) {
     io(a, m.id), io(a, m.velocity), io(a, m.since);
 }
 template <typename A>
@@ -252,8 +269,11 @@ struct Header {
     std::vector<std::uint32_t> force_ids;
     std::uint32_t next_force_id = 0;
     std::vector<PlaneDesc> planes;
-    std::vector<detail::MovingPlane> plane_state;
+    std::vector<detail::Motion> plane_state;
     std::uint32_t next_plane_id = 0;
+    std::vector<ColliderDesc> colliders;
+    std::vector<detail::Motion> collider_state;
+    std::array<std::uint32_t, kColliderKinds> next_collider_id{};
     std::vector<EmitterDesc> emitters;
     std::vector<detail::EmitterState> emitter_state;
     std::vector<ParticleId> pending_kills;
@@ -274,8 +294,27 @@ void io(A& a, Header& h) {
     io(a, h.accel_valid), io(a, h.explicit_count);
     io(a, h.forces), io(a, h.force_ids), io(a, h.next_force_id);
     io(a, h.planes), io(a, h.plane_state), io(a, h.next_plane_id);
+    io(a, h.colliders), io(a, h.collider_state), io(a, h.next_collider_id);
     io(a, h.emitters), io(a, h.emitter_state), io(a, h.pending_kills), io(a, h.spawned);
     io(a, h.charge), io(a, h.age), io(a, h.emitter);
+}
+
+/// Whether the colliders' run-time state is one a world could have reached: each id below the
+/// next id of its kind and used once within it (or a later add_collider would give an id twice),
+/// each velocity finite (as the mutators require). collider_state is as long as colliders.
+bool colliders_consistent(const Header& h) {
+    std::vector<std::pair<std::size_t, std::uint32_t>> ids;  // (kind, id)
+    for (std::size_t k = 0; k < h.colliders.size(); ++k) {
+        const std::size_t kind = h.colliders[k].index();
+        const detail::Motion& m = h.collider_state[k];
+        if (m.id >= h.next_collider_id[kind] || !std::isfinite(m.velocity.x) ||
+            !std::isfinite(m.velocity.y) || !std::isfinite(m.velocity.z)) {
+            return false;
+        }
+        ids.emplace_back(kind, m.id);
+    }
+    std::sort(ids.begin(), ids.end());
+    return std::adjacent_find(ids.begin(), ids.end()) == ids.end();
 }
 
 /// The particle arrays of a store, in snapshot order, with whether each is present.
@@ -349,7 +388,7 @@ std::uint64_t detail::fingerprint(const WorldDesc& desc) {
     std::vector<std::uint8_t> bytes;
     Writer w(bytes);
     io(w, copy.settings), io(w, copy.particles), io(w, copy.springs), io(w, copy.forces);
-    io(w, copy.planes), io(w, copy.emitters);
+    io(w, copy.planes), io(w, copy.colliders), io(w, copy.emitters);
     Fnv1a h;
     h.add_bytes(bytes.data(), bytes.size());
     return h.value();
@@ -375,6 +414,9 @@ std::vector<std::uint8_t> World<T>::save_state() const {
     h.planes = im.desc.planes;
     h.plane_state = im.plane_state;
     h.next_plane_id = im.next_plane_id;
+    h.colliders = im.desc.colliders;
+    h.collider_state = im.collider_state;
+    h.next_collider_id = im.next_collider_id;
     h.emitters = im.desc.emitters;
     h.emitter_state = im.emitter_state;
     h.pending_kills = im.pending_kills;
@@ -404,7 +446,8 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     if (!r.ok() || h.scalar != sizeof(T) || h.origin != im.origin || h.count > h.capacity ||
         h.capacity > most_capacity || h.accel_valid > h.count ||
         h.explicit_count != im.explicit_count || h.force_ids.size() != h.forces.size() ||
-        h.plane_state.size() != h.planes.size() || h.emitter_state.size() != h.emitters.size()) {
+        h.plane_state.size() != h.planes.size() || h.collider_state.size() != h.colliders.size() ||
+        h.emitter_state.size() != h.emitters.size() || !colliders_consistent(h)) {
         return false;
     }
     // The run-time changes it carries keep the rules create() and the mutators keep.
@@ -413,6 +456,8 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
         detail::check_force(f, "forces", errors);
     for (const PlaneDesc& p : h.planes)
         detail::check_plane(p, "planes", errors);
+    for (const ColliderDesc& c : h.colliders)
+        detail::check_collider(c, "colliders", errors);
     for (const EmitterDesc& e : h.emitters)
         detail::check_emitter(e, h.emitters.size(), "emitters", errors);
     if (!errors.empty())
@@ -437,6 +482,9 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     im.desc.planes = std::move(h.planes);
     im.plane_state = std::move(h.plane_state);
     im.next_plane_id = h.next_plane_id;
+    im.desc.colliders = std::move(h.colliders);
+    im.collider_state = std::move(h.collider_state);
+    im.next_collider_id = h.next_collider_id;
     im.desc.emitters = std::move(h.emitters);
     im.emitter_state = std::move(h.emitter_state);
     im.pending_kills = std::move(h.pending_kills);

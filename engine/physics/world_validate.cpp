@@ -4,7 +4,9 @@
 // documented infinities, an emitter's `stop` and its lifetime), every value the kernels divide
 // by or normalise non-zero (masses, dt, plane normals, vortex axes, emitter directions, the
 // radii that soften a field), every index in range, every enumerator one of the declared ones,
-// and the emitter rules that keep the spawn loop and the path lookup finite. A description
+// the emitter rules that keep the spawn loop and the path lookup finite, and each collider's
+// fields by the rules its schema gives them (gust/colliders.h), a heightfield's grid bounded
+// by kMaxHeightfieldSide so that no description makes a collider's work unbounded. A description
 // that passes builds a World whose first step cannot read out of bounds or compute a NaN from
 // the description alone (a state can still blow up later: that is the Validate stage's job).
 //
@@ -12,11 +14,16 @@
 // a WorldDesc filled in code then reached World unchecked (a zero normal normalised to NaN, a
 // spring index read out of bounds). Solution 2, used here: the physics checks its own input
 // and names each field by a path; the loader maps the path back to file:line:col.
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <variant>
 
 #include "engine/physics/validate_rules.h"
 
@@ -192,6 +199,150 @@ void check_spring(const SpringDesc& s, const std::vector<ParticleDesc>& particle
     c.number("rest_length", s.rest_length);
 }
 
+// --- Colliders: each field by its schema's rule (gust/colliders.h) ---------------------------
+
+using Grid = std::vector<std::vector<double>>;
+
+/// The interval every number of a field with this rule must lie in (AllPositive: each
+/// component; Any and Grid: finite).
+constexpr Bound bound_of(FieldRule rule) {
+    switch (rule) {
+        case FieldRule::Positive:
+        case FieldRule::AllPositive:
+            return kPositive;
+        case FieldRule::NonNegative:
+            return kNonNegative;
+        case FieldRule::UnitInterval:
+            return kUnitInterval;
+        case FieldRule::Any:
+        case FieldRule::Grid:
+            break;
+    }
+    return kAnyNumber;
+}
+
+/// Whether check_field can keep `rule` on a value of type V: the rules of one number on double,
+/// the component-wise ones on vectors, Grid on grids, none on bool. A schema that gives a field
+/// a rule its type cannot keep (or a value type not handled below) does not compile, rather
+/// than having the rule ignored.
+template <typename V>
+constexpr bool rule_fits(FieldRule rule) {
+    if constexpr (std::is_same_v<V, double>) {
+        return rule == FieldRule::Any || rule == FieldRule::Positive ||
+               rule == FieldRule::NonNegative || rule == FieldRule::UnitInterval;
+    } else if constexpr (std::is_same_v<V, Vec3d> || std::is_same_v<V, std::array<double, 2>>) {
+        return rule == FieldRule::Any || rule == FieldRule::AllPositive;
+    } else if constexpr (std::is_same_v<V, Grid>) {
+        return rule == FieldRule::Any || rule == FieldRule::Grid;
+    } else if constexpr (std::is_same_v<V, bool>) {
+        return rule == FieldRule::Any;
+    } else {
+        return false;
+    }
+}
+
+template <typename Spec>
+struct FieldValue;
+template <typename Desc, typename Value>
+struct FieldValue<FieldSpec<Desc, Value>> {
+    using type = Value;
+};
+
+template <typename Desc>
+constexpr bool schema_rules_fit() {
+    return std::apply(
+        [](const auto&... spec) {
+            return (rule_fits<typename FieldValue<std::decay_t<decltype(spec)>>::type>(spec.rule) &&
+                    ...);
+        },
+        ColliderSchema<Desc>::fields);
+}
+
+static_assert(
+    []<std::size_t... I>(std::index_sequence<I...>) {
+        return (schema_rules_fit<std::variant_alternative_t<I, ColliderDesc>>() && ...);
+    }(std::make_index_sequence<kColliderKinds>{}),
+    "a collider schema gives a field a FieldRule that its value type cannot keep");
+
+void check_field(Checker& c, const std::string& key, FieldRule rule, double value) {
+    c.number(key, value, bound_of(rule));
+}
+void check_field(Checker&, const std::string&, FieldRule, bool) {}
+void check_field(Checker& c, const std::string& key, FieldRule rule, const Vec3d& value) {
+    c.vector(key, value, bound_of(rule));
+}
+void check_field(Checker& c, const std::string& key, FieldRule rule,
+                 const std::array<double, 2>& value) {
+    for (std::size_t i = 0; i < value.size(); ++i)
+        c.number(key + "[" + std::to_string(i) + "]", value[i], bound_of(rule));
+}
+
+/// With Grid: at least 2 rows and 2 columns, at most kMaxHeightfieldSide of each, every row as
+/// long as row 0; always: every element finite. A shape error names the grid ("heights") or the
+/// row ("heights[3]"), and only the first ragged row is reported; of the elements, the first
+/// that is not finite is named ("heights[3][2]") with the count of the others, so that a grid
+/// of NaNs is one error, not millions. `kind` is the collider's type, for the cap's message.
+void check_grid(Checker& c, const std::string& key, FieldRule rule, const Grid& grid,
+                std::string_view kind) {
+    auto row = [&key](std::size_t i) { return key + "[" + std::to_string(i) + "]"; };
+    const std::string side = std::to_string(kMaxHeightfieldSide);
+    const std::string cap =
+        ": a " + std::string(kind) + " has at most " + side + " x " + side + " samples";
+    if (rule == FieldRule::Grid) {
+        if (grid.size() > kMaxHeightfieldSide) {
+            c.error(key, "'" + key + "' must have at most " + side + " rows, got " +
+                             std::to_string(grid.size()) + cap);
+            return;
+        }
+        if (grid.size() < 2) {
+            c.error(key, "'" + key + "' needs at least 2 rows, got " + std::to_string(grid.size()));
+        }
+        if (!grid.empty()) {
+            const std::size_t columns = grid[0].size();
+            if (columns > kMaxHeightfieldSide) {
+                c.error(row(0), "'" + key + "' must have at most " + side + " columns, got " +
+                                    std::to_string(columns) + cap);
+                return;
+            }
+            if (columns < 2) {
+                c.error(row(0),
+                        "'" + key + "' needs at least 2 columns, got " + std::to_string(columns));
+            }
+            for (std::size_t r = 1; r < grid.size(); ++r) {
+                if (grid[r].size() != columns) {
+                    const std::size_t n = grid[r].size();
+                    c.error(row(r), "'" + key + "' row " + std::to_string(r) + " has " +
+                                        std::to_string(n) + (n == 1 ? " sample" : " samples") +
+                                        ", row 0 has " + std::to_string(columns) +
+                                        ": every row must have the same length");
+                    break;
+                }
+            }
+        }
+    }
+    std::size_t bad = 0;
+    std::string first;
+    double first_value = 0.0;
+    for (std::size_t r = 0; r < grid.size(); ++r) {
+        for (std::size_t j = 0; j < grid[r].size(); ++j) {
+            if (std::isfinite(grid[r][j]))
+                continue;
+            if (bad++ == 0) {
+                first = row(r) + "[" + std::to_string(j) + "]";
+                first_value = grid[r][j];
+            }
+        }
+    }
+    if (bad != 0) {
+        std::string message = "'" + first + "' must be finite, got " + format_number(first_value);
+        if (bad > 1) {
+            message += " (and " + std::to_string(bad - 1) + " more element" + (bad > 2 ? "s" : "") +
+                       " of '" + key + "')";
+        }
+        c.error(first, std::move(message));
+    }
+}
+
 }  // namespace
 
 void check_settings(const WorldSettings& s, std::size_t explicit_particles,
@@ -263,6 +414,23 @@ void check_plane(const PlaneDesc& p, const std::string& path, std::vector<DescEr
     c.direction("normal", p.normal);
     c.number("restitution", p.restitution, kUnitInterval);
     c.number("friction", p.friction, kNonNegative);
+}
+
+void check_collider(const ColliderDesc& collider, const std::string& path,
+                    std::vector<DescError>& out) {
+    Checker c(out, path);
+    std::visit(
+        [&c](const auto& desc) {
+            using Desc = std::decay_t<decltype(desc)>;
+            for_each_field(desc, [&c](const auto& spec, const auto& value) {
+                const std::string key(spec.key);
+                if constexpr (std::is_same_v<std::decay_t<decltype(value)>, Grid>)
+                    check_grid(c, key, spec.rule, value, ColliderSchema<Desc>::type);
+                else
+                    check_field(c, key, spec.rule, value);
+            });
+        },
+        collider);
 }
 
 void check_emitter(const EmitterDesc& e, std::size_t emitter_count, const std::string& path,
@@ -360,6 +528,8 @@ std::vector<DescError> validate(const WorldDesc& desc) {
         detail::check_force(desc.forces[i], item("forces", i), out);
     for (std::size_t i = 0; i < desc.planes.size(); ++i)
         detail::check_plane(desc.planes[i], item("planes", i), out);
+    for (std::size_t i = 0; i < desc.colliders.size(); ++i)
+        detail::check_collider(desc.colliders[i], item("colliders", i), out);
     for (std::size_t i = 0; i < desc.emitters.size(); ++i)
         detail::check_emitter(desc.emitters[i], desc.emitters.size(), item("emitters", i), out);
     return out;

@@ -5,6 +5,9 @@
 // useful (per-shape keys, keys of another force type, warnings) end up as special cases beside
 // it. Solution 2, used here: one function per table, each listing its keys once and reading
 // them with TableReader, whose reads check type and shape at the value's own location.
+// [[colliders]] is the exception that Solution 1 suits: its kinds differ only in their fields,
+// which their schemas list (gust/colliders.h) with no special case beside them, so one function
+// reads every kind from its schema and a new kind needs no code here.
 //
 // The values of the physics tables are not checked here: gust::validate checks the WorldDesc
 // (finite numbers, bounds, non-zero vectors, indices in range, ...) and each of its errors,
@@ -22,6 +25,11 @@
 #include <cstring>
 #include <numbers>
 #include <set>
+#include <span>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "engine/scene/closest_match.h"
 #include "engine/scene/stiff_spring_check.h"
@@ -37,8 +45,9 @@ using namespace std::string_view_literals;
 constexpr std::uint64_t kMaxU32 = 0xffffffffu;
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-constexpr std::array kTopLevelKeys = {"simulation"sv, "particles"sv, "springs"sv, "forces"sv,
-                                      "planes"sv,     "emitters"sv,  "camera"sv,  "render"sv};
+constexpr std::array kTopLevelKeys = {"simulation"sv, "particles"sv, "springs"sv,
+                                      "forces"sv,     "planes"sv,    "colliders"sv,
+                                      "emitters"sv,   "camera"sv,    "render"sv};
 constexpr std::array kSimulationKeys = {
     "dt"sv,          "integrator"sv,       "seed"sv,          "max_particles"sv,
     "duration"sv,    "contact_distance"sv, "contact_speed"sv, "cg_max_iterations"sv,
@@ -70,6 +79,25 @@ constexpr std::array kTornadoKeys = {"type"sv,        "center"sv,      "axis"sv,
                                      "tightness"sv,   "core_radius"sv, "coupling"sv, "lift"sv,
                                      "lift_radius"sv, "inflow"sv};
 constexpr std::array kAttractorKeys = {"type"sv, "center"sv, "strength"sv, "softening"sv};
+
+// Collider types, in the order of the ColliderDesc variant: each kind's schema names its type
+// and its keys (gust/colliders.h), so a new kind needs nothing here.
+template <std::size_t... I>
+constexpr auto collider_types(std::index_sequence<I...>) {
+    return std::array<std::string_view, sizeof...(I)>{
+        ColliderSchema<std::variant_alternative_t<I, ColliderDesc>>::type...};
+}
+constexpr auto kColliderTypes = collider_types(std::make_index_sequence<kColliderKinds>{});
+
+/// "type", then the keys of a collider kind's schema, in order.
+template <typename Desc>
+constexpr auto collider_keys() {
+    return std::apply(
+        [](const auto&... spec) {
+            return std::array<std::string_view, 1 + sizeof...(spec)>{"type"sv, spec.key...};
+        },
+        ColliderSchema<Desc>::fields);
+}
 
 // Emitter shapes, in the order of EmitterShape.
 constexpr std::array kShapeNames = {"point"sv, "sphere"sv, "sphere_surface"sv,
@@ -119,6 +147,8 @@ public:
             parse_force(*t);
         for (const toml::table* t : section_array(root, "planes"))
             parse_plane(*t);
+        for (const toml::table* t : section_array(root, "colliders"))
+            parse_collider(*t);
         for (const toml::table* t : section_array(root, "emitters"))
             parse_emitter(*t);
         if (const toml::table* t = section_table(root, "camera"))
@@ -342,17 +372,8 @@ private:
         TableSource& source = scene_.source.forces.emplace_back();
         // A placeholder keeps forces[i] and source.forces[i] parallel when the type is bad.
         ForceDesc& force = world().forces.emplace_back(GravityDesc{});
-        const toml::node* type_node = table.get("type");
         std::size_t type = 0;
-        bool known = false;
-        if (type_node == nullptr) {
-            sink_.error(location_of(table.source()),
-                        "missing required key 'type' in [[forces]] (valid types: " +
-                            quoted_list(kForceTypes) + ")");
-        } else {
-            known = read_force_type(table, type);
-        }
-        if (!known) {
+        if (!read_type(table, "[[forces]]", "force", kForceTypes, type)) {
             record_source(table, source);
             return;
         }
@@ -413,28 +434,38 @@ private:
         }
     }
 
-    bool read_force_type(const toml::table& table, std::size_t& type) {
-        const toml::node& node = *table.get("type");
-        const auto* text = node.as_string();
+    /// The `type` of a [[forces]] or [[colliders]] table (`section`), one of `types`: when it
+    /// is missing, not a string or unknown, a located error lists the valid ones (with a "did
+    /// you mean" hint for a near miss) and this returns false.
+    bool read_type(const toml::table& table, std::string_view section, std::string_view noun,
+                   std::span<const std::string_view> types, std::size_t& type) {
+        const toml::node* node = table.get("type");
+        if (node == nullptr) {
+            sink_.error(location_of(table.source()),
+                        "missing required key 'type' in " + std::string(section) +
+                            " (valid types: " + quoted_list(types) + ")");
+            return false;
+        }
+        const auto* text = node->as_string();
         if (text == nullptr) {
-            sink_.error(location_of(node.source()), "'type' must be a string, one of " +
-                                                        quoted_list(kForceTypes) + ", got " +
-                                                        describe_type(node));
+            sink_.error(location_of(node->source()), "'type' must be a string, one of " +
+                                                         quoted_list(types) + ", got " +
+                                                         describe_type(*node));
             return false;
         }
         const std::string_view name = text->get();
-        for (std::size_t i = 0; i < kForceTypes.size(); ++i) {
-            if (kForceTypes[i] == name) {
+        for (std::size_t i = 0; i < types.size(); ++i) {
+            if (types[i] == name) {
                 type = i;
                 return true;
             }
         }
-        std::string message = "unknown force type '" + std::string(name) + "'";
-        if (auto hint = closest_match(name, kForceTypes)) {
+        std::string message = "unknown " + std::string(noun) + " type '" + std::string(name) + "'";
+        if (auto hint = closest_match(name, types)) {
             message += "; did you mean '" + std::string(*hint) + "'?";
         }
-        sink_.error(location_of(node.source()),
-                    message + " (valid types: " + quoted_list(kForceTypes) + ")");
+        sink_.error(location_of(node->source()),
+                    message + " (valid types: " + quoted_list(types) + ")");
         return false;
     }
 
@@ -460,6 +491,58 @@ private:
             r.vec3("normal", p.normal);
         r.number("restitution", p.restitution);
         r.number("friction", p.friction);
+    }
+
+    // --- [[colliders]] ----------------------------------------------------------------------
+
+    /// Its `type` picks the kind; the kind's schema lists its keys, which of them are required,
+    /// and the type of each value, which picks the read. Values are validate()'s
+    /// (check_collider).
+    void parse_collider(const toml::table& table) {
+        const std::string path = item_path("colliders", world().colliders.size());
+        TableSource& source = scene_.source.colliders.emplace_back();
+        // A placeholder (a default sphere, which validates) keeps colliders[i] and
+        // source.colliders[i] parallel when the type is bad.
+        ColliderDesc& collider = world().colliders.emplace_back();
+        std::size_t type = 0;
+        if (!read_type(table, "[[colliders]]", "collider", kColliderTypes, type)) {
+            record_source(table, source);
+            return;
+        }
+        for_each_collider_kind([&]<typename Desc>() {
+            if (collider_kind_index<Desc>() == type)
+                collider = read_collider<Desc>(table, source, path);
+        });
+    }
+
+    template <typename Desc>
+    Desc read_collider(const toml::table& table, TableSource& source, const std::string& path) {
+        static constexpr auto kKeys = collider_keys<Desc>();
+        const std::string type(ColliderSchema<Desc>::type);
+        TableReader r =
+            physics_reader(table, "[[colliders]] of type '" + type + "'", kKeys, &source, path);
+        const std::string side = std::to_string(detail::kMaxHeightfieldSide);
+        const std::string limit = "a " + type + " has at most " + side + " x " + side + " samples";
+        Desc d;
+        for_each_field(d, [&](const auto& spec, auto& value) {
+            if (spec.required && !r.require(spec.key))
+                return;
+            if constexpr (std::is_same_v<std::decay_t<decltype(value)>, Grid>)
+                r.number_grid(spec.key, detail::kMaxHeightfieldSide, limit, value);
+            else
+                read_field(r, spec.key, value);
+        });
+        return d;
+    }
+
+    using Grid = std::vector<std::vector<double>>;
+    static void read_field(TableReader& r, std::string_view key, double& out) {
+        r.number(key, out);
+    }
+    static void read_field(TableReader& r, std::string_view key, bool& out) { r.boolean(key, out); }
+    static void read_field(TableReader& r, std::string_view key, Vec3d& out) { r.vec3(key, out); }
+    static void read_field(TableReader& r, std::string_view key, std::array<double, 2>& out) {
+        r.number_array(key, out);
     }
 
     // --- [[emitters]] -----------------------------------------------------------------------
@@ -673,12 +756,14 @@ private:
     // --- From validate()'s paths back to the file ------------------------------------------
 
     /// "emitters[0].bursts[2].time" -> section "emitters", item 0, key "bursts", element 2 (the
-    /// rest is not located more finely than its element).
+    /// rest is not located more finely than its element); "colliders[1].heights[3][2]" ->
+    /// section "colliders", item 1, key "heights", element 3, column 2.
     struct FieldPath {
         std::string section;
         std::optional<std::size_t> item;
         std::string key;
         std::optional<std::size_t> element;
+        std::optional<std::size_t> column;
     };
 
     static FieldPath split(std::string_view path) {
@@ -706,6 +791,8 @@ private:
             ++i;
             f.key = name();
             f.element = subscript();
+            if (f.element)
+                f.column = subscript();
         }
         return f;
     }
@@ -724,12 +811,13 @@ private:
             }
             table = &src.simulation;
         } else if (f.item) {
-            const std::vector<TableSource>* list = f.section == "particles"  ? &src.particles
-                                                   : f.section == "springs"  ? &src.springs
-                                                   : f.section == "forces"   ? &src.forces
-                                                   : f.section == "planes"   ? &src.planes
-                                                   : f.section == "emitters" ? &src.emitters
-                                                                             : nullptr;
+            const std::vector<TableSource>* list = f.section == "particles"   ? &src.particles
+                                                   : f.section == "springs"   ? &src.springs
+                                                   : f.section == "forces"    ? &src.forces
+                                                   : f.section == "planes"    ? &src.planes
+                                                   : f.section == "colliders" ? &src.colliders
+                                                   : f.section == "emitters"  ? &src.emitters
+                                                                              : nullptr;
             if (list != nullptr && *f.item < list->size())
                 table = &(*list)[*f.item];
         }
@@ -737,6 +825,8 @@ private:
             return Location{};
         if (f.key.empty())
             return table->table;
+        if (f.element && f.column)
+            return table->element(f.key, *f.element, *f.column);
         return f.element ? table->element(f.key, *f.element) : table->value(f.key);
     }
 

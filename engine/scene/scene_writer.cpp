@@ -1,8 +1,12 @@
 #include "gust/scene_writer.h"
 
+#include <array>
 #include <initializer_list>
 #include <numbers>
+#include <string_view>
+#include <type_traits>
 #include <variant>
+#include <vector>
 
 #include "engine/scene/toml_reader.h"
 
@@ -44,6 +48,32 @@ std::string range(const Range& r) {
     return list({number(r.min), number(r.max)});
 }
 
+// A collider field's value, by its type (the types of gust/colliders.h's schemas).
+std::string value(double v) {
+    return number(v);
+}
+std::string value(bool v) {
+    return v ? "true" : "false";
+}
+std::string value(const Vec3d& v) {
+    return vec(v);
+}
+std::string value(const std::array<double, 2>& v) {
+    return list({number(v[0]), number(v[1])});
+}
+/// A grid, one row a line: "[\n    [0.0, 1.0],\n    [1.0, 2.0],\n]".
+std::string value(const std::vector<std::vector<double>>& rows) {
+    std::string text(1, '[');
+    for (const std::vector<double>& row : rows) {
+        text.append("\n    [");
+        for (std::size_t j = 0; j < row.size(); ++j)
+            text.append(j > 0 ? ", " : "").append(number(row[j]));
+        text.append("],");
+    }
+    text.append(rows.empty() ? "]" : "\n]");
+    return text;
+}
+
 std::string quoted(std::string_view text) {
     std::string out(1, '"');
     out.append(text);
@@ -59,7 +89,7 @@ public:
         out_.append(header);
         out_.push_back('\n');
     }
-    void key(const char* name, const std::string& value) {
+    void key(std::string_view name, const std::string& value) {
         out_ += name;
         out_ += " = ";
         out_ += value;
@@ -152,6 +182,17 @@ std::string format_scene(const SceneDesc& scene) {
         w.key("normal", vec(p.normal));
         w.key("restitution", number(p.restitution));
         w.key("friction", number(p.friction));
+    }
+    // Every field of its kind's schema, as the loader reads them.
+    for (const ColliderDesc& collider : world.colliders) {
+        w.table("[[colliders]]");
+        std::visit(
+            [&w](const auto& c) {
+                w.key("type", quoted(ColliderSchema<std::decay_t<decltype(c)>>::type));
+                for_each_field(
+                    c, [&w](const auto& spec, const auto& v) { w.key(spec.key, value(v)); });
+            },
+            collider);
     }
     for (const EmitterDesc& e : world.emitters) {
         w.table("[[emitters]]");

@@ -20,4 +20,13 @@ Location TableSource::element(std::string_view name, std::size_t index) const {
     return index < elements.size() ? elements[index] : it->second.value;
 }
 
+Location TableSource::element(std::string_view name, std::size_t row, std::size_t column) const {
+    const auto it = keys.find(name);
+    if (it == keys.end() || row >= it->second.rows.size() ||
+        column >= it->second.rows[row].size()) {
+        return element(name, row);
+    }
+    return it->second.rows[row][column];
+}
+
 }  // namespace gust::scene

@@ -83,10 +83,25 @@ void record_source(const toml::table& table, TableSource& source) {
     source.table = location_of(table.source());
     for (auto&& [key, value] : table) {
         TableSource::Key& k = source.keys[std::string(key.str())];
-        k = TableSource::Key{location_of(key.source()), location_of(value.source()), {}};
-        if (const toml::array* array = value.as_array()) {
-            for (const toml::node& element : *array)
-                k.elements.push_back(location_of(element.source()));
+        k = TableSource::Key{location_of(key.source()), location_of(value.source()), {}, {}};
+        const toml::array* array = value.as_array();
+        if (array == nullptr)
+            continue;
+        for (const toml::node& element : *array)
+            k.elements.push_back(location_of(element.source()));
+        // An array of arrays (a heightfield's rows): each row's elements too, for paths such as
+        // "heights[3][2]". No more than the largest grid the physics accepts
+        // (kMaxHeightfieldSide a side): a larger one is an error anyway, located by its row.
+        if (std::none_of(array->begin(), array->end(),
+                         [](const toml::node& e) { return e.is_array(); })) {
+            continue;
+        }
+        k.rows.resize(std::min(array->size(), detail::kMaxHeightfieldSide));
+        for (std::size_t i = 0; i < k.rows.size(); ++i) {
+            const toml::array* row = array->get(i)->as_array();
+            const std::size_t n = row == nullptr ? 0 : row->size();
+            for (std::size_t j = 0; j < std::min(n, detail::kMaxHeightfieldSide); ++j)
+                k.rows[i].push_back(location_of(row->get(j)->source()));
         }
     }
 }
@@ -427,6 +442,80 @@ const toml::array* TableReader::table_array(std::string_view key) {
         }
     }
     return ok ? array : nullptr;
+}
+
+bool TableReader::number_array(std::string_view key, std::span<double> out, const Bound& bound) {
+    const toml::node* node = get(key);
+    if (node == nullptr)
+        return false;
+    const std::string name(key);
+    const auto* array = node->as_array();
+    if (array == nullptr || array->size() != out.size()) {
+        fail(key, location_of(node->source()),
+             "'" + name + "' must be an array of " + std::to_string(out.size()) + " numbers, got " +
+                 (array == nullptr ? describe_type(*node)
+                                   : std::to_string(array->size()) +
+                                         (array->size() == 1 ? " element" : " elements")));
+        return false;
+    }
+    std::vector<double> values(out.size(), 0.0);
+    bool ok = true;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const std::string what = name + "[" + std::to_string(i) + "]";
+        const toml::node& element = *array->get(i);
+        ok = read_number_node(key, element, what, values[i]) &&
+             check_bound(key, location_of(element.source()), what, values[i], bound) && ok;
+    }
+    if (!ok)
+        return false;
+    std::copy(values.begin(), values.end(), out.begin());
+    return true;
+}
+
+bool TableReader::number_grid(std::string_view key, std::size_t max_side, std::string_view limit,
+                              std::vector<std::vector<double>>& out) {
+    const toml::node* node = get(key);
+    if (node == nullptr)
+        return false;
+    const std::string name(key);
+    const auto* array = node->as_array();
+    if (array == nullptr) {
+        fail(key, location_of(node->source()),
+             "'" + name + "' must be an array of arrays of numbers, got " + describe_type(*node));
+        return false;
+    }
+    if (array->size() > max_side) {
+        fail(key, location_of(node->source()),
+             "'" + name + "' must have at most " + std::to_string(max_side) + " rows, got " +
+                 std::to_string(array->size()) + ": " + std::string(limit));
+        return false;
+    }
+    std::vector<std::vector<double>> rows(array->size());
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        const toml::node& row_node = *array->get(r);
+        const std::string row_name = name + "[" + std::to_string(r) + "]";
+        const auto* row = row_node.as_array();
+        if (row == nullptr) {
+            fail(key, location_of(row_node.source()),
+                 "'" + row_name + "' must be an array of numbers, got " + describe_type(row_node));
+            return false;
+        }
+        if (row->size() > max_side) {
+            fail(key, location_of(row_node.source()),
+                 "'" + row_name + "' must have at most " + std::to_string(max_side) +
+                     " numbers, got " + std::to_string(row->size()) + ": " + std::string(limit));
+            return false;
+        }
+        rows[r].resize(row->size());
+        for (std::size_t i = 0; i < row->size(); ++i) {
+            const std::string what = row_name + "[" + std::to_string(i) + "]";
+            const toml::node& element = *row->get(i);
+            if (!read_number_node(key, element, what, rows[r][i]))
+                return false;
+        }
+    }
+    out = std::move(rows);
+    return true;
 }
 
 bool TableReader::number_rows(std::string_view key, std::span<const Bound> columns,

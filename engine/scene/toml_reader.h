@@ -124,6 +124,14 @@ public:
     bool color(std::string_view key, Rgba& out);
     /// An array whose elements are all tables (also written as [[name.key]]).
     const toml::array* table_array(std::string_view key);
+    /// An array of exactly out.size() numbers ("[sx, sz]"), each in `bound`.
+    bool number_array(std::string_view key, std::span<double> out, const Bound& bound = kAnyNumber);
+    /// An array of arrays of numbers, rows of any length (their shape is gust::validate's), of
+    /// at most `max_side` rows of at most `max_side` numbers: a larger grid is reported, with
+    /// `limit` saying why, before anything of it is copied. Only the first wrong row or number
+    /// is reported, so that a grid of millions of strings is one error.
+    bool number_grid(std::string_view key, std::size_t max_side, std::string_view limit,
+                     std::vector<std::vector<double>>& out);
     /// A non-empty array of arrays of `columns.size()` numbers each, column i in columns[i];
     /// `row_form` shows a row in messages ("[t, r, g, b, a]").
     bool number_rows(std::string_view key, std::span<const Bound> columns,

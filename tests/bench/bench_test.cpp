@@ -96,19 +96,18 @@ TEST_CASE("seconds_at_error interpolates log-log between the runs that bracket t
 
 TEST_CASE("every closed form agrees with a fine-step run of a high-order integrator", "[bench]") {
     const auto problems = make_accuracy_problems();
-    REQUIRE(problems.size() == 7);
+    REQUIRE(problems.size() == 9);
     struct Expect {
         const char* name;
         Integrator integrator;
         double fine_tolerance;  // error at dt = 1/1920 s
     };
-    const Expect table[] = {{"drag_projectile", Integrator::Rk4, 1e-10},
-                            {"damped_spring", Integrator::Rk4, 1e-10},
-                            {"undamped_spring", Integrator::Rk4, 1e-10},
-                            {"magnetic_helix", Integrator::Rk4, 1e-10},
-                            {"bounce", Integrator::Verlet, 1e-9},
-                            {"slide", Integrator::Verlet, 1e-9},
-                            {"swirl", Integrator::Rk4, 1e-10}};
+    const Expect table[] = {
+        {"drag_projectile", Integrator::Rk4, 1e-10}, {"damped_spring", Integrator::Rk4, 1e-10},
+        {"undamped_spring", Integrator::Rk4, 1e-10}, {"magnetic_helix", Integrator::Rk4, 1e-10},
+        {"bounce", Integrator::Verlet, 1e-9},        {"slide", Integrator::Verlet, 1e-9},
+        {"swirl", Integrator::Rk4, 1e-10},           {"sphere_drop", Integrator::Verlet, 1e-9},
+        {"capsule_drop", Integrator::Verlet, 1e-9}};
     for (const Expect& e : table) {
         INFO(e.name);
         const AccuracyProblem& p = problem(problems, e.name);
@@ -162,7 +161,8 @@ TEST_CASE("the accuracy smoke run writes the documented columns and RK4 is fourt
             {number(r.at("dt")), error, seconds});
     }
     CHECK(problems == std::set<std::string>{"drag_projectile", "damped_spring", "undamped_spring",
-                                            "magnetic_helix", "bounce", "slide", "swirl"});
+                                            "magnetic_helix", "bounce", "slide", "swirl",
+                                            "sphere_drop", "capsule_drop"});
     for (const char* m :
          {"euler", "symplectic_euler", "midpoint", "rk4", "verlet", "boris", "implicit_euler"}) {
         CHECK(methods.count(m) == 1);

@@ -1,6 +1,6 @@
 // The scene fuzz_snapshot loads its inputs into, and make_snapshot_corpus takes its seeds from:
 // small, with something in every part of a snapshot (explicit and emitted particles, springs,
-// forces, planes, a continuous emitter with bursts and a path, a death sub-emitter).
+// forces, planes, colliders, a continuous emitter with bursts and a path, a death sub-emitter).
 #pragma once
 
 #include <cstdlib>
@@ -59,6 +59,19 @@ friction = 0.2
 point = [2.0, 0.0, 0.0]
 normal = [-1.0, 0.0, 0.0]
 restitution = 0.9
+
+[[colliders]]
+type = "sphere"
+center = [0.6, 0.4, 0.0]
+radius = 0.2
+restitution = 0.7
+
+[[colliders]]
+type = "box"
+center = [0.0, 1.0, 0.0]
+half_extents = [3.0, 3.0, 3.0]
+rotation = [0.0, 10.0, 0.0]
+inside = true
 
 [[emitters]]
 shape = "cone"

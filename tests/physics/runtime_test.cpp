@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -575,4 +576,226 @@ TEST_CASE("a snapshot whose particles break the step's invariants is refused, th
     }
     REQUIRE(world.load_state(good));  // the bytes were right where the test put them
     run_ok(world, 10);
+}
+
+// --- Colliders at run time (the collisions themselves are tested where they are computed) -----
+
+namespace {
+
+HeightfieldDesc small_terrain(double bump = 0.25) {
+    return HeightfieldDesc{{-1.0, 0.0, -1.0}, {2.0, 2.0}, {{0.0, bump}, {bump, 0.0}}};
+}
+
+/// Colliders 0 sphere 0, 1 box 0, 2 sphere 1, 3 heightfield 0, with a particle far above them.
+WorldDesc with_colliders() {
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.particles.push_back(particle_at({0.0, 50.0, 0.0}));
+    d.colliders = {SphereDesc{{0.0, 1.0, 0.0}, 0.5}, BoxDesc{}, SphereDesc{{3.0, 1.0, 0.0}, 0.25},
+                   small_terrain()};
+    return d;
+}
+
+/// What a call throws as std::invalid_argument, or "no exception".
+template <typename Call>
+std::string invalid_argument_of(Call&& call) {
+    try {
+        call();
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "no exception";
+}
+
+template <typename Call>
+std::string out_of_range_of(Call&& call) {
+    try {
+        call();
+    } catch (const std::out_of_range& e) {
+        return e.what();
+    }
+    return "no exception";
+}
+
+}  // namespace
+
+TEST_CASE("collider ids count from 0 within each kind, whatever other kinds lie between",
+          "[runtime][colliders]") {
+    World<double> world = World<double>::create(with_colliders()).value();
+    // The description's: spheres 0 and 1, box 0, heightfield 0, no capsule.
+    CHECK(world.add_sphere(SphereDesc{}) == SphereId{2});
+    CHECK(world.add_capsule(CapsuleDesc{}) == CapsuleId{0});
+    CHECK(world.add_box(BoxDesc{}) == BoxId{1});
+    CHECK(world.add_capsule(CapsuleDesc{}, {1.0, 0.0, 0.0}) == CapsuleId{1});
+    CHECK(world.add_heightfield(small_terrain(0.5)) == HeightfieldId{1});
+    CHECK(world.add_collider(SphereDesc{}) == SphereId{3});
+    // [sphere 0, box 0, sphere 1, heightfield 0, sphere 2, capsule 0, box 1, capsule 1,
+    //  heightfield 1, sphere 3]: removing sphere 1 keeps every other id, and reuses none.
+    world.remove_sphere(SphereId{1});
+    CHECK(out_of_range_of([&] { world.remove_sphere(SphereId{1}); }) == "no sphere with id 1");
+    CHECK(out_of_range_of([&] { world.set_sphere(SphereId{1}, SphereDesc{}); }) ==
+          "no sphere with id 1");
+    CHECK(world.add_sphere(SphereDesc{}) == SphereId{4});
+    // Sphere 2 is now colliders[3]: its errors say so.
+    world.set_sphere(SphereId{2}, SphereDesc{{0.0, 3.0, 0.0}, 2.0}, {0.0, -1.0, 0.0});
+    CHECK_THAT(invalid_argument_of([&] {
+                   world.set_sphere(SphereId{2}, SphereDesc{{}, 0.0});
+               }),
+               Catch::StartsWith("colliders[3].radius: 'radius' must be > 0, got 0"));
+    CHECK_THAT(invalid_argument_of([&] {
+                   world.set_capsule(CapsuleId{1}, CapsuleDesc{{}, {}, -1.0});
+               }),
+               Catch::StartsWith("colliders[6].radius"));
+    // An id of one kind says nothing of another's.
+    CHECK(out_of_range_of([&] { world.remove_box(BoxId{2}); }) == "no box with id 2");
+    CHECK(out_of_range_of([&] { world.remove_capsule(CapsuleId{3}); }) == "no capsule with id 3");
+    CHECK(out_of_range_of([&] { world.remove_heightfield(HeightfieldId{2}); }) ==
+          "no heightfield with id 2");
+    world.remove_box(BoxId{1});
+    world.remove_heightfield(HeightfieldId{0});
+    world.remove_capsule(CapsuleId{0});
+    world.remove_collider(SphereId{0});
+    CHECK(out_of_range_of([&] { world.remove_collider(SphereId{0}); }) == "no sphere with id 0");
+    CHECK(world.add_box(BoxDesc{}) == BoxId{2});
+}
+
+TEST_CASE("a broken run-time collider throws naming the field, and changes nothing",
+          "[runtime][colliders][validate]") {
+    World<double> world = World<double>::create(with_colliders()).value();
+    const std::vector<std::uint8_t> before = world.save_state();
+    CHECK_THAT(invalid_argument_of([&] {
+                   world.add_sphere(SphereDesc{{}, -1.0});
+               }),
+               Catch::StartsWith("colliders[4].radius: 'radius' must be > 0, got -1"));
+    CHECK_THAT(invalid_argument_of([&] {
+                   world.add_box(BoxDesc{}, {0.0, NAN, 0.0});
+               }),
+               Catch::StartsWith("colliders[4].velocity: 'velocity' must be finite"));
+    CHECK_THAT(
+        invalid_argument_of([&] {
+            world.add_capsule(CapsuleDesc{{0.0, 0.0, INFINITY}, {}, 0.5, false, 2.0});
+        }),
+        Catch::StartsWith("colliders[4].a[2]") && Catch::Contains("colliders[4].restitution"));
+    CHECK_THAT(invalid_argument_of([&] {
+                   world.set_heightfield(HeightfieldId{0},
+                                         HeightfieldDesc{{}, {1.0, 1.0}, {{0.0, 0.0}, {0.0}}});
+               }),
+               Catch::StartsWith("colliders[3].heights[1]: 'heights' row 1 has 1 sample, row 0 has "
+                                 "2"));
+    CHECK_THAT(invalid_argument_of([&] {
+                   world.set_box(BoxId{0}, BoxDesc{{}, {1.0, 0.0, 1.0}});
+               }),
+               Catch::StartsWith("colliders[1].half_extents[1]"));
+    CHECK(world.save_state() == before);
+    // A refused add took no id.
+    CHECK(world.add_sphere(SphereDesc{}) == SphereId{2});
+    CHECK(world.add_box(BoxDesc{}) == BoxId{1});
+}
+
+TEMPLATE_TEST_CASE("a snapshot carries the colliders as run-time changes left them",
+                   "[runtime][colliders][snapshot]", float, double) {
+    const WorldDesc d = with_colliders();
+    World<TestType> a = World<TestType>::create(d).value();
+    run_ok(a, 3);
+    CHECK(a.add_sphere(SphereDesc{{0.0, -4.0, 0.0}, 1.0}) == SphereId{2});
+    CHECK(a.add_capsule(CapsuleDesc{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, 0.1}, {0.5, 0.0, 0.0}) ==
+          CapsuleId{0});
+    a.remove_sphere(SphereId{0});
+    a.set_heightfield(HeightfieldId{0}, small_terrain(-0.5), {0.0, 0.1, 0.0});
+    run_ok(a, 2);
+    const std::vector<std::uint8_t> snapshot = a.save_state();
+
+    World<TestType> b = World<TestType>::create(d).value();
+    REQUIRE(b.load_state(snapshot));
+    CHECK(b.save_state() == snapshot);  // every collider, motion and counter came back
+    CHECK(b.state_hash() == a.state_hash());
+    // The ids go on from the snapshot's, not from the description's.
+    CHECK(b.add_sphere(SphereDesc{}) == SphereId{3});
+    CHECK(b.add_capsule(CapsuleDesc{}) == CapsuleId{1});
+    CHECK(b.add_heightfield(small_terrain()) == HeightfieldId{1});
+    CHECK(out_of_range_of([&] { b.remove_sphere(SphereId{0}); }) == "no sphere with id 0");
+    b.remove_capsule(CapsuleId{0});  // added before the snapshot
+    b.remove_sphere(SphereId{2});
+
+    // A world whose description lacks a collider, or has one that differs in a field, was not
+    // created from the same description: it refuses the snapshot and stays as it was.
+    WorldDesc fewer = d;
+    fewer.colliders.pop_back();
+    World<TestType> c = World<TestType>::create(fewer).value();
+    const std::vector<std::uint8_t> kept = c.save_state();
+    CHECK_FALSE(c.load_state(snapshot));
+    CHECK(c.save_state() == kept);
+    WorldDesc other = d;
+    std::get<SphereDesc>(other.colliders[2]).radius = 0.3;
+    CHECK_FALSE(World<TestType>::create(other).value().load_state(snapshot));
+    WorldDesc none = d;
+    none.colliders.clear();
+    CHECK_FALSE(World<TestType>::create(none).value().load_state(snapshot));
+}
+
+TEST_CASE("a snapshot with a broken collider or collider state is refused, the world kept",
+          "[runtime][colliders][snapshot]") {
+    WorldDesc d;
+    d.settings.dt = 0.01;
+    d.particles.push_back(particle_at({0.0, 5.0, 0.0}));
+    World<double> world = World<double>::create(d).value();
+    REQUIRE(world.add_sphere(SphereDesc{{0.0, 1.0, 0.0}, 0.8125}, {0.0, 0.4375, 0.0}) ==
+            SphereId{0});
+    const std::vector<std::uint8_t> good = world.save_state();
+    const std::uint64_t hash = world.state_hash();
+    // Where a double is in the bytes (each value below is written once).
+    auto offset_of = [&](double value) {
+        std::size_t found = good.size();
+        for (std::size_t at = 0; at + sizeof value <= good.size(); ++at) {
+            if (std::memcmp(good.data() + at, &value, sizeof value) == 0) {
+                REQUIRE(found == good.size());
+                found = at;
+            }
+        }
+        REQUIRE(found < good.size());
+        return found;
+    };
+    const std::size_t radius = offset_of(0.8125);
+    // The sphere's Motion is {id u32, velocity 3 x f64, since u64}, then next_collider_id, one
+    // u32 a kind (sphere first).
+    const std::size_t vy = offset_of(0.4375);
+    const std::size_t id = vy - 8 - 4;
+    const std::size_t next_sphere = vy + 8 + 8 + 8;
+    auto put = [](std::vector<std::uint8_t>& bytes, std::size_t at, auto value) {
+        std::memcpy(bytes.data() + at, &value, sizeof value);
+    };
+    struct Case {
+        const char* what;
+        std::function<void(std::vector<std::uint8_t>&)> corrupt;
+    };
+    const std::vector<Case> cases = {
+        {"a negative radius", [&](auto& b) { put(b, radius, -1.0); }},
+        {"a radius that is not a number", [&](auto& b) { put(b, radius, std::nan("")); }},
+        {"a velocity that is not finite",
+         [&](auto& b) { put(b, vy, std::numeric_limits<double>::infinity()); }},
+        {"an id not yet handed out", [&](auto& b) { put(b, id, std::uint32_t(1)); }},
+        {"a next id the collider already has", [&](auto& b) { put(b, next_sphere, 0u); }},
+        {"more collider states than colliders",
+         [&](auto& b) {
+             // collider_state's length, then its one Motion of 36 bytes: make it two.
+             put(b, id - 8, std::uint64_t(2));
+             const std::vector<std::uint8_t> motion(b.begin() + std::ptrdiff_t(id),
+                                                    b.begin() + std::ptrdiff_t(id + 36));
+             b.insert(b.begin() + std::ptrdiff_t(id + 36), motion.begin(), motion.end());
+         }},
+    };
+    for (const Case& c : cases) {
+        INFO(c.what);
+        std::vector<std::uint8_t> bad = good;
+        c.corrupt(bad);
+        CHECK_FALSE(world.load_state(bad));
+        CHECK(world.state_hash() == hash);
+        CHECK(world.save_state() == good);
+    }
+    // The offsets were the right ones: a later next id loads, and the next sphere gets it.
+    std::vector<std::uint8_t> later = good;
+    put(later, next_sphere, 7u);
+    REQUIRE(world.load_state(later));
+    CHECK(world.add_sphere(SphereDesc{}) == SphereId{7});
+    world.remove_sphere(SphereId{0});
 }

@@ -7,7 +7,11 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "engine/physics/validate_rules.h"
@@ -23,7 +27,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// A description with one of everything, keeping every rule: the base each case breaks once.
 /// Forces: 0 gravity, 1 drag, 2 magnetic, 3 vortex, 4 tornado, 5 attractor. Emitters: 0 a
 /// continuous box with bursts and a path, 1 a death sub-emitter of 0, 2 an impact sub-emitter
-/// of any particle.
+/// of any particle. Colliders: 0 a sphere, 1 a box, 2 a capsule, 3 a 3 x 4 heightfield.
 WorldDesc every_item() {
     WorldDesc d;
     d.settings.max_particles = 1000;
@@ -34,6 +38,15 @@ WorldDesc every_item() {
     d.forces = {GravityDesc{}, DragDesc{0.1}, MagneticDesc{{0.0, 0.0, 0.5}},
                 VortexDesc{},  TornadoDesc{}, AttractorDesc{{0.0, 3.0, 0.0}, 2.0, 0.2}};
     d.planes = {PlaneDesc{}, PlaneDesc{{5.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 1.0, 0.3}};
+    d.colliders = {
+        SphereDesc{{0.0, 2.0, 0.0}, 0.5, false, 1.0, 0.0},  // restitution's bound is allowed
+        BoxDesc{{1.0, 0.0, 0.0}, {0.5, 0.25, 1.0}, {0.0, 45.0, -30.0}, true, 0.0, 0.4},
+        CapsuleDesc{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.2, false, 0.5, 0.1},  // a == b: a ball
+        HeightfieldDesc{{-2.0, -1.0, -2.0},
+                        {4.0, 3.0},
+                        {{0.0, 0.1, 0.2, 0.3}, {0.0, -0.5, 0.2, 0.0}, {1.0, 1.0, 1.0, 1.0}},
+                        0.2,
+                        0.6}};
 
     EmitterDesc box;
     box.shape = EmitterShape::Box;
@@ -205,6 +218,91 @@ const std::vector<Case>& cases() {
         {"friction >= 0", [](WorldDesc& d) { d.planes[1].friction = -0.3; }, "planes[1].friction"},
         {"friction finite", [](WorldDesc& d) { d.planes[0].friction = kInf; },
          "planes[0].friction"},
+        // colliders: each FieldRule on each value type
+        {"sphere radius > 0",
+         [](WorldDesc& d) { std::get<SphereDesc>(d.colliders[0]).radius = -1.0; },
+         "colliders[0].radius"},
+        {"sphere radius not NaN",
+         [](WorldDesc& d) { std::get<SphereDesc>(d.colliders[0]).radius = kNaN; },
+         "colliders[0].radius"},
+        {"sphere center finite",
+         [](WorldDesc& d) { std::get<SphereDesc>(d.colliders[0]).center.y = kInf; },
+         "colliders[0].center[1]"},
+        {"sphere restitution <= 1",
+         [](WorldDesc& d) { std::get<SphereDesc>(d.colliders[0]).restitution = 1.5; },
+         "colliders[0].restitution"},
+        {"box half_extents > 0 (zero)",
+         [](WorldDesc& d) { std::get<BoxDesc>(d.colliders[1]).half_extents.y = 0.0; },
+         "colliders[1].half_extents[1]"},
+        {"box half_extents > 0 (negative)",
+         [](WorldDesc& d) { std::get<BoxDesc>(d.colliders[1]).half_extents.z = -1.0; },
+         "colliders[1].half_extents[2]"},
+        {"box rotation finite",
+         [](WorldDesc& d) { std::get<BoxDesc>(d.colliders[1]).rotation.x = kNaN; },
+         "colliders[1].rotation[0]"},
+        {"box restitution >= 0",
+         [](WorldDesc& d) { std::get<BoxDesc>(d.colliders[1]).restitution = -0.1; },
+         "colliders[1].restitution"},
+        {"box friction >= 0",
+         [](WorldDesc& d) { std::get<BoxDesc>(d.colliders[1]).friction = -0.5; },
+         "colliders[1].friction"},
+        {"capsule end finite",
+         [](WorldDesc& d) { std::get<CapsuleDesc>(d.colliders[2]).b.z = -kInf; },
+         "colliders[2].b[2]"},
+        {"capsule radius > 0",
+         [](WorldDesc& d) { std::get<CapsuleDesc>(d.colliders[2]).radius = 0.0; },
+         "colliders[2].radius"},
+        {"capsule friction finite",
+         [](WorldDesc& d) { std::get<CapsuleDesc>(d.colliders[2]).friction = kInf; },
+         "colliders[2].friction"},
+        {"heightfield origin finite",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).origin.x = kNaN; },
+         "colliders[3].origin[0]"},
+        {"heightfield size > 0",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).size[1] = 0.0; },
+         "colliders[3].size[1]"},
+        {"heightfield size finite",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).size[0] = kInf; },
+         "colliders[3].size[0]"},
+        {"heightfield has at least 2 rows",
+         [](WorldDesc& d) {
+             std::get<HeightfieldDesc>(d.colliders[3]).heights = {{0.0, 1.0, 2.0}};
+         },
+         "colliders[3].heights"},
+        {"heightfield has rows",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).heights.clear(); },
+         "colliders[3].heights"},
+        {"heightfield has at least 2 columns",
+         [](WorldDesc& d) {
+             std::get<HeightfieldDesc>(d.colliders[3]).heights = {{0.0}, {1.0}};
+         },
+         "colliders[3].heights[0]"},
+        {"heightfield rows of equal length",
+         [](WorldDesc& d) {
+             std::get<HeightfieldDesc>(d.colliders[3]).heights[2] = {1.0, 1.0};
+         },
+         "colliders[3].heights[2]"},
+        {"heightfield rows of equal length (longer)",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).heights[1].push_back(0.0); },
+         "colliders[3].heights[1]"},
+        {"heightfield heights finite",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).heights[1][2] = kNaN; },
+         "colliders[3].heights[1][2]"},
+        {"heightfield at most kMaxHeightfieldSide rows",
+         [](WorldDesc& d) {
+             std::get<HeightfieldDesc>(d.colliders[3])
+                 .heights.assign(detail::kMaxHeightfieldSide + 1, {0.0, 0.0});
+         },
+         "colliders[3].heights"},
+        {"heightfield at most kMaxHeightfieldSide columns",
+         [](WorldDesc& d) {
+             std::get<HeightfieldDesc>(d.colliders[3])
+                 .heights.assign(2, std::vector<double>(detail::kMaxHeightfieldSide + 1, 0.0));
+         },
+         "colliders[3].heights[0]"},
+        {"heightfield restitution <= 1",
+         [](WorldDesc& d) { std::get<HeightfieldDesc>(d.colliders[3]).restitution = 2.0; },
+         "colliders[3].restitution"},
         // emitters
         {"shape is an enumerator",
          [](WorldDesc& d) { d.emitters[0].shape = static_cast<EmitterShape>(9); },
@@ -393,6 +491,146 @@ TEST_CASE("the messages name the field as a scene file does", "[validate]") {
           "got 1.5\n");
 }
 
+TEST_CASE("the collider messages name the field and its rule as a scene file does",
+          "[validate][colliders]") {
+    WorldDesc d = every_item();
+    std::get<SphereDesc>(d.colliders[0]).radius = -1.0;
+    std::get<BoxDesc>(d.colliders[1]).half_extents = {0.5, 0.0, 0.5};
+    std::get<CapsuleDesc>(d.colliders[2]).restitution = 1.5;
+    auto& field = std::get<HeightfieldDesc>(d.colliders[3]);
+    field.size = {4.0, -3.0};
+    field.heights = {{0.0, 0.0, 0.0, 0.0},
+                     {0.0, kNaN, 0.0, 0.0},
+                     {0.0, 0.0},
+                     {1.0, 1.0, kInf, 1.0},
+                     {1.0, 1.0, 1.0}};
+    d.colliders.push_back(HeightfieldDesc{{}, {1.0, 1.0}, {{0.0, 1.0, 2.0}}});
+    d.colliders.push_back(HeightfieldDesc{{}, {1.0, 1.0}, {{0.0}, {1.0}}});
+    d.colliders.push_back(HeightfieldDesc{
+        {}, {1.0, 1.0}, std::vector<std::vector<double>>(5000, std::vector<double>(2, kNaN))});
+    d.colliders.push_back(HeightfieldDesc{
+        {}, {1.0, 1.0}, std::vector<std::vector<double>>(2, std::vector<double>(4097, 0.0))});
+    const std::vector<DescError> errors = validate(d);
+    INFO(paths_of(errors));
+    REQUIRE(errors.size() == 10);
+    CHECK(paths_of(errors) ==
+          "colliders[0].radius: 'radius' must be > 0, got -1\n"
+          "colliders[1].half_extents[1]: 'half_extents[1]' must be > 0, got 0\n"
+          "colliders[2].restitution: 'restitution' must be in [0, 1], got 1.5\n"
+          "colliders[3].size[1]: 'size[1]' must be > 0, got -3\n"
+          "colliders[3].heights[2]: 'heights' row 2 has 2 samples, row 0 has 4: every row must "
+          "have the same length\n"
+          "colliders[3].heights[1][1]: 'heights[1][1]' must be finite, got nan (and 1 more "
+          "element of 'heights')\n"
+          "colliders[4].heights: 'heights' needs at least 2 rows, got 1\n"
+          "colliders[5].heights[0]: 'heights' needs at least 2 columns, got 1\n"
+          "colliders[6].heights: 'heights' must have at most 4096 rows, got 5000: a heightfield "
+          "has at most 4096 x 4096 samples\n"
+          "colliders[7].heights[0]: 'heights' must have at most 4096 columns, got 4097: a "
+          "heightfield has at most 4096 x 4096 samples\n");
+}
+
+TEST_CASE("a heightfield of the largest side passes, one sample more does not",
+          "[validate][colliders]") {
+    const std::size_t side = detail::kMaxHeightfieldSide;
+    CHECK(side == 4096);
+    for (const auto& [rows, columns, ok] :
+         {std::tuple{side, std::size_t(2), true}, std::tuple{std::size_t(2), side, true},
+          std::tuple{side + 1, std::size_t(2), false},
+          std::tuple{std::size_t(2), side + 1, false}}) {
+        INFO(rows << " x " << columns);
+        WorldDesc d;
+        d.colliders.push_back(HeightfieldDesc{
+            {}, {1.0, 1.0}, std::vector<std::vector<double>>(rows, std::vector<double>(columns))});
+        CHECK(validate(d).empty() == ok);
+    }
+    // A grid of NaNs is one error, however large.
+    WorldDesc nans;
+    nans.colliders.push_back(HeightfieldDesc{
+        {}, {1.0, 1.0}, std::vector<std::vector<double>>(300, std::vector<double>(300, kNaN))});
+    const std::vector<DescError> errors = validate(nans);
+    REQUIRE(errors.size() == 1);
+    CHECK(errors[0].path == "colliders[0].heights[0][0]");
+    CHECK(errors[0].message ==
+          "'heights[0][0]' must be finite, got nan (and 89999 more elements of 'heights')");
+}
+
+namespace {
+
+/// A value that breaks `rule` on a field of type V, and the path suffix of the error it gives
+/// (an element index for vectors and grids); nullopt for a rule the type has nothing to break.
+template <typename V>
+std::optional<std::pair<V, std::string>> breaking(FieldRule rule) {
+    if constexpr (std::is_same_v<V, double>) {
+        switch (rule) {
+            case FieldRule::Positive:
+                return std::pair{0.0, std::string()};
+            case FieldRule::NonNegative:
+                return std::pair{-1e-300, std::string()};
+            case FieldRule::UnitInterval:
+                return std::pair{std::nextafter(1.0, 2.0), std::string()};
+            default:
+                return std::pair{kNaN, std::string()};
+        }
+    } else if constexpr (std::is_same_v<V, Vec3d>) {
+        return rule == FieldRule::AllPositive
+                   ? std::pair{Vec3d{1.0, 1.0, 0.0}, std::string("[2]")}
+                   : std::pair{Vec3d{0.0, kInf, 0.0}, std::string("[1]")};
+    } else if constexpr (std::is_same_v<V, std::array<double, 2>>) {
+        return rule == FieldRule::AllPositive
+                   ? std::pair{std::array<double, 2>{-1.0, 1.0}, std::string("[0]")}
+                   : std::pair{std::array<double, 2>{1.0, kNaN}, std::string("[1]")};
+    } else if constexpr (std::is_same_v<V, std::vector<std::vector<double>>>) {
+        return rule == FieldRule::Grid
+                   ? std::pair{V{{1.0, 2.0}}, std::string()}
+                   : std::pair{V{{1.0, 2.0}, {3.0, kNaN}}, std::string("[1][1]")};
+    } else {
+        return std::nullopt;  // bool: every value keeps every rule
+    }
+}
+
+/// Desc{} with every grid field a flat 2 x 2 grid: valid, for every kind of colliders.h.
+template <typename Desc>
+Desc valid_collider() {
+    Desc desc;
+    for_each_field(desc, [](const auto&, auto& value) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>,
+                                     std::vector<std::vector<double>>>)
+            value = {{0.0, 0.0}, {0.0, 0.0}};
+    });
+    return desc;
+}
+
+}  // namespace
+
+TEST_CASE("every rule of every collider schema, broken alone, is reported at its field's path",
+          "[validate][colliders]") {
+    // Walks the schemas, so a kind added to colliders.h is covered without a line here.
+    std::size_t broken = 0;
+    for_each_collider_kind([&]<typename Desc>() {
+        WorldDesc base;
+        base.colliders.push_back(valid_collider<Desc>());
+        INFO(ColliderSchema<Desc>::type);
+        REQUIRE(validate(base).empty());
+        std::size_t field = 0;
+        for_each_field(std::get<Desc>(base.colliders[0]), [&](const auto& spec, const auto&) {
+            using V = std::decay_t<decltype(std::declval<Desc&>().*(spec.member))>;
+            const auto bad = breaking<V>(spec.rule);
+            const std::size_t index = field++;
+            if (!bad)
+                return;
+            WorldDesc d = base;
+            std::get<Desc>(d.colliders[0]).*(spec.member) = bad->first;
+            const std::vector<DescError> errors = validate(d);
+            INFO(spec.key << " (field " << index << "): " << paths_of(errors));
+            REQUIRE(errors.size() == 1);
+            CHECK(errors[0].path == "colliders[0]." + std::string(spec.key) + bad->second);
+            ++broken;
+        });
+    });
+    CHECK(broken >= 19);  // today: every field but the three booleans, which no value breaks
+}
+
 TEST_CASE("the documented infinities pass: an endless emitter, an endless lifetime", "[validate]") {
     WorldDesc d;
     EmitterDesc e;
@@ -436,11 +674,14 @@ TEST_CASE("the per-item checks report under the path they are given", "[validate
     WorldSettings s;
     s.dt = 0.0;
     detail::check_settings(s, 0, out);
-    REQUIRE(out.size() == 5);
+    detail::check_collider(CapsuleDesc{{}, {}, -0.5}, "colliders[9]", out);
+    REQUIRE(out.size() == 6);
     CHECK(out[0].path == "planes[7].normal");
     CHECK(out[1].path == "emitters[4].parent");
     CHECK(out[1].message == "'parent' = 4 is out of range: there are 4 emitters (indices 0 to 3)");
     CHECK(out[2].path == "forces[2].coefficient");
     CHECK(out[3].path == "particle.mass");
     CHECK(out[4].path == "settings.dt");
+    CHECK(out[5].path == "colliders[9].radius");
+    CHECK(out[5].message == "'radius' must be > 0, got -0.5");
 }

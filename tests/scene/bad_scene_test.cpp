@@ -141,3 +141,30 @@ TEST_CASE("a directory is not a scene file", "[scene][bad]") {
     REQUIRE(result.errors.size() == 1);
     CHECK_THAT(result.errors[0].message, Catch::StartsWith("cannot read the scene file: "));
 }
+
+TEST_CASE("a heightfield larger than the physics accepts is one error, before it is copied",
+          "[scene][bad][colliders]") {
+    const std::string head = "[[colliders]]\ntype = \"heightfield\"\nsize = [1, 1]\nheights = [";
+    std::string rows;
+    for (int i = 0; i < 4096; ++i)
+        rows += "[0, 0], ";
+    // Past the cap the loader reads nothing: not even the string in the last row.
+    const auto tall = gust::scene::parse_scene(head + rows + "[\"x\", 0]]\n", "tall.toml");
+    REQUIRE(tall.errors.size() == 1);
+    CHECK(tall.errors[0].to_string() ==
+          "tall.toml:4:11: error: 'heights' must have at most 4096 rows, got 4097: a "
+          "heightfield has at most 4096 x 4096 samples");
+    std::string wide = "[0";
+    for (int i = 0; i < 4096; ++i)
+        wide += ", 0";
+    const auto broad = gust::scene::parse_scene(head + "[0, 0], " + wide + "]]\n", "wide.toml");
+    REQUIRE(broad.errors.size() == 1);
+    CHECK(broad.errors[0].to_string() ==
+          "wide.toml:4:20: error: 'heights[1]' must have at most 4096 numbers, got 4097: a "
+          "heightfield has at most 4096 x 4096 samples");
+    // At the cap itself, the loader copies it and validate() accepts it.
+    const auto at_cap = gust::scene::parse_scene(head + rows + "]\n", "cap.toml");
+    for (const auto& e : at_cap.errors)
+        UNSCOPED_INFO(e.to_string());
+    CHECK(at_cap);
+}

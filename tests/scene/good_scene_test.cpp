@@ -1,6 +1,7 @@
 // Scenes that load: the values they give, the defaults they leave, the warnings they raise,
 // and the locations remembered for each table and key.
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <numbers>
@@ -234,6 +235,72 @@ stiffness = 10.0
     CHECK(src.particles[1].key("velocity") == Location{6, 1});  // absent: the table
     REQUIRE(src.springs.size() == 1);
     CHECK(src.springs[0].key("stiffness") == Location{13, 1});
+}
+
+TEST_CASE("a collider of each kind loads its keys, the defaults of the rest, and their places",
+          "[scene][colliders]") {
+    const SceneDesc s = parse_ok(R"([[particles]]
+position = [0, 5, 0]
+[[colliders]]
+type = "sphere"
+radius = 2
+[[colliders]]
+type = "box"
+half_extents = [1, 2, 3]
+rotation = [0, 90, 0]
+[[colliders]]
+type = "capsule"
+a = [0, 0, 0]
+b = [0, 1, 0]
+radius = 0.25
+inside = true
+[[colliders]]
+type = "heightfield"
+size = [4, 2]
+heights = [[0, 1, 2],
+           [3, 4, 5]]
+friction = 0.5
+)");
+    CHECK(s.warnings.empty());
+    const WorldDesc& w = s.world;
+    REQUIRE(w.colliders.size() == 4);
+    const auto& sphere = std::get<SphereDesc>(w.colliders[0]);
+    CHECK(sphere.center == Vec3d{});
+    CHECK(sphere.radius == 2.0);
+    CHECK_FALSE(sphere.inside);
+    CHECK(sphere.restitution == 0.5);
+    CHECK(sphere.friction == 0.0);
+    const auto& box = std::get<BoxDesc>(w.colliders[1]);
+    CHECK(box.center == Vec3d{});
+    CHECK(box.half_extents == Vec3d{1.0, 2.0, 3.0});
+    CHECK(box.rotation == Vec3d{0.0, 90.0, 0.0});  // degrees, as in the file
+    CHECK_FALSE(box.inside);
+    CHECK(box.restitution == 0.5);
+    CHECK(box.friction == 0.0);
+    const auto& capsule = std::get<CapsuleDesc>(w.colliders[2]);
+    CHECK(capsule.a == Vec3d{});
+    CHECK(capsule.b == Vec3d{0.0, 1.0, 0.0});
+    CHECK(capsule.radius == 0.25);
+    CHECK(capsule.inside);
+    CHECK(capsule.restitution == 0.5);
+    const auto& field = std::get<HeightfieldDesc>(w.colliders[3]);
+    CHECK(field.origin == Vec3d{});
+    CHECK(field.size == std::array<double, 2>{4.0, 2.0});
+    CHECK(field.heights == std::vector<std::vector<double>>{{0.0, 1.0, 2.0}, {3.0, 4.0, 5.0}});
+    CHECK(field.restitution == 0.5);
+    CHECK(field.friction == 0.5);
+
+    const SceneSource& src = s.source;
+    REQUIRE(src.colliders.size() == 4);
+    CHECK(src.colliders[0].table == Location{3, 1});
+    CHECK(src.colliders[0].value("radius") == Location{5, 10});
+    CHECK(src.colliders[1].element("half_extents", 2) == Location{8, 23});
+    CHECK(src.colliders[3].element("heights", 1) == Location{20, 12});
+    CHECK(src.colliders[3].element("heights", 1, 2) == Location{20, 19});
+    CHECK(src.colliders[3].element("heights", 0, 1) == Location{19, 16});
+    // Past the end: the row, then the value.
+    CHECK(src.colliders[3].element("heights", 1, 3) == Location{20, 12});
+    CHECK(src.colliders[3].element("heights", 2, 0) == Location{19, 11});
 }
 
 TEST_CASE("command-line overrides replace the file's settings", "[scene]") {

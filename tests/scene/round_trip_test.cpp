@@ -42,6 +42,13 @@ SceneDesc every_key_expected() {
         VortexDesc{{-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 5.0, 0.5, 0.3, 2.0}, 6.0, 1.25, 0.75});
     s.world.forces.push_back(AttractorDesc{{0.0, 4.0, 0.0}, -2.0, 0.5});
     s.world.planes.push_back(PlaneDesc{{0.0, -1.0, 0.0}, {0.0, 2.0, 0.0}, 0.8, 0.3});
+    s.world.colliders.push_back(SphereDesc{{0.0, 1.0, -0.5}, 0.75, true, 0.9, 0.15});
+    s.world.colliders.push_back(
+        BoxDesc{{2.0, 0.5, 0.0}, {0.5, 0.25, 1.5}, {10.0, 45.0, -30.0}, false, 0.4, 0.6});
+    s.world.colliders.push_back(
+        CapsuleDesc{{-1.0, 0.0, 0.0}, {-1.0, 2.0, 1.0}, 0.2, true, 0.1, 0.05});
+    s.world.colliders.push_back(HeightfieldDesc{
+        {-4.0, -1.5, -3.0}, {8.0, 6.0}, {{0.0, 0.5, 1.0}, {0.25, -0.5, 0.75}}, 0.3, 0.7});
 
     EmitterDesc box;
     box.shape = EmitterShape::Box;
@@ -137,6 +144,27 @@ TEST_CASE("the defaults of an empty scene survive a round trip", "[scene][round_
     const SceneDesc empty = parse_ok("");
     check_same(SceneDesc{}, empty);
     check_same(empty, parse_ok(format_scene(empty)));
+}
+
+TEST_CASE("every collider kind's every field is written and read back", "[scene][round_trip]") {
+    // Not the defaults (every_key.toml's are not either), and awkward numbers.
+    SceneDesc s;
+    s.world.colliders.push_back(SphereDesc{{1.0 / 3.0, -0.0, 1e-300}, 2.0 / 3.0, true, 0.0, 1e22});
+    s.world.colliders.push_back(
+        BoxDesc{{0.1 + 0.2, 5.0, -7.0}, {1e-3, 2.0, 3.5}, {-180.0, 90.0, 359.5}, true, 1.0, 0.0});
+    s.world.colliders.push_back(
+        CapsuleDesc{{1.0, 2.0, 3.0}, {1.0, 2.0, 3.0}, 0.125, true, 0.5, 2.5});
+    s.world.colliders.push_back(
+        HeightfieldDesc{{0.5, -2.0, 0.25},
+                        {10.0, 0.1},
+                        {{0.0, 1.0 / 7.0, 2.0, -3.0}, {4.0, 5.0, 6.0, 7.0}, {-0.0, 1e-5, 1e5, 0.0}},
+                        0.25,
+                        0.125});
+    s.world.colliders.push_back(SphereDesc{{0.0, 0.0, 0.0}, 4.0});
+    const std::string text = format_scene(s);
+    const SceneDesc back = parse_ok(text);
+    check_same(s, back);
+    CHECK(format_scene(back) == text);
 }
 
 TEST_CASE("awkward numbers are written with round-trip precision", "[scene][round_trip]") {

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <ostream>
+#include <type_traits>
 #include <variant>
 
 #include "gust/scene_desc.h"
@@ -63,6 +64,22 @@ inline void check_same(const ForceDesc& a, const ForceDesc& b) {
     }
 }
 
+/// Field by field through the kind's schema (gust/colliders.h), each CHECK naming its key.
+inline void check_same(const ColliderDesc& a, const ColliderDesc& b) {
+    REQUIRE(a.index() == b.index());
+    std::visit(
+        [&b](const auto& c) {
+            using Desc = std::decay_t<decltype(c)>;
+            const Desc& d = std::get<Desc>(b);
+            INFO(ColliderSchema<Desc>::type);
+            for_each_field(c, [&d](const auto& spec, const auto& value) {
+                INFO(spec.key);
+                CHECK(value == d.*(spec.member));
+            });
+        },
+        a);
+}
+
 inline void check_same(const WorldDesc& a, const WorldDesc& b) {
     const WorldSettings& s = a.settings;
     const WorldSettings& t = b.settings;
@@ -105,6 +122,11 @@ inline void check_same(const WorldDesc& a, const WorldDesc& b) {
         check_same(a.planes[i].normal, b.planes[i].normal);
         CHECK(a.planes[i].restitution == b.planes[i].restitution);
         CHECK(a.planes[i].friction == b.planes[i].friction);
+    }
+    REQUIRE(a.colliders.size() == b.colliders.size());
+    for (std::size_t i = 0; i < a.colliders.size(); ++i) {
+        INFO("collider " << i);
+        check_same(a.colliders[i], b.colliders[i]);
     }
     REQUIRE(a.emitters.size() == b.emitters.size());
     for (std::size_t i = 0; i < a.emitters.size(); ++i) {

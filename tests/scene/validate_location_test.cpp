@@ -217,3 +217,88 @@ lifetime = [1.0, inf]
     CHECK(result.scene->world.emitters[0].lifetime.max == kInfinity);
     CHECK(result.scene->world.emitters[0].lifetime.min == 1.0);
 }
+
+TEST_CASE("a collider's value errors are validate's, at the value, component, row or height",
+          "[scene][validate][colliders]") {
+    constexpr const char* kColliders = R"([[colliders]]
+type = "sphere"
+radius = 0.0
+[[colliders]]
+type = "box"
+half_extents = [1.0, -2.0, 1.0]
+restitution = 1.5
+[[colliders]]
+type = "capsule"
+a = [0.0, 0.0, nan]
+b = [0.0, 1.0, 0.0]
+radius = 0.5
+[[colliders]]
+type = "heightfield"
+size = [0.0, 1.0]
+heights = [[0.0, 0.0, 0.0],
+           [0.0, inf, 0.0],
+           [0.0, 0.0]]
+friction = -1.0
+)";
+    // The same colliders, filled in code.
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    WorldDesc d;
+    d.colliders = {SphereDesc{{}, 0.0}, BoxDesc{{}, {1.0, -2.0, 1.0}, {}, false, 1.5},
+                   CapsuleDesc{{0.0, 0.0, kNaN}, {0.0, 1.0, 0.0}, 0.5},
+                   HeightfieldDesc{
+                       {}, {0.0, 1.0}, {{0.0, 0.0, 0.0}, {0.0, kInf, 0.0}, {0.0, 0.0}}, 0.5, -1.0}};
+    const std::vector<DescError> expected = validate(d);
+    const std::map<std::string, Location> where = {
+        {"colliders[0].radius", {3, 10}},
+        {"colliders[1].half_extents[1]", {6, 22}},
+        {"colliders[1].restitution", {7, 15}},
+        {"colliders[2].a[2]", {10, 16}},
+        {"colliders[3].size[0]", {15, 9}},
+        {"colliders[3].heights[2]", {18, 12}},     // the ragged row
+        {"colliders[3].heights[1][1]", {17, 18}},  // the height
+        {"colliders[3].friction", {19, 12}},
+    };
+    REQUIRE(expected.size() == where.size());
+    const LoadResult result = parse_scene(kColliders, "colliders.toml");
+    REQUIRE_FALSE(result);
+    for (const auto& e : result.errors)
+        UNSCOPED_INFO(e.to_string());
+    REQUIRE(result.errors.size() == expected.size());
+    for (const DescError& e : expected) {
+        INFO(e.path << ": " << e.message);
+        REQUIRE(where.count(e.path) == 1);
+        const Location at = where.at(e.path);
+        const auto found = std::find_if(
+            result.errors.begin(), result.errors.end(),
+            [&](const Diagnostic& x) { return x.message == e.message && x.location == at; });
+        CHECK(found != result.errors.end());
+    }
+}
+
+TEST_CASE("a collider value the file gave wrong or left out is one error, not two",
+          "[scene][validate][colliders]") {
+    // The heights that stand in for a wrong or missing grid (none) break validate's rules:
+    // that is not reported again.
+    for (const auto& [text, message] : {
+             std::pair{"heights = \"flat\"\n",
+                       "'heights' must be an array of arrays of numbers, got a string"},
+             std::pair{"heights = [[0.0, 1.0], [0.0, \"x\"]]\n",
+                       "'heights[1][1]' must be a number, got a string"},
+             std::pair{"",
+                       "missing required key 'heights' in [[colliders]] of type "
+                       "'heightfield'"},
+             std::pair{"heihgts = [[0.0, 1.0], [0.0, 1.0]]\n",
+                       "unknown key 'heihgts' in [[colliders]] of type 'heightfield'; did you "
+                       "mean 'heights'?"},
+         }) {
+        const std::string scene =
+            std::string("[[colliders]]\ntype = \"heightfield\"\nsize = [1.0, 1.0]\n") + text;
+        INFO(scene);
+        const LoadResult result = parse_scene(scene, "grid.toml");
+        for (const auto& e : result.errors)
+            UNSCOPED_INFO(e.to_string());
+        REQUIRE(result.errors.size() == 1);
+        CHECK(result.errors[0].message == message);
+    }
+}

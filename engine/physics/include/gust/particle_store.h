@@ -42,6 +42,15 @@ struct ParticleStore {
     bool has_age() const { return !age.empty(); }
     bool has_emitter() const { return !emitter.empty(); }
 
+    /// fn(array) for every per-particle array, hot then cold, optional ones included (empty
+    /// when absent): the one list of them, for what treats them all alike (a removal moves an
+    /// element of each, a snapshot writes each in this order).
+    template <typename Fn>
+    void for_each_array(Fn&& fn) {
+        fn(x), fn(y), fn(z), fn(vx), fn(vy), fn(vz), fn(fx), fn(fy), fn(fz), fn(inv_mass);
+        fn(mass), fn(id), fn(charge), fn(age), fn(lifetime), fn(born), fn(emitter);
+    }
+
     std::span<const T> live(const std::vector<T>& a) const { return {a.data(), count}; }
     std::span<const std::uint32_t> live(const std::vector<std::uint32_t>& a) const {
         return {a.data(), count};

@@ -33,6 +33,7 @@ struct StepPlan {
     bool attractors = false;  // attractors of non-zero strength
     bool springs = false;
     bool planes = false;
+    bool colliders = false;  // spheres, boxes, capsules, height fields
     bool emitters = false;
 
     bool needs_charge = false;  // a charge array is allocated

@@ -175,6 +175,34 @@ public:
     void set_plane(PlaneId id, const PlaneDesc& plane, const Vec3d& velocity = {});
     void remove_plane(PlaneId id);
 
+    /// Colliders (gust/colliders.h), as planes: add_collider returns the next id of its kind;
+    /// `velocity` (m/s) translates it from the next step on, and collisions see it where it is
+    /// at each moment of a step. Errors in the description throw DescErrors, as for planes.
+    template <typename Desc>
+    ColliderId<Desc> add_collider(const Desc& collider, const Vec3d& velocity = {});
+    template <typename Desc>
+    void set_collider(ColliderId<Desc> id, const Desc& collider, const Vec3d& velocity = {});
+    template <typename Desc>
+    void remove_collider(ColliderId<Desc> id);
+    SphereId add_sphere(const SphereDesc& s, const Vec3d& v = {}) { return add_collider(s, v); }
+    void set_sphere(SphereId id, const SphereDesc& s, const Vec3d& v = {}) { set_collider(id, s, v); }
+    void remove_sphere(SphereId id) { remove_collider(id); }
+    BoxId add_box(const BoxDesc& b, const Vec3d& v = {}) { return add_collider(b, v); }
+    void set_box(BoxId id, const BoxDesc& b, const Vec3d& v = {}) { set_collider(id, b, v); }
+    void remove_box(BoxId id) { remove_collider(id); }
+    CapsuleId add_capsule(const CapsuleDesc& c, const Vec3d& v = {}) { return add_collider(c, v); }
+    void set_capsule(CapsuleId id, const CapsuleDesc& c, const Vec3d& v = {}) {
+        set_collider(id, c, v);
+    }
+    void remove_capsule(CapsuleId id) { remove_collider(id); }
+    HeightfieldId add_heightfield(const HeightfieldDesc& h, const Vec3d& v = {}) {
+        return add_collider(h, v);
+    }
+    void set_heightfield(HeightfieldId id, const HeightfieldDesc& h, const Vec3d& v = {}) {
+        set_collider(id, h, v);
+    }
+    void remove_heightfield(HeightfieldId id) { remove_collider(id); }
+
     /// What the last step produced, as selected by WorldSettings::events, in an order that does
     /// not depend on the thread count (docs/physics.md, "Events").
     std::span<const Event> events() const;
@@ -221,6 +249,11 @@ private:
     void allocate(std::size_t capacity);
     void compile_springs();
     void place_planes();
+    /// Compiles the live description's colliders where they are now (engine/physics/colliders).
+    void place_colliders();
+    /// The index in desc.colliders of the collider of kind Desc with this id.
+    template <typename Desc>
+    std::size_t collider_index(ColliderId<Desc> id) const;  // throws std::out_of_range
     detail::EmitterState& emitter_state(EmitterId id);
     std::size_t plane_index(PlaneId id) const;  // throws std::out_of_range
     /// No room for another particle: the store is full, or every id has been given out.

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "gust/colliders.h"
 #include "gust/events.h"
 #include "gust/integrator.h"
 #include "gust/vec3.h"
@@ -195,6 +196,7 @@ struct WorldDesc {
     std::vector<SpringDesc> springs;
     std::vector<ForceDesc> forces;
     std::vector<PlaneDesc> planes;
+    std::vector<ColliderDesc> colliders;  // gust/colliders.h
     std::vector<EmitterDesc> emitters;
 };
 

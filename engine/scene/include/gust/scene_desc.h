@@ -78,6 +78,9 @@ struct TableSource {
         Location key;                    // the key's first character
         Location value;                  // the value's first character
         std::vector<Location> elements;  // where each element starts, when the value is an array
+        /// Where each element of element i starts, when the value is an array of arrays (a
+        /// heightfield's rows): rows[i][j] is element j of row i. Empty otherwise.
+        std::vector<std::vector<Location>> rows;
     };
     Location table;  // the [header] or [[header]] line, or the { of an inline table
     std::map<std::string, Key, std::less<>> keys;
@@ -89,6 +92,9 @@ struct TableSource {
     /// Where element `index` of the array value of `name` starts ("velocity[1]", "bursts[2]"),
     /// or the value's location when it is not an array that long.
     Location element(std::string_view name, std::size_t index) const;
+    /// Where element `column` of element `row` of an array of arrays starts
+    /// ("heights[3][2]"), or element(name, row) when there is no such element.
+    Location element(std::string_view name, std::size_t row, std::size_t column) const;
     bool has(std::string_view name) const { return keys.find(name) != keys.end(); }
 };
 
@@ -103,6 +109,7 @@ struct SceneSource {
     std::vector<TableSource> springs;
     std::vector<TableSource> forces;
     std::vector<TableSource> planes;
+    std::vector<TableSource> colliders;
     std::vector<TableSource> emitters;
 };
 
