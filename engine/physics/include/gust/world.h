@@ -185,7 +185,9 @@ public:
     template <typename Desc>
     void remove_collider(ColliderId<Desc> id);
     SphereId add_sphere(const SphereDesc& s, const Vec3d& v = {}) { return add_collider(s, v); }
-    void set_sphere(SphereId id, const SphereDesc& s, const Vec3d& v = {}) { set_collider(id, s, v); }
+    void set_sphere(SphereId id, const SphereDesc& s, const Vec3d& v = {}) {
+        set_collider(id, s, v);
+    }
     void remove_sphere(SphereId id) { remove_collider(id); }
     BoxId add_box(const BoxDesc& b, const Vec3d& v = {}) { return add_collider(b, v); }
     void set_box(BoxId id, const BoxDesc& b, const Vec3d& v = {}) { set_collider(id, b, v); }
