@@ -179,8 +179,8 @@ TEMPLATE_TEST_CASE("step() allocates nothing once warm, for every integrator", "
                    float, double) {
     const FpTrapGuard traps;
     for (Integrator integ : all_integrators()) {
-        // Everything that has a scratch buffer: springs (damped), walls, emitters with lifetimes
-        // and charge, every per-particle force.
+        // Everything that has a scratch buffer: springs (damped), walls and colliders, emitters
+        // with lifetimes and charge, every per-particle force.
         WorldDesc d;
         d.settings.dt = 1.0 / 120.0;
         d.settings.integrator = integ;
@@ -196,6 +196,24 @@ TEMPLATE_TEST_CASE("step() allocates nothing once warm, for every integrator", "
         d.forces.push_back(AttractorDesc{{0, 3, 0}, 0.5, 0.2});
         d.planes.push_back({{0, 0, 0}, {0, 1, 0}, 0.5, 0.3});
         d.planes.push_back({{-2, 0, 0}, {1, 0, 0}, 0.5, 0.3});
+        // A collider of every kind where the particles go (the height field's sweep keeps a
+        // buffer; none may allocate once warm).
+        d.colliders.push_back(SphereDesc{{0.5, 0.6, 0}, 0.2});
+        BoxDesc box;
+        box.center = {-0.6, 0.4, 0};
+        box.half_extents = {0.2, 0.2, 0.3};
+        box.rotation = {0, 0, 25};
+        d.colliders.push_back(box);
+        box.center = {0, 2, 0};
+        box.half_extents = {4, 4, 4};
+        box.inside = true;
+        d.colliders.push_back(box);
+        d.colliders.push_back(CapsuleDesc{{0.3, 1.8, -0.5}, {0.3, 1.8, 0.5}, 0.15});
+        HeightfieldDesc ground;
+        ground.origin = {-2, 0.05, -2};
+        ground.size = {4, 4};
+        ground.heights = {{0, 0.1, 0.2, 0.1}, {0.1, 0.3, 0, 0.1}, {0.2, 0, 0.1, 0}};
+        d.colliders.push_back(ground);
         EmitterDesc e;
         e.position = {0, 1, 0};
         e.rate = 200.0;
@@ -207,7 +225,9 @@ TEMPLATE_TEST_CASE("step() allocates nothing once warm, for every integrator", "
         d.emitters.push_back(e);
         World<TestType> world = World<TestType>::create(d).value();
         INFO(name_of(integ));
-        run_ok(world, 10);
+        // Warm: 1 s, in which particles have met every wall and collider (the height field's
+        // sweep sizes its buffer at its first use).
+        run_ok(world, 120);
         const ParticleStore<TestType>& s = world.particles();
         const void* x = s.x.data();
         const void* vz = s.vz.data();

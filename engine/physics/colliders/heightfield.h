@@ -17,6 +17,7 @@
 
 #include "engine/physics/colliders/polynomial.h"
 #include "engine/physics/colliders/shape.h"
+#include "engine/physics/validate_rules.h"
 #include "gust/colliders.h"
 
 namespace gust::detail {
@@ -79,8 +80,13 @@ T first_hit(const Heightfield<T>& f, const Path<T>& path, T t0, T duration) {
     const Poly<T, 2> u{{r.x0.x / f.dx, r.v0.x / f.dx, r.a.x / (T(2) * f.dx)}};
     const Poly<T, 2> w{{r.x0.z / f.dz, r.v0.z / f.dz, r.a.z / (T(2) * f.dz)}};
     const Poly<T, 2> y{{r.x0.y, r.v0.y, r.a.y / T(2)}};
-    // The times at which the path crosses a grid line split [0, duration] into cells.
-    std::vector<T> cuts{T(0), duration};
+    // The times at which the path crosses a grid line split [0, duration] into cells: at most
+    // two a line, and a side has at most kMaxHeightfieldSide lines. The buffer is sized for that
+    // at a thread's first sweep and kept, so no later step allocates.
+    static thread_local std::vector<T> cuts;
+    if (cuts.capacity() == 0)
+        cuts.reserve(4 * kMaxHeightfieldSide + 2);
+    cuts.assign({T(0), duration});
     const auto crossings = [&](const Poly<T, 2>& p, std::size_t lines) {
         T lo = std::min(p(T(0)), p(duration)), hi = std::max(p(T(0)), p(duration));
         if (p.c[2] != T(0)) {
