@@ -5,9 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <type_traits>
 #include <variant>
 #include <vector>
+
+#include "engine/physics/force_kinds.h"
 
 namespace gust {
 namespace {
@@ -236,15 +237,7 @@ double stability_limit(Integrator integrator, double zeta) {
 }
 
 ForceReads force_reads(const ForceDesc& force) {
-    struct Visitor {
-        ForceReads operator()(const GravityDesc&) const { return {}; }
-        ForceReads operator()(const DragDesc&) const { return {false, true, false, false}; }
-        ForceReads operator()(const MagneticDesc&) const { return {false, true, false, true}; }
-        ForceReads operator()(const VortexDesc&) const { return {true, true, false, false}; }
-        ForceReads operator()(const TornadoDesc&) const { return {true, true, false, false}; }
-        ForceReads operator()(const AttractorDesc&) const { return {true, false, false, false}; }
-    };
-    return std::visit(Visitor{}, force);
+    return detail::for_force_kind(force, [](auto kind, const auto&) { return kind.reads; });
 }
 
 double spring_frequency_bound(const WorldDesc& desc) {
@@ -273,30 +266,14 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     StepPlan plan;
     plan.requested = desc.settings.integrator;
 
-    Vec3d gravity;
-    double drag = 0.0;
-    Vec3d field;
-    for (const ForceDesc& force : desc.forces) {
-        if (const auto* g = std::get_if<GravityDesc>(&force))
-            gravity += g->acceleration;
-        if (const auto* d = std::get_if<DragDesc>(&force))
-            drag += d->coefficient;
-        if (const auto* m = std::get_if<MagneticDesc>(&force))
-            field += m->field;
-        if (const auto* v = std::get_if<VortexDesc>(&force)) {
-            if (v->magnitude != 0.0 && v->coupling != 0.0)
-                plan.fields = true;
-        }
-        if (const auto* t = std::get_if<TornadoDesc>(&force)) {
-            const bool moves = t->vortex.magnitude != 0.0 || t->lift != 0.0 || t->inflow != 0.0;
-            if (moves && t->vortex.coupling != 0.0)
-                plan.fields = true;
-        }
-        if (const auto* a = std::get_if<AttractorDesc>(&force)) {
-            if (a->strength != 0.0)
-                plan.attractors = true;
-        }
-    }
+    detail::ForceTotals totals;
+    for (const ForceDesc& force : desc.forces)
+        detail::for_force_kind(force, [&](auto kind, const auto& f) { kind.add(f, totals); });
+    plan.fields = totals.fields;
+    plan.attractors = totals.attractors;
+    const Vec3d gravity = totals.gravity;
+    const double drag = totals.drag;
+    const Vec3d field = totals.magnetic;
     bool any_charge = spawned.charge;
     for (const ParticleDesc& p : desc.particles)
         any_charge |= p.charge != 0.0;
@@ -319,21 +296,9 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
 
     // What the forces that act read decides the arrays and the kind of step.
     auto acts = [&](const ForceDesc& force) {
-        switch (force.index()) {
-            case 0:
-                return plan.gravity;
-            case 1:
-                return plan.drag;
-            case 2:
-                return plan.magnetic;
-            case 3:
-            case 4:
-                return plan.fields;
-            default:
-                return plan.attractors;
-        }
+        return detail::for_force_kind(force,
+                                      [&](auto kind, const auto&) { return kind.acts(plan); });
     };
-    static_assert(std::is_same_v<std::variant_alternative_t<4, ForceDesc>, TornadoDesc>);
     bool spring_damping = false;
     for (const SpringDesc& s : desc.springs)
         spring_damping |= s.damping != 0.0;

@@ -14,6 +14,7 @@
 #include "engine/core/fp_env.h"
 #include "engine/core/hash.h"
 #include "engine/physics/emitter.h"
+#include "engine/physics/force_kinds.h"
 #include "engine/physics/validate_rules.h"
 #include "engine/physics/world_checks.h"
 #include "engine/physics/world_impl.h"
@@ -156,36 +157,8 @@ void World<T>::compile() {
     detail::ForceSet<T>& fs = im.forces;
     fs = {};
     for (const ForceDesc& force : desc.forces) {
-        const VortexDesc* v = nullptr;
-        detail::Field<T> f;
-        if (const auto* vd = std::get_if<VortexDesc>(&force)) {
-            v = vd;
-            if (vd->magnitude == 0.0)
-                v = nullptr;
-        }
-        if (const auto* td = std::get_if<TornadoDesc>(&force)) {
-            v = &td->vortex;
-            f.lift = T(td->lift);
-            f.inv_lift_radius2 = T(1.0 / (td->lift_radius * td->lift_radius));
-            f.inflow = T(td->inflow);
-            if (td->vortex.magnitude == 0.0 && td->lift == 0.0 && td->inflow == 0.0)
-                v = nullptr;
-        }
-        if (v != nullptr && v->coupling != 0.0) {
-            f.center = cast<T>(v->center);
-            f.axis = cast<T>(normalized(v->axis));
-            f.magnitude = T(v->magnitude);
-            f.half_tightness = T(v->tightness / 2.0);
-            f.core = T(v->core_radius);
-            f.core2 = T(v->core_radius * v->core_radius);
-            f.coupling = T(v->coupling);
-            fs.fields.push_back(f);
-            fs.coupling_sum += f.coupling;
-        }
-        if (const auto* a = std::get_if<AttractorDesc>(&force); a && a->strength != 0.0) {
-            fs.attractors.push_back(
-                {cast<T>(a->center), T(a->strength), T(a->softening * a->softening)});
-        }
+        detail::for_force_kind(force,
+                               [&](auto kind, const auto& f) { kind.template compile<T>(f, fs); });
     }
     fs.gravity = cast<T>(plan_.gravity_acceleration);
     fs.drag = T(plan_.drag_coefficient);
