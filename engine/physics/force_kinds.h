@@ -3,8 +3,9 @@
 // the kernels' ForceSet. Internal to gust::physics.
 //
 // Reached through std::visit on ForceDesc (for_force_kind), so that no code names a kind by its
-// position in the variant. A new kind is its description (world_desc.h), its entry here, its
-// law in force_set.h and its keys in the scene loader.
+// position in the variant. A new kind is its description and its schema (world_desc.h: the
+// scene loader and writer, the validation and the snapshot walk the schema), its entry here and
+// its law in force_set.h.
 #pragma once
 
 #include <variant>

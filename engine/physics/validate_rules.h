@@ -10,8 +10,9 @@
 // name the field the same way ("'restitution' must be in [0, 1], got 1.5"), so the scene
 // loader shows them unchanged beside the file:line:col it finds for the path.
 //
-// A collider's fields are checked by their schema's FieldRule (gust/colliders.h), walked
-// generically: a grid's rows and elements extend the path as "heights[3]" and "heights[3][2]".
+// A force's and a collider's fields are checked by their schema's FieldRule (gust/schema.h),
+// walked generically: a tornado's fields are flat ("forces[1].core_radius"), as a scene writes
+// them, and a grid's rows and elements extend the path as "heights[3]" and "heights[3][2]".
 #pragma once
 
 #include <cstddef>
@@ -55,11 +56,12 @@ void check_settings(const WorldSettings& settings, std::size_t explicit_particle
                     std::vector<DescError>& out);
 void check_particle(const ParticleDesc& particle, const std::string& path,
                     std::vector<DescError>& out);
+/// Every field of the force by its schema's rule (world_desc.h), as check_collider.
 void check_force(const ForceDesc& force, const std::string& path, std::vector<DescError>& out);
 void check_plane(const PlaneDesc& plane, const std::string& path, std::vector<DescError>& out);
 /// Every field of the collider by its schema's rule: numbers finite, then Positive, NonNegative,
-/// UnitInterval, AllPositive (each component) and Grid (at least 2 x 2 and at most
-/// kMaxHeightfieldSide a side, rows of equal length).
+/// UnitInterval, AllPositive (each component), Direction (non-zero, normalisable) and Grid (at
+/// least 2 x 2 and at most kMaxHeightfieldSide a side, rows of equal length).
 void check_collider(const ColliderDesc& collider, const std::string& path,
                     std::vector<DescError>& out);
 /// `emitter_count`: how many emitters the world has with this one, so that parent <

@@ -4,9 +4,9 @@
 // for bit: the live description as run-time changes left it (forces, planes and colliders with
 // their motion, emitters with their state), the pending kills and what spawns brought in, then the
 // particle arrays. One function lists the fields (io), for writing and for reading alike, so
-// the two cannot drift apart; a collider's fields are its schema's (gust/colliders.h), so a new
-// kind needs nothing here. Reading parses and checks everything before it changes the world: a
-// short, long or foreign file leaves the world as it was.
+// the two cannot drift apart; a force's or a collider's fields are its schema's (gust/schema.h),
+// so a new kind needs nothing here. Reading parses and checks everything before it changes the
+// world: a short, long or foreign file leaves the world as it was.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -144,37 +144,9 @@ void io(A& a, EmitterId& id) {
     io(a, id.value);
 }
 
-template <typename A>
-void io(A& a, GravityDesc& f) {
-    io(a, f.acceleration);
-}
-template <typename A>
-void io(A& a, DragDesc& f) {
-    io(a, f.coefficient);
-}
-template <typename A>
-void io(A& a, MagneticDesc& f) {
-    io(a, f.field);
-}
-template <typename A>
-void io(A& a, VortexDesc& f) {
-    io(a, f.center), io(a, f.axis), io(a, f.magnitude), io(a, f.tightness);
-    io(a, f.core_radius), io(a, f.coupling);
-}
-template <typename A>
-void io(A& a, TornadoDesc& f) {
-    io(a, f.vortex), io(a, f.lift), io(a, f.lift_radius), io(a, f.inflow);
-}
-template <typename A>
-void io(A& a, AttractorDesc& f) {
-    io(a, f.center), io(a, f.strength), io(a, f.softening);
-}
-
-/// A collider: the fields of its schema, in order.
+/// A force or a collider: the fields of its schema, in order (gust/schema.h).
 template <typename A, typename Desc>
-requires requires {
-    ColliderSchema<Desc>::fields;
-}
+requires described<Desc>
 void io(A& a, Desc& d) {
     for_each_field(d, [&a](const auto&, auto& value) { io(a, value); });
 }

@@ -4,11 +4,12 @@
 // documented infinities, an emitter's `stop` and its lifetime), every value the kernels divide
 // by or normalise non-zero (masses, dt, plane normals, vortex axes, emitter directions, the
 // radii that soften a field), every index in range, every enumerator one of the declared ones,
-// the emitter rules that keep the spawn loop and the path lookup finite, and each collider's
-// fields by the rules its schema gives them (gust/colliders.h), a heightfield's grid bounded
-// by kMaxHeightfieldSide so that no description makes a collider's work unbounded. A description
-// that passes builds a World whose first step cannot read out of bounds or compute a NaN from
-// the description alone (a state can still blow up later: that is the Validate stage's job).
+// the emitter rules that keep the spawn loop and the path lookup finite, and each force's and
+// collider's fields by the rules its schema gives them (gust/schema.h), a heightfield's grid
+// bounded by kMaxHeightfieldSide so that no description makes a collider's work unbounded. A
+// description that passes builds a World whose first step cannot read out of bounds or compute
+// a NaN from the description alone (a state can still blow up later: that is the Validate
+// stage's job).
 //
 // Design note. Solution 1 was to check in the scene loader, where the values have locations;
 // a WorldDesc filled in code then reached World unchecked (a zero normal normalised to NaN, a
@@ -159,15 +160,6 @@ private:
     std::string path_;
 };
 
-void check_vortex(Checker& c, const VortexDesc& v) {
-    c.vector("center", v.center);
-    c.direction("axis", v.axis);
-    c.number("magnitude", v.magnitude);
-    c.number("tightness", v.tightness, kNonNegative);
-    c.number("core_radius", v.core_radius, kPositive);
-    c.number("coupling", v.coupling, kNonNegative);
-}
-
 const char* trigger_name(EmitterTrigger trigger) {
     return trigger == EmitterTrigger::Death ? "death" : "impact";
 }
@@ -199,12 +191,12 @@ void check_spring(const SpringDesc& s, const std::vector<ParticleDesc>& particle
     c.number("rest_length", s.rest_length);
 }
 
-// --- Colliders: each field by its schema's rule (gust/colliders.h) ---------------------------
+// --- Forces and colliders: each field by its schema's rule (gust/schema.h) -------------------
 
 using Grid = std::vector<std::vector<double>>;
 
 /// The interval every number of a field with this rule must lie in (AllPositive: each
-/// component; Any and Grid: finite).
+/// component; Any, Grid and Direction: finite).
 constexpr Bound bound_of(FieldRule rule) {
     switch (rule) {
         case FieldRule::Positive:
@@ -216,21 +208,25 @@ constexpr Bound bound_of(FieldRule rule) {
             return kUnitInterval;
         case FieldRule::Any:
         case FieldRule::Grid:
+        case FieldRule::Direction:
             break;
     }
     return kAnyNumber;
 }
 
 /// Whether check_field can keep `rule` on a value of type V: the rules of one number on double,
-/// the component-wise ones on vectors, Grid on grids, none on bool. A schema that gives a field
-/// a rule its type cannot keep (or a value type not handled below) does not compile, rather
-/// than having the rule ignored.
+/// the component-wise ones on vectors (and Direction on a Vec3d), Grid on grids, none on bool. A
+/// schema that gives a field a rule its type cannot keep (or a value type not handled below) does
+/// not compile, rather than having the rule ignored.
 template <typename V>
 constexpr bool rule_fits(FieldRule rule) {
     if constexpr (std::is_same_v<V, double>) {
         return rule == FieldRule::Any || rule == FieldRule::Positive ||
                rule == FieldRule::NonNegative || rule == FieldRule::UnitInterval;
-    } else if constexpr (std::is_same_v<V, Vec3d> || std::is_same_v<V, std::array<double, 2>>) {
+    } else if constexpr (std::is_same_v<V, Vec3d>) {
+        return rule == FieldRule::Any || rule == FieldRule::AllPositive ||
+               rule == FieldRule::Direction;
+    } else if constexpr (std::is_same_v<V, std::array<double, 2>>) {
         return rule == FieldRule::Any || rule == FieldRule::AllPositive;
     } else if constexpr (std::is_same_v<V, Grid>) {
         return rule == FieldRule::Any || rule == FieldRule::Grid;
@@ -241,35 +237,35 @@ constexpr bool rule_fits(FieldRule rule) {
     }
 }
 
-template <typename Spec>
-struct FieldValue;
-template <typename Desc, typename Value>
-struct FieldValue<FieldSpec<Desc, Value>> {
-    using type = Value;
-};
-
 template <typename Desc>
 constexpr bool schema_rules_fit() {
     return std::apply(
         [](const auto&... spec) {
-            return (rule_fits<typename FieldValue<std::decay_t<decltype(spec)>>::type>(spec.rule) &&
-                    ...);
+            return (rule_fits<typename std::decay_t<decltype(spec)>::value_type>(spec.rule) && ...);
         },
-        ColliderSchema<Desc>::fields);
+        schema_of<Desc>::fields);
 }
 
-static_assert(
-    []<std::size_t... I>(std::index_sequence<I...>) {
-        return (schema_rules_fit<std::variant_alternative_t<I, ColliderDesc>>() && ...);
-    }(std::make_index_sequence<kColliderKinds>{}),
-    "a collider schema gives a field a FieldRule that its value type cannot keep");
+template <typename Variant>
+constexpr bool every_schema_fits() {
+    return []<std::size_t... I>(std::index_sequence<I...>) {
+        return (schema_rules_fit<std::variant_alternative_t<I, Variant>>() && ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Variant>>{});
+}
+
+static_assert(every_schema_fits<ForceDesc>() && every_schema_fits<ColliderDesc>(),
+              "a schema gives a field a FieldRule that its value type cannot keep");
 
 void check_field(Checker& c, const std::string& key, FieldRule rule, double value) {
     c.number(key, value, bound_of(rule));
 }
 void check_field(Checker&, const std::string&, FieldRule, bool) {}
 void check_field(Checker& c, const std::string& key, FieldRule rule, const Vec3d& value) {
-    c.vector(key, value, bound_of(rule));
+    if (rule == FieldRule::Direction)
+        c.direction(key, value);
+    else
+        c.vector(key, value, bound_of(rule));
 }
 void check_field(Checker& c, const std::string& key, FieldRule rule,
                  const std::array<double, 2>& value) {
@@ -343,6 +339,18 @@ void check_grid(Checker& c, const std::string& key, FieldRule rule, const Grid& 
     }
 }
 
+/// Every field of a description by its schema's rule, in schema order.
+template <typename Desc>
+void check_fields(Checker& c, const Desc& desc) {
+    for_each_field(desc, [&c](const auto& spec, const auto& value) {
+        const std::string key(spec.key);
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, Grid>)
+            check_grid(c, key, spec.rule, value, schema_of<Desc>::type);
+        else
+            check_field(c, key, spec.rule, value);
+    });
+}
+
 }  // namespace
 
 void check_settings(const WorldSettings& s, std::size_t explicit_particles,
@@ -382,30 +390,7 @@ void check_particle(const ParticleDesc& p, const std::string& path, std::vector<
 
 void check_force(const ForceDesc& force, const std::string& path, std::vector<DescError>& out) {
     Checker c(out, path);
-    std::visit(
-        [&c](const auto& f) {
-            using F = std::decay_t<decltype(f)>;
-            if constexpr (std::is_same_v<F, GravityDesc>) {
-                c.vector("acceleration", f.acceleration);
-            } else if constexpr (std::is_same_v<F, DragDesc>) {
-                c.number("coefficient", f.coefficient, kNonNegative);
-            } else if constexpr (std::is_same_v<F, MagneticDesc>) {
-                c.vector("field", f.field);
-            } else if constexpr (std::is_same_v<F, VortexDesc>) {
-                check_vortex(c, f);
-            } else if constexpr (std::is_same_v<F, TornadoDesc>) {
-                // Flat, as a scene file writes a tornado: "forces[1].core_radius".
-                check_vortex(c, f.vortex);
-                c.number("lift", f.lift);
-                c.number("lift_radius", f.lift_radius, kPositive);
-                c.number("inflow", f.inflow);
-            } else if constexpr (std::is_same_v<F, AttractorDesc>) {
-                c.vector("center", f.center);
-                c.number("strength", f.strength);
-                c.number("softening", f.softening, kPositive);
-            }
-        },
-        force);
+    std::visit([&c](const auto& desc) { check_fields(c, desc); }, force);
 }
 
 void check_plane(const PlaneDesc& p, const std::string& path, std::vector<DescError>& out) {
@@ -419,18 +404,7 @@ void check_plane(const PlaneDesc& p, const std::string& path, std::vector<DescEr
 void check_collider(const ColliderDesc& collider, const std::string& path,
                     std::vector<DescError>& out) {
     Checker c(out, path);
-    std::visit(
-        [&c](const auto& desc) {
-            using Desc = std::decay_t<decltype(desc)>;
-            for_each_field(desc, [&c](const auto& spec, const auto& value) {
-                const std::string key(spec.key);
-                if constexpr (std::is_same_v<std::decay_t<decltype(value)>, Grid>)
-                    check_grid(c, key, spec.rule, value, ColliderSchema<Desc>::type);
-                else
-                    check_field(c, key, spec.rule, value);
-            });
-        },
-        collider);
+    std::visit([&c](const auto& desc) { check_fields(c, desc); }, collider);
 }
 
 void check_emitter(const EmitterDesc& e, std::size_t emitter_count, const std::string& path,

@@ -5,9 +5,9 @@
 // useful (per-shape keys, keys of another force type, warnings) end up as special cases beside
 // it. Solution 2, used here: one function per table, each listing its keys once and reading
 // them with TableReader, whose reads check type and shape at the value's own location.
-// [[colliders]] is the exception that Solution 1 suits: its kinds differ only in their fields,
-// which their schemas list (gust/colliders.h) with no special case beside them, so one function
-// reads every kind from its schema and a new kind needs no code here.
+// [[forces]] and [[colliders]] are the exception that Solution 1 suits: their kinds differ only
+// in their fields, which their schemas list (gust/schema.h) with no special case beside them, so
+// one function (read_kind) reads every kind from its schema and a new kind needs no code here.
 //
 // The values of the physics tables are not checked here: gust::validate checks the WorldDesc
 // (finite numbers, bounds, non-zero vectors, indices in range, ...) and each of its errors,
@@ -67,36 +67,27 @@ constexpr std::array kRenderKeys = {"background"sv, "blend"sv,        "particle_
                                     "color_by"sv,   "gradient"sv,     "plane_color"sv,
                                     "plane_size"sv, "grid_spacing"sv, "spring_color"sv};
 
-// Force types, in the order of the ForceDesc variant.
-constexpr std::array kForceTypes = {"gravity"sv, "drag"sv,    "magnetic"sv,
-                                    "vortex"sv,  "tornado"sv, "attractor"sv};
-constexpr std::array kGravityKeys = {"type"sv, "acceleration"sv};
-constexpr std::array kDragKeys = {"type"sv, "coefficient"sv};
-constexpr std::array kMagneticKeys = {"type"sv, "field"sv};
-constexpr std::array kVortexKeys = {"type"sv,      "center"sv,      "axis"sv,    "magnitude"sv,
-                                    "tightness"sv, "core_radius"sv, "coupling"sv};
-constexpr std::array kTornadoKeys = {"type"sv,        "center"sv,      "axis"sv,     "magnitude"sv,
-                                     "tightness"sv,   "core_radius"sv, "coupling"sv, "lift"sv,
-                                     "lift_radius"sv, "inflow"sv};
-constexpr std::array kAttractorKeys = {"type"sv, "center"sv, "strength"sv, "softening"sv};
-
-// Collider types, in the order of the ColliderDesc variant: each kind's schema names its type
-// and its keys (gust/colliders.h), so a new kind needs nothing here.
-template <std::size_t... I>
-constexpr auto collider_types(std::index_sequence<I...>) {
-    return std::array<std::string_view, sizeof...(I)>{
-        ColliderSchema<std::variant_alternative_t<I, ColliderDesc>>::type...};
+// Force and collider types, in the order of their variant: each kind's schema names its type
+// and its keys (gust/world_desc.h, gust/colliders.h), so a new kind needs nothing here.
+template <typename Variant>
+constexpr auto kind_types() {
+    return []<std::size_t... I>(std::index_sequence<I...>) {
+        return std::array<std::string_view, sizeof...(I)>{
+            schema_of<std::variant_alternative_t<I, Variant>>::type...};
+    }
+    (std::make_index_sequence<std::variant_size_v<Variant>>{});
 }
-constexpr auto kColliderTypes = collider_types(std::make_index_sequence<kColliderKinds>{});
+constexpr auto kForceTypes = kind_types<ForceDesc>();
+constexpr auto kColliderTypes = kind_types<ColliderDesc>();
 
-/// "type", then the keys of a collider kind's schema, in order.
+/// "type", then the keys of a kind's schema, in order.
 template <typename Desc>
-constexpr auto collider_keys() {
+constexpr auto schema_keys() {
     return std::apply(
         [](const auto&... spec) {
             return std::array<std::string_view, 1 + sizeof...(spec)>{"type"sv, spec.key...};
         },
-        ColliderSchema<Desc>::fields);
+        schema_of<Desc>::fields);
 }
 
 // Emitter shapes, in the order of EmitterShape.
@@ -367,6 +358,8 @@ private:
 
     // --- [[forces]] -------------------------------------------------------------------------
 
+    /// As a collider: its `type` picks the kind, whose schema lists its keys (check_force
+    /// checks the values).
     void parse_force(const toml::table& table) {
         const std::string path = item_path("forces", world().forces.size());
         TableSource& source = scene_.source.forces.emplace_back();
@@ -377,61 +370,10 @@ private:
             record_source(table, source);
             return;
         }
-        const std::string name = "[[forces]] of type '" + std::string(kForceTypes[type]) + "'";
-        switch (type) {
-            case 0: {
-                TableReader r = physics_reader(table, name, kGravityKeys, &source, path);
-                GravityDesc g;
-                r.vec3("acceleration", g.acceleration);
-                force = g;
-                break;
-            }
-            case 1: {
-                TableReader r = physics_reader(table, name, kDragKeys, &source, path);
-                DragDesc d;
-                if (r.require("coefficient"))
-                    r.number("coefficient", d.coefficient);
-                force = d;
-                break;
-            }
-            case 2: {
-                TableReader r = physics_reader(table, name, kMagneticKeys, &source, path);
-                MagneticDesc m;
-                if (r.require("field"))
-                    r.vec3("field", m.field);
-                force = m;
-                break;
-            }
-            case 3: {
-                TableReader r = physics_reader(table, name, kVortexKeys, &source, path);
-                VortexDesc v;
-                read_vortex(r, v);
-                force = v;
-                break;
-            }
-            case 4: {
-                TableReader r = physics_reader(table, name, kTornadoKeys, &source, path);
-                TornadoDesc t;
-                read_vortex(r, t.vortex);
-                r.number("lift", t.lift);
-                r.number("lift_radius", t.lift_radius);
-                r.number("inflow", t.inflow);
-                force = t;
-                break;
-            }
-            case 5: {
-                TableReader r = physics_reader(table, name, kAttractorKeys, &source, path);
-                AttractorDesc a;
-                r.vec3("center", a.center);
-                if (r.require("strength"))
-                    r.number("strength", a.strength);
-                r.number("softening", a.softening);
-                force = a;
-                break;
-            }
-            default:
-                break;
-        }
+        for_each_force_kind([&]<typename Desc>() {
+            if (kind_index<Desc, ForceDesc>() == type)
+                force = read_kind<Desc>(table, "[[forces]]", source, path);
+        });
     }
 
     /// The `type` of a [[forces]] or [[colliders]] table (`section`), one of `types`: when it
@@ -469,16 +411,6 @@ private:
         return false;
     }
 
-    void read_vortex(TableReader& r, VortexDesc& v) {
-        r.vec3("center", v.center);
-        r.vec3("axis", v.axis);
-        if (r.require("magnitude"))
-            r.number("magnitude", v.magnitude);
-        r.number("tightness", v.tightness);
-        r.number("core_radius", v.core_radius);
-        r.number("coupling", v.coupling);
-    }
-
     // --- [[planes]] -------------------------------------------------------------------------
 
     void parse_plane(const toml::table& table) {
@@ -511,16 +443,19 @@ private:
         }
         for_each_collider_kind([&]<typename Desc>() {
             if (collider_kind_index<Desc>() == type)
-                collider = read_collider<Desc>(table, source, path);
+                collider = read_kind<Desc>(table, "[[colliders]]", source, path);
         });
     }
 
+    /// A force or collider of kind Desc, from the table of `section` that gave its type: its
+    /// schema's keys, each read by the type of its value, the required ones required.
     template <typename Desc>
-    Desc read_collider(const toml::table& table, TableSource& source, const std::string& path) {
-        static constexpr auto kKeys = collider_keys<Desc>();
-        const std::string type(ColliderSchema<Desc>::type);
-        TableReader r =
-            physics_reader(table, "[[colliders]] of type '" + type + "'", kKeys, &source, path);
+    Desc read_kind(const toml::table& table, std::string_view section, TableSource& source,
+                   const std::string& path) {
+        static constexpr auto kKeys = schema_keys<Desc>();
+        const std::string type(schema_of<Desc>::type);
+        TableReader r = physics_reader(table, std::string(section) + " of type '" + type + "'",
+                                       kKeys, &source, path);
         const std::string side = std::to_string(detail::kMaxHeightfieldSide);
         const std::string limit = "a " + type + " has at most " + side + " x " + side + " samples";
         Desc d;

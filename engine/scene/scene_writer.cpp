@@ -48,7 +48,7 @@ std::string range(const Range& r) {
     return list({number(r.min), number(r.max)});
 }
 
-// A collider field's value, by its type (the types of gust/colliders.h's schemas).
+// A schema field's value, by its type (the types of the schemas' fields, gust/schema.h).
 std::string value(double v) {
     return number(v);
 }
@@ -101,13 +101,18 @@ private:
     std::string out_;
 };
 
-void write_vortex(Writer& w, const VortexDesc& v) {
-    w.key("center", vec(v.center));
-    w.key("axis", vec(v.axis));
-    w.key("magnitude", number(v.magnitude));
-    w.key("tightness", number(v.tightness));
-    w.key("core_radius", number(v.core_radius));
-    w.key("coupling", number(v.coupling));
+/// A force or collider (`variant`) under `header`: its type, then every field of its kind's
+/// schema, as the loader reads them.
+template <typename Variant>
+void write_kind(Writer& w, const char* header, const Variant& variant) {
+    w.table(header);
+    std::visit(
+        [&w](const auto& desc) {
+            w.key("type", quoted(schema_of<std::decay_t<decltype(desc)>>::type));
+            for_each_field(desc,
+                           [&w](const auto& spec, const auto& v) { w.key(spec.key, value(v)); });
+        },
+        variant);
 }
 
 }  // namespace
@@ -144,38 +149,8 @@ std::string format_scene(const SceneDesc& scene) {
         if (sp.rest_length >= 0.0)
             w.key("rest_length", number(sp.rest_length));
     }
-    for (const ForceDesc& force : world.forces) {
-        w.table("[[forces]]");
-        std::visit(
-            [&w](const auto& f) {
-                using F = std::decay_t<decltype(f)>;
-                if constexpr (std::is_same_v<F, GravityDesc>) {
-                    w.key("type", quoted("gravity"));
-                    w.key("acceleration", vec(f.acceleration));
-                } else if constexpr (std::is_same_v<F, DragDesc>) {
-                    w.key("type", quoted("drag"));
-                    w.key("coefficient", number(f.coefficient));
-                } else if constexpr (std::is_same_v<F, MagneticDesc>) {
-                    w.key("type", quoted("magnetic"));
-                    w.key("field", vec(f.field));
-                } else if constexpr (std::is_same_v<F, VortexDesc>) {
-                    w.key("type", quoted("vortex"));
-                    write_vortex(w, f);
-                } else if constexpr (std::is_same_v<F, TornadoDesc>) {
-                    w.key("type", quoted("tornado"));
-                    write_vortex(w, f.vortex);
-                    w.key("lift", number(f.lift));
-                    w.key("lift_radius", number(f.lift_radius));
-                    w.key("inflow", number(f.inflow));
-                } else if constexpr (std::is_same_v<F, AttractorDesc>) {
-                    w.key("type", quoted("attractor"));
-                    w.key("center", vec(f.center));
-                    w.key("strength", number(f.strength));
-                    w.key("softening", number(f.softening));
-                }
-            },
-            force);
-    }
+    for (const ForceDesc& force : world.forces)
+        write_kind(w, "[[forces]]", force);
     for (const PlaneDesc& p : world.planes) {
         w.table("[[planes]]");
         w.key("point", vec(p.point));
@@ -183,17 +158,8 @@ std::string format_scene(const SceneDesc& scene) {
         w.key("restitution", number(p.restitution));
         w.key("friction", number(p.friction));
     }
-    // Every field of its kind's schema, as the loader reads them.
-    for (const ColliderDesc& collider : world.colliders) {
-        w.table("[[colliders]]");
-        std::visit(
-            [&w](const auto& c) {
-                w.key("type", quoted(ColliderSchema<std::decay_t<decltype(c)>>::type));
-                for_each_field(
-                    c, [&w](const auto& spec, const auto& v) { w.key(spec.key, value(v)); });
-            },
-            collider);
-    }
+    for (const ColliderDesc& collider : world.colliders)
+        write_kind(w, "[[colliders]]", collider);
     for (const EmitterDesc& e : world.emitters) {
         w.table("[[emitters]]");
         w.key("shape", quoted(kShapeNames[static_cast<int>(e.shape)]));

@@ -9,13 +9,16 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 #include <tuple>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include "gust/events.h"
+#include "gust/schema.h"
 #include "gust/vec3.h"
 
 namespace gust {
@@ -74,33 +77,7 @@ using BoxId = ColliderId<BoxDesc>;
 using CapsuleId = ColliderId<CapsuleDesc>;
 using HeightfieldId = ColliderId<HeightfieldDesc>;
 
-// --- Schemas ----------------------------------------------------------------------------------
-
-/// What validate() requires of a field (the loader reads types only; the physics checks).
-enum class FieldRule : std::uint8_t {
-    Any,           // finite (every number is)
-    Positive,      // > 0
-    NonNegative,   // >= 0
-    UnitInterval,  // in [0, 1]
-    AllPositive,   // every component > 0
-    Grid,          // rows of equal length, at least 2 x 2, every height finite
-};
-
-/// One field of a description: its key in a scene file (and in error paths), the member, its
-/// rule, and whether a scene must give it (a description filled in code always has a value).
-template <typename Desc, typename Value>
-struct FieldSpec {
-    std::string_view key;
-    Value Desc::*member;
-    FieldRule rule = FieldRule::Any;
-    bool required = false;
-};
-
-template <typename Desc, typename Value>
-constexpr FieldSpec<Desc, Value> field(std::string_view key, Value Desc::*member,
-                                       FieldRule rule = FieldRule::Any, bool required = false) {
-    return {key, member, rule, required};
-}
+// --- Schemas (the mechanism: gust/schema.h) --------------------------------------------------
 
 /// The surface keys every kind has, after its own.
 template <typename Desc>
@@ -157,30 +134,23 @@ struct ColliderSchema<HeightfieldDesc> {
         surface_fields<HeightfieldDesc>());
 };
 
-/// fn(spec, value) for every field of a description, in schema order.
-template <typename Desc, typename Fn>
-void for_each_field(Desc& desc, Fn&& fn) {
-    std::apply([&](const auto&... spec) { (fn(spec, desc.*(spec.member)), ...); },
-               ColliderSchema<std::remove_const_t<Desc>>::fields);
-}
+/// A collider kind's schema is its ColliderSchema (for for_each_field, gust/schema.h).
+template <typename Desc>
+requires is_kind_of<Desc, ColliderDesc>
+struct SchemaOf<Desc> {
+    using type = ColliderSchema<Desc>;
+};
 
 /// fn.template operator()<Desc>() for every kind, in ColliderDesc's order.
 template <typename Fn>
 void for_each_collider_kind(Fn&& fn) {
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-        (fn.template operator()<std::variant_alternative_t<I, ColliderDesc>>(), ...);
-    }
-    (std::make_index_sequence<std::variant_size_v<ColliderDesc>>{});
+    for_each_kind<ColliderDesc>(std::forward<Fn>(fn));
 }
 
 /// The position of kind Desc in ColliderDesc.
-template <typename Desc, std::size_t I = 0>
+template <typename Desc>
 constexpr std::size_t collider_kind_index() {
-    static_assert(I < std::variant_size_v<ColliderDesc>, "not a collider kind");
-    if constexpr (std::is_same_v<std::variant_alternative_t<I, ColliderDesc>, Desc>)
-        return I;
-    else
-        return collider_kind_index<Desc, I + 1>();
+    return kind_index<Desc, ColliderDesc>();
 }
 
 inline constexpr std::size_t kColliderKinds = std::variant_size_v<ColliderDesc>;

@@ -4,15 +4,20 @@
 // World<float> rounds them once, when it is built.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string_view>
+#include <tuple>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include "gust/colliders.h"
 #include "gust/events.h"
 #include "gust/integrator.h"
+#include "gust/schema.h"
 #include "gust/vec3.h"
 
 namespace gust {
@@ -86,6 +91,84 @@ struct AttractorDesc {
 
 using ForceDesc =
     std::variant<GravityDesc, DragDesc, MagneticDesc, VortexDesc, TornadoDesc, AttractorDesc>;
+
+// --- Force schemas (the mechanism: gust/schema.h) ---------------------------------------------
+//
+// Each force kind is one entry: its description above, its schema here (the scene type and every
+// field with its key, its rule and whether a scene must give it), its step-plan entry
+// (engine/physics/force_kinds.h) and its law (engine/physics/force_set.h). The scene loader and
+// writer, the validation, the snapshot and the fingerprint walk the schema.
+
+template <typename Desc>
+struct ForceSchema;
+
+template <>
+struct ForceSchema<GravityDesc> {
+    static constexpr std::string_view type = "gravity";
+    static constexpr auto fields = std::tuple{field("acceleration", &GravityDesc::acceleration)};
+};
+
+template <>
+struct ForceSchema<DragDesc> {
+    static constexpr std::string_view type = "drag";
+    static constexpr auto fields =
+        std::tuple{field("coefficient", &DragDesc::coefficient, FieldRule::NonNegative, true)};
+};
+
+template <>
+struct ForceSchema<MagneticDesc> {
+    static constexpr std::string_view type = "magnetic";
+    static constexpr auto fields =
+        std::tuple{field("field", &MagneticDesc::field, FieldRule::Any, true)};
+};
+
+template <>
+struct ForceSchema<VortexDesc> {
+    static constexpr std::string_view type = "vortex";
+    static constexpr auto fields =
+        std::tuple{field("center", &VortexDesc::center),
+                   field("axis", &VortexDesc::axis, FieldRule::Direction),
+                   field("magnitude", &VortexDesc::magnitude, FieldRule::Any, true),
+                   field("tightness", &VortexDesc::tightness, FieldRule::NonNegative),
+                   field("core_radius", &VortexDesc::core_radius, FieldRule::Positive),
+                   field("coupling", &VortexDesc::coupling, FieldRule::NonNegative)};
+};
+
+/// A tornado's swirl is a vortex, written flat: its keys are the vortex's ("center", not
+/// "vortex.center"), reached through TornadoDesc::vortex, then its own.
+template <>
+struct ForceSchema<TornadoDesc> {
+    static constexpr std::string_view type = "tornado";
+    static constexpr auto fields = std::tuple_cat(
+        nested_fields(&TornadoDesc::vortex, ForceSchema<VortexDesc>::fields),
+        std::tuple{field("lift", &TornadoDesc::lift),
+                   field("lift_radius", &TornadoDesc::lift_radius, FieldRule::Positive),
+                   field("inflow", &TornadoDesc::inflow)});
+};
+
+template <>
+struct ForceSchema<AttractorDesc> {
+    static constexpr std::string_view type = "attractor";
+    static constexpr auto fields =
+        std::tuple{field("center", &AttractorDesc::center),
+                   field("strength", &AttractorDesc::strength, FieldRule::Any, true),
+                   field("softening", &AttractorDesc::softening, FieldRule::Positive)};
+};
+
+/// A force kind's schema is its ForceSchema (for for_each_field, gust/schema.h).
+template <typename Desc>
+requires is_kind_of<Desc, ForceDesc>
+struct SchemaOf<Desc> {
+    using type = ForceSchema<Desc>;
+};
+
+/// fn.template operator()<Desc>() for every kind, in ForceDesc's order.
+template <typename Fn>
+void for_each_force_kind(Fn&& fn) {
+    for_each_kind<ForceDesc>(std::forward<Fn>(fn));
+}
+
+inline constexpr std::size_t kForceKinds = std::variant_size_v<ForceDesc>;
 
 /// A wall: the half space (x - point) . normal >= 0 is free, the other side is solid. A plane
 /// set at run time may move (World::set_plane): collisions then see it where it is at each
