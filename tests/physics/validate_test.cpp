@@ -573,6 +573,8 @@ std::optional<std::pair<V, std::string>> breaking(FieldRule rule) {
                 return std::pair{kNaN, std::string()};
         }
     } else if constexpr (std::is_same_v<V, Vec3d>) {
+        if (rule == FieldRule::Direction)
+            return std::pair{Vec3d{}, std::string()};
         return rule == FieldRule::AllPositive
                    ? std::pair{Vec3d{1.0, 1.0, 0.0}, std::string("[2]")}
                    : std::pair{Vec3d{0.0, kInf, 0.0}, std::string("[1]")};
@@ -629,6 +631,49 @@ TEST_CASE("every rule of every collider schema, broken alone, is reported at its
         });
     });
     CHECK(broken >= 19);  // today: every field but the three booleans, which no value breaks
+}
+
+TEST_CASE("every rule of every force schema, broken alone, is reported at its field's path",
+          "[validate][forces]") {
+    // Walks the schemas (gust/world_desc.h), a tornado's nested vortex fields included, so a
+    // kind added there is covered without a line here.
+    std::size_t broken = 0;
+    for_each_force_kind([&]<typename Desc>() {
+        WorldDesc base;
+        base.forces.push_back(Desc{});
+        INFO(ForceSchema<Desc>::type);
+        REQUIRE(validate(base).empty());
+        for_each_field(std::get<Desc>(base.forces[0]), [&](const auto& spec, const auto&) {
+            using V = typename std::decay_t<decltype(spec)>::value_type;
+            const auto bad = breaking<V>(spec.rule);
+            REQUIRE(bad);
+            WorldDesc d = base;
+            spec.get(std::get<Desc>(d.forces[0])) = bad->first;
+            const std::vector<DescError> errors = validate(d);
+            INFO(spec.key << ": " << paths_of(errors));
+            REQUIRE(errors.size() == 1);
+            CHECK(errors[0].path == "forces[0]." + std::string(spec.key) + bad->second);
+            ++broken;
+        });
+    });
+    CHECK(broken == 21);  // every field of the six kinds: 1 + 1 + 1 + 6 + 9 + 3
+}
+
+TEST_CASE("a tornado's fields reach its vortex under the vortex's keys", "[validate][forces]") {
+    TornadoDesc t;
+    std::vector<std::string> keys;
+    for_each_field(t, [&](const auto& spec, auto& value) {
+        keys.emplace_back(spec.key);
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>)
+            value = double(keys.size());
+    });
+    CHECK(keys == std::vector<std::string>{"center", "axis", "magnitude", "tightness",
+                                           "core_radius", "coupling", "lift", "lift_radius",
+                                           "inflow"});
+    CHECK(t.vortex.magnitude == 3.0);
+    CHECK(t.vortex.coupling == 6.0);
+    CHECK(t.lift == 7.0);
+    CHECK(t.inflow == 9.0);
 }
 
 TEST_CASE("the documented infinities pass: an endless emitter, an endless lifetime", "[validate]") {
