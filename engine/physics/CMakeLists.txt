@@ -33,6 +33,7 @@ add_library(gust_physics STATIC
   world.cpp
   world_generic.cpp
   world_fused.cpp
+  particle_contacts.cpp
   world_implicit.cpp
   emitter.cpp
   world_emit.cpp

@@ -96,6 +96,54 @@ void onto_surface(const K& c, T t, const Vec3<T>& a, Vec3<T>& x, Vec3<T>& v) {
     v = c.velocity + (kept > T(0) ? (std::sqrt(speed2) / kept) * along : along);
 }
 
+/// fn(distance, normal, point, approach, friction) for every wall, t seconds into the step,
+/// seen from x: its signed distance (> 0 on the free side), its outward normal and nearest
+/// point, approach(v), the speed of a velocity v along that normal relative to the wall, and
+/// its friction coefficient. fn may move x (to the point, say): each wall is seen from where
+/// x is when its turn comes.
+template <typename T, typename Fn>
+void for_each_wall_seen(const Walls<T>& walls, T t, Vec3<T>& x, Fn&& fn) {
+    walls.for_each_plane([&](const Plane<T>& p) {
+        const T d = signed_distance(p, x, t);
+        fn(
+            d, p.normal, x - d * p.normal,
+            [&](const Vec3<T>& v) { return dot(v, p.normal) - p.speed; }, p.friction);
+    });
+    if (walls.colliders.only_faces())
+        return;
+    walls.for_each_shape([&](const auto& c, ShapeRef) {
+        const Surface<T> s = surface(c, x, t);
+        fn(
+            s.distance, s.normal, s.point,
+            [&](const Vec3<T>& v) { return dot(v - c.velocity, s.normal); }, c.friction);
+    });
+}
+
+/// Moves x, t seconds into the step, out of every wall it is inside, onto its nearest point;
+/// a few passes, for a corner where leaving one wall enters another. on_move(normal,
+/// approach) follows each move (as for_each_wall_seen gives them). Returns true when x was
+/// inside a wall.
+template <typename T, typename OnMove>
+bool put_outside(const Walls<T>& walls, T t, Vec3<T>& x, OnMove&& on_move) {
+    bool moved = false;
+    for (int pass = 0; pass < 4; ++pass) {
+        bool outside = true;
+        for_each_wall_seen(walls, t, x,
+                           [&](T d, const Vec3<T>& normal, const Vec3<T>& point,
+                               const auto& approach, T /*friction*/) {
+                               if (d < T(0)) {
+                                   outside = false;
+                                   x = point;
+                                   on_move(normal, approach);
+                               }
+                           });
+        if (outside)
+            break;
+        moved = true;
+    }
+    return moved;
+}
+
 /// Applies every wall to one particle's step. (x0, v0) is the state at the start of the step,
 /// (x1, v1) the integrator's unconstrained result, replaced by the constrained one; the step
 /// covers [tb, tb + h] of the world's step (tb = 0 but for a particle born inside it), which
@@ -326,34 +374,11 @@ bool collide(const Walls<T>& walls, T h, Vec3<T> x0, Vec3<T> v0, Vec3<T>& x1, Ve
     }
     // Out of events (a particle wedged in an acute corner at huge speed): put it back outside
     // every wall and take away the velocity into them.
-    for (int pass = 0; pass < 4; ++pass) {
-        bool outside = true;
-        walls.for_each_plane([&](const Plane<T>& p) {
-            const T d = signed_distance(p, x1, tb + h);
-            if (d < T(0)) {
-                outside = false;
-                x1 -= d * p.normal;
-                const T vn = dot(v1, p.normal) - p.speed;
-                if (vn < T(0))
-                    v1 -= vn * p.normal;
-            }
-        });
-        if (shapes) {
-            walls.for_each_shape([&](const auto& c, ShapeRef) {
-                const Surface<T> s = surface(c, x1, tb + h);
-                const T d = s.distance;
-                if (d < T(0)) {
-                    outside = false;
-                    x1 = s.point;
-                    const T vn = dot(v1 - c.velocity, s.normal);
-                    if (vn < T(0))
-                        v1 -= vn * s.normal;
-                }
-            });
-        }
-        if (outside)
-            break;
-    }
+    put_outside(walls, tb + h, x1, [&](const Vec3<T>& normal, const auto& approach) {
+        const T vn = approach(v1);
+        if (vn < T(0))
+            v1 -= vn * normal;
+    });
     return changed;
 }
 

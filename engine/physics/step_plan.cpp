@@ -13,6 +13,9 @@
 namespace gust {
 namespace {
 
+/// Gauss-Seidel sweeps of the particles' resting contacts in a step (StepPlan).
+constexpr int kContactIterations = 16;
+
 bool is_zero(const Vec3d& v) {
     return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
 }
@@ -289,6 +292,15 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     plan.springs = !desc.springs.empty();
     plan.planes = !desc.planes.empty();
     plan.colliders = !desc.colliders.empty();
+    plan.collisions = desc.collisions.has_value();
+    if (plan.collisions) {
+        // Eight sweeps keep a pile ten balls deep within 2% of a diameter of touching
+        // (docs/physics.md, "Particle collisions"), and a step's speed gained from the
+        // uniform forces, twice over, is what a resting contact presses with.
+        plan.contact_iterations = kContactIterations;
+        plan.rest_speed =
+            std::max(desc.settings.contact_speed, 2.0 * length(gravity) * desc.settings.dt);
+    }
     plan.emitters = !desc.emitters.empty();
     // A lifetime range whose max is infinite never ends (sample_emission gives infinity).
     for (const EmitterDesc& e : desc.emitters)
@@ -397,6 +409,7 @@ std::string StepPlan::describe() const {
     flag("springs:", springs);
     flag("planes:", planes);
     flag("colliders:", colliders);
+    flag("particle collisions:", collisions);
     flag("emitters:", emitters);
     flag("charge array:", needs_charge);
     flag("age arrays:", needs_age);
@@ -410,6 +423,11 @@ std::string StepPlan::describe() const {
     }
     std::snprintf(line, sizeof line, "capacity:              %zu particles\n", capacity);
     out += line;
+    if (collisions) {
+        std::snprintf(line, sizeof line, "contact iterations:    %d, rest below %.6g m/s\n",
+                      contact_iterations, rest_speed);
+        out += line;
+    }
     if (springs) {
         std::snprintf(line, sizeof line, "spring w_max bound:    %.6g rad/s\n", spring_omega_bound);
         out += line;

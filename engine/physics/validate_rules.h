@@ -59,6 +59,7 @@ void check_particle(const ParticleDesc& particle, const std::string& path,
 /// Every field of the force by its schema's rule (world_desc.h), as check_collider.
 void check_force(const ForceDesc& force, const std::string& path, std::vector<DescError>& out);
 void check_plane(const PlaneDesc& plane, const std::string& path, std::vector<DescError>& out);
+void check_collisions(const WorldDesc& desc, std::vector<DescError>& out);
 /// Every field of the collider by its schema's rule: numbers finite, then Positive, NonNegative,
 /// UnitInterval, AllPositive (each component), Direction (non-zero, normalisable) and Grid (at
 /// least 2 x 2 and at most kMaxHeightfieldSide a side, rows of equal length).

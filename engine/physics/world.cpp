@@ -216,6 +216,12 @@ void World<T>::compile() {
         if (plan_.planes || plan_.colliders)
             grow_all<T>(6 * cap, {&im.start});
     }
+    if (plan_.collisions) {
+        const CollisionsDesc& c = *desc.collisions;
+        im.contacts.configure({T(c.radius), T(c.restitution), T(c.friction), T(plan_.rest_speed),
+                               plan_.contact_iterations},
+                              cap, parts);
+    }
     // The forces, springs or scheme may have changed: a_n is recomputed before the next kick.
     im.accel_valid = 0;
     compile_springs();
@@ -283,7 +289,9 @@ void World<T>::place_planes() {
         // Where it is now: from the point where it was set, at its velocity since (in double,
         // from the step count, so that a moving wall does not drift by a rounding a step).
         const double moved = double(steps_ - m.since) * settings_.dt;
-        const Vec3d point = m.velocity == Vec3d{} ? p.point : p.point + moved * m.velocity;
+        Vec3d point = m.velocity == Vec3d{} ? p.point : p.point + moved * m.velocity;
+        if (im.desc.collisions)
+            point += im.desc.collisions->radius * n;  // met at the particles' radius
         T speed = T(dot(m.velocity, n));
         if (speed == T(0))
             speed = T(0);  // +0: a static wall's distances keep their bits
@@ -301,7 +309,8 @@ void World<T>::place_colliders() {
         // Where it is now, as for planes: from where it was set, in double, from the step count.
         const double moved = double(steps_ - m.since) * settings_.dt;
         const Vec3d offset = m.velocity == Vec3d{} ? Vec3d{} : moved * m.velocity;
-        im.walls.colliders.add(im.desc.colliders[k], {offset, m.velocity, m.id});
+        const double margin = im.desc.collisions ? im.desc.collisions->radius : 0.0;
+        im.walls.colliders.add(im.desc.colliders[k], {offset, m.velocity, m.id, margin});
     }
 }
 
@@ -324,7 +333,14 @@ StepStatus World<T>::step() {
         place_colliders();
     }
     kill_pending();
-    const bool checked = integrate();
+    bool checked = integrate();
+    if (plan_.collisions) {
+        im.contacts.resolve(store_, im.walls, T(settings_.dt), im.pool.get());
+        // The contacts moved particles after the kernel's check, and its cached a_n is of
+        // positions and velocities they changed.
+        checked = false;
+        im.accel_valid = 0;
+    }
     const StepStatus emitted = emit();
     age();  // removes particles, so it keeps the kernel's check true
     for (detail::EmitterState& e : im.emitter_state) {

@@ -15,6 +15,7 @@
 #include "engine/physics/collision.h"
 #include "engine/physics/force_set.h"
 #include "engine/physics/id_map.h"
+#include "engine/physics/particle_contacts.h"
 #include "engine/physics/spring_set.h"
 #include "gust/world.h"
 
@@ -111,6 +112,7 @@ struct World<T>::Impl {
     detail::Terms terms;
     detail::SpringSet<T> springs;
     detail::Walls<T> walls;  // the planes and colliders where they are, and the tolerances
+    detail::ParticleContacts<T> contacts;  // with [collisions]: particles meeting particles
 
     // --- The live description: what create() was given, with every run-time change ---------
     WorldDesc desc;                           // settings, explicit particles, springs, and the rest

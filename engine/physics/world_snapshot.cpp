@@ -23,7 +23,7 @@ namespace gust {
 namespace {
 
 constexpr std::uint32_t kSnapshotMagic = 0x54535547;  // "GUST"
-constexpr std::uint32_t kSnapshotVersion = 4;         // 4: colliders
+constexpr std::uint32_t kSnapshotVersion = 5;         // 4: colliders, 5: contact impulses
 
 class Writer {
 public:
@@ -181,6 +181,10 @@ void io(A& a, PlaneDesc& p) {
     io(a, p.point), io(a, p.normal), io(a, p.restitution), io(a, p.friction);
 }
 template <typename A>
+void io(A& a, CollisionsDesc& c) {
+    io(a, c.radius), io(a, c.restitution), io(a, c.friction);
+}
+template <typename A>
 void io(A& a, detail::Motion& m) {
     io(a, m.id), io(a, m.velocity), io(a, m.since);
 }
@@ -252,6 +256,9 @@ struct Header {
     SpawnedTraits spawned;
     // Which optional arrays follow (charge, age + lifetime + born, emitter).
     bool charge = false, age = false, emitter = false;
+    // With [collisions]: the last step's contact impulses (ParticleContacts::Memory), in double.
+    std::vector<std::uint32_t> contact_owner, contact_start, contact_other;
+    std::vector<double> contact_lambda, contact_friction;
 };
 
 template <typename A>
@@ -269,6 +276,8 @@ void io(A& a, Header& h) {
     io(a, h.colliders), io(a, h.collider_state), io(a, h.next_collider_id);
     io(a, h.emitters), io(a, h.emitter_state), io(a, h.pending_kills), io(a, h.spawned);
     io(a, h.charge), io(a, h.age), io(a, h.emitter);
+    io(a, h.contact_owner), io(a, h.contact_start), io(a, h.contact_other);
+    io(a, h.contact_lambda), io(a, h.contact_friction);
 }
 
 /// Whether the colliders' run-time state is one a world could have reached: each id below the
@@ -361,6 +370,8 @@ std::uint64_t detail::fingerprint(const WorldDesc& desc) {
     Writer w(bytes);
     io(w, copy.settings), io(w, copy.particles), io(w, copy.springs), io(w, copy.forces);
     io(w, copy.planes), io(w, copy.colliders), io(w, copy.emitters);
+    if (copy.collisions)  // absent, the description's fingerprint is what it was before them
+        io(w, *copy.collisions);
     Fnv1a h;
     h.add_bytes(bytes.data(), bytes.size());
     return h.value();
@@ -396,6 +407,12 @@ std::vector<std::uint8_t> World<T>::save_state() const {
     h.charge = s.has_charge();
     h.age = s.has_age();
     h.emitter = s.has_emitter();
+    const auto& memory = im.contacts.memory();
+    h.contact_owner = memory.owner;
+    h.contact_start = memory.start;
+    h.contact_other = memory.other;
+    h.contact_lambda.assign(memory.lambda.begin(), memory.lambda.end());
+    h.contact_friction.assign(memory.friction.begin(), memory.friction.end());
     std::vector<std::uint8_t> out;
     Writer w(out);
     io(w, h);
@@ -433,6 +450,14 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     for (const EmitterDesc& e : h.emitters)
         detail::check_emitter(e, h.emitters.size(), "emitters", errors);
     if (!errors.empty())
+        return false;
+    typename detail::ParticleContacts<T>::Memory contacts;
+    contacts.owner = std::move(h.contact_owner);
+    contacts.start = std::move(h.contact_start);
+    contacts.other = std::move(h.contact_other);
+    contacts.lambda.assign(h.contact_lambda.begin(), h.contact_lambda.end());
+    contacts.friction.assign(h.contact_friction.begin(), h.contact_friction.end());
+    if (!contacts.consistent(h.count) || (!plan_.collisions && !contacts.owner.empty()))
         return false;
     // The arrays must be exactly what is left.
     std::size_t per_particle = 11 * sizeof(T) + sizeof(std::uint32_t);
@@ -496,6 +521,7 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
         im.id_map.mark(id.value);
     im.next_id = h.next_id;
     im.accel_valid = h.accel_valid;
+    im.contacts.memory() = std::move(contacts);
     compile_springs();
     return true;
 }

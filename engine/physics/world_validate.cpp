@@ -15,6 +15,7 @@
 // a WorldDesc filled in code then reached World unchecked (a zero normal normalised to NaN, a
 // spring index read out of bounds). Solution 2, used here: the physics checks its own input
 // and names each field by a path; the loader maps the path back to file:line:col.
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -486,6 +487,42 @@ void check_emitter(const EmitterDesc& e, std::size_t emitter_count, const std::s
     }
 }
 
+/// [collisions], and the hollow colliders it shrinks by its radius: each must keep room for a
+/// particle's ball.
+void check_collisions(const WorldDesc& desc, std::vector<DescError>& out) {
+    const CollisionsDesc& k = *desc.collisions;
+    Checker c(out, "collisions");
+    c.number("radius", k.radius, kPositive);
+    c.number("restitution", k.restitution, kUnitInterval);
+    c.number("friction", k.friction, kNonNegative);
+    if (!(k.radius > 0.0))
+        return;
+    for (std::size_t i = 0; i < desc.colliders.size(); ++i) {
+        Checker at(out, "colliders[" + std::to_string(i) + "]");
+        const auto room = [&](const char* key, double size) {
+            if (size <= k.radius) {
+                at.error(key, "a hollow collider must be larger than the [collisions] radius (" +
+                                  format_number(k.radius) + " m) to hold a particle");
+            }
+        };
+        std::visit(
+            [&](const auto& d) {
+                using Desc = std::decay_t<decltype(d)>;
+                if constexpr (std::is_same_v<Desc, SphereDesc> ||
+                              std::is_same_v<Desc, CapsuleDesc>) {
+                    if (d.inside)
+                        room("radius", d.radius);
+                } else if constexpr (std::is_same_v<Desc, BoxDesc>) {
+                    if (d.inside) {
+                        room("half_extents",
+                             std::min({d.half_extents.x, d.half_extents.y, d.half_extents.z}));
+                    }
+                }
+            },
+            desc.colliders[i]);
+    }
+}
+
 }  // namespace detail
 
 std::vector<DescError> validate(const WorldDesc& desc) {
@@ -504,6 +541,8 @@ std::vector<DescError> validate(const WorldDesc& desc) {
         detail::check_plane(desc.planes[i], item("planes", i), out);
     for (std::size_t i = 0; i < desc.colliders.size(); ++i)
         detail::check_collider(desc.colliders[i], item("colliders", i), out);
+    if (desc.collisions)
+        detail::check_collisions(desc, out);
     for (std::size_t i = 0; i < desc.emitters.size(); ++i)
         detail::check_emitter(desc.emitters[i], desc.emitters.size(), item("emitters", i), out);
     return out;

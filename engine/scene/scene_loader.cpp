@@ -45,9 +45,9 @@ using namespace std::string_view_literals;
 constexpr std::uint64_t kMaxU32 = 0xffffffffu;
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-constexpr std::array kTopLevelKeys = {"simulation"sv, "particles"sv, "springs"sv,
-                                      "forces"sv,     "planes"sv,    "colliders"sv,
-                                      "emitters"sv,   "camera"sv,    "render"sv};
+constexpr std::array kTopLevelKeys = {"simulation"sv, "particles"sv, "springs"sv,    "forces"sv,
+                                      "planes"sv,     "colliders"sv, "collisions"sv, "emitters"sv,
+                                      "camera"sv,     "render"sv};
 constexpr std::array kSimulationKeys = {
     "dt"sv,          "integrator"sv,       "seed"sv,          "max_particles"sv,
     "duration"sv,    "contact_distance"sv, "contact_speed"sv, "cg_max_iterations"sv,
@@ -55,6 +55,7 @@ constexpr std::array kSimulationKeys = {
 constexpr std::array kParticleKeys = {"position"sv, "velocity"sv, "mass"sv, "charge"sv, "pinned"sv};
 constexpr std::array kSpringKeys = {"a"sv, "b"sv, "stiffness"sv, "damping"sv, "rest_length"sv};
 constexpr std::array kPlaneKeys = {"point"sv, "normal"sv, "restitution"sv, "friction"sv};
+constexpr std::array kCollisionsKeys = {"radius"sv, "restitution"sv, "friction"sv};
 constexpr std::array kEmitterKeys = {
     "shape"sv, "position"sv, "direction"sv, "radius"sv, "half_extents"sv, "spread"sv,
     "rate"sv,  "bursts"sv,   "start"sv,     "stop"sv,   "speed"sv,        "lifetime"sv,
@@ -140,6 +141,8 @@ public:
             parse_plane(*t);
         for (const toml::table* t : section_array(root, "colliders"))
             parse_collider(*t);
+        if (const toml::table* t = section_table(root, "collisions"))
+            parse_collisions(*t);
         for (const toml::table* t : section_array(root, "emitters"))
             parse_emitter(*t);
         if (const toml::table* t = section_table(root, "camera"))
@@ -423,6 +426,17 @@ private:
             r.vec3("normal", p.normal);
         r.number("restitution", p.restitution);
         r.number("friction", p.friction);
+    }
+
+    // --- [collisions] -----------------------------------------------------------------------
+
+    void parse_collisions(const toml::table& table) {
+        CollisionsDesc& c = world().collisions.emplace();
+        TableReader r = physics_reader(table, "[collisions]", kCollisionsKeys,
+                                       &scene_.source.collisions, "collisions");
+        r.number("radius", c.radius);
+        r.number("restitution", c.restitution);
+        r.number("friction", c.friction);
     }
 
     // --- [[colliders]] ----------------------------------------------------------------------
@@ -745,6 +759,8 @@ private:
                 return Location{};
             }
             table = &src.simulation;
+        } else if (f.section == "collisions") {
+            table = &src.collisions;
         } else if (f.item) {
             const std::vector<TableSource>* list = f.section == "particles"   ? &src.particles
                                                    : f.section == "springs"   ? &src.springs

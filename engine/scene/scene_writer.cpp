@@ -160,6 +160,12 @@ std::string format_scene(const SceneDesc& scene) {
     }
     for (const ColliderDesc& collider : world.colliders)
         write_kind(w, "[[colliders]]", collider);
+    if (world.collisions) {
+        w.table("[collisions]");
+        w.key("radius", number(world.collisions->radius));
+        w.key("restitution", number(world.collisions->restitution));
+        w.key("friction", number(world.collisions->friction));
+    }
     for (const EmitterDesc& e : world.emitters) {
         w.table("[[emitters]]");
         w.key("shape", quoted(kShapeNames[static_cast<int>(e.shape)]));

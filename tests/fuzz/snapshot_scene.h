@@ -73,6 +73,9 @@ half_extents = [3.0, 3.0, 3.0]
 rotation = [0.0, 10.0, 0.0]
 inside = true
 
+[collisions]
+radius = 0.05
+
 [[emitters]]
 shape = "cone"
 position = [0.0, 0.5, 0.0]

@@ -4,6 +4,7 @@ gust_add_test_executable(gust_physics_tests physics
   allocation_counter.cpp
   closed_form_test.cpp
   collider_test.cpp
+  particle_collision_test.cpp
   diagnostics_test.cpp
   emitter_test.cpp
   events_test.cpp

@@ -128,6 +128,12 @@ inline void check_same(const WorldDesc& a, const WorldDesc& b) {
         INFO("collider " << i);
         check_same(a.colliders[i], b.colliders[i]);
     }
+    REQUIRE(a.collisions.has_value() == b.collisions.has_value());
+    if (a.collisions) {
+        CHECK(a.collisions->radius == b.collisions->radius);
+        CHECK(a.collisions->restitution == b.collisions->restitution);
+        CHECK(a.collisions->friction == b.collisions->friction);
+    }
     REQUIRE(a.emitters.size() == b.emitters.size());
     for (std::size_t i = 0; i < a.emitters.size(); ++i) {
         INFO("emitter " << i);

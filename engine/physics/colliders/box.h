@@ -152,7 +152,8 @@ void compile(const BoxDesc& d, const Placement& at, std::vector<Box<T>>& boxes,
                 T speed = T(dot(at.velocity, normal));
                 if (speed == T(0))
                     speed = T(0);
-                Plane<T> face{Vec3<T>(center + (sign * coord(d.half_extents, i)) * axes[i]),
+                const double half = coord(d.half_extents, i) - at.margin;
+                Plane<T> face{Vec3<T>(center + (sign * half) * axes[i]),
                               Vec3<T>(normal),
                               T(d.restitution),
                               T(d.friction),
@@ -172,7 +173,10 @@ void compile(const BoxDesc& d, const Placement& at, std::vector<Box<T>>& boxes,
     b.center = Vec3<T>(center);
     for (int i = 0; i < 3; ++i)
         b.axes[i] = Vec3<T>(axes[i]);
-    b.half = Vec3<T>(d.half_extents);
+    // Grown by the margin face by face: exact on the faces; at an edge or a corner, where the
+    // particles' ball would round it, the grown box's corner stands out by up to (sqrt(3) - 1)
+    // margins.
+    b.half = Vec3<T>(d.half_extents + Vec3d{at.margin, at.margin, at.margin});
 }
 
 template <typename T>

@@ -97,8 +97,8 @@ void compile(const CapsuleDesc& d, const Placement& at, std::vector<Capsule<T>>&
     if (len > 0.0)
         c.axis = Vec3<T>(axis * (1.0 / len));
     c.length = T(len);
-    c.radius = T(d.radius);
     c.side = d.inside ? T(-1) : T(1);
+    c.radius = T(d.radius + (d.inside ? -at.margin : at.margin));
 }
 
 template <typename T>

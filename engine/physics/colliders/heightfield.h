@@ -162,7 +162,9 @@ void compile(const HeightfieldDesc& d, const Placement& at, std::vector<Heightfi
     f.restitution = T(d.restitution);
     f.friction = T(d.friction);
     f.id = at.id;
-    f.origin = Vec3<T>(d.origin + at.offset);
+    // Raised by the margin: exact where the field is flat; on a slope of angle a, the ball
+    // touches the raised surface 1 / cos(a) - 1 margins early.
+    f.origin = Vec3<T>(d.origin + at.offset + Vec3d{0.0, at.margin, 0.0});
     f.rows = d.heights.size();
     f.cols = d.heights.front().size();
     f.dx = T(d.size[0] / double(f.cols - 1));

@@ -60,6 +60,9 @@ struct Placement {
     Vec3d offset;
     Vec3d velocity;
     std::uint32_t id = 0;
+    /// m, the colliding particles' radius ([collisions]): the surface is moved this far into
+    /// the free side, so that a particle's centre meets it where the particle's ball touches.
+    double margin = 0.0;
 };
 
 /// The tangent plane of a collider at a surface point, t seconds into the step, as a Plane the

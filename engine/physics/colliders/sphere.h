@@ -81,8 +81,8 @@ void compile(const SphereDesc& d, const Placement& at, std::vector<Sphere<T>>& o
     s.friction = T(d.friction);
     s.id = at.id;
     s.center = Vec3<T>(d.center + at.offset);
-    s.radius = T(d.radius);
     s.side = d.inside ? T(-1) : T(1);
+    s.radius = T(d.radius + (d.inside ? -at.margin : at.margin));
 }
 
 template <typename T>

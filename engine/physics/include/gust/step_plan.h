@@ -33,7 +33,12 @@ struct StepPlan {
     bool attractors = false;  // attractors of non-zero strength
     bool springs = false;
     bool planes = false;
-    bool colliders = false;  // spheres, boxes, capsules, height fields
+    bool colliders = false;   // spheres, boxes, capsules, height fields
+    bool collisions = false;  // particles collide with each other ([collisions])
+    /// With collisions: the Gauss-Seidel sweeps of resting contacts a step makes, and the
+    /// approach speed below which two particles meet as resting contact, without a bounce.
+    int contact_iterations = 0;
+    double rest_speed = 0.0;  // m/s
     bool emitters = false;
 
     bool needs_charge = false;  // a charge array is allocated

@@ -273,6 +273,14 @@ struct WorldSettings {
     double cg_tolerance = 1e-12;     // implicit Euler: relative residual at which CG stops
 };
 
+/// Particles as spheres that collide with each other, and meet the planes and colliders at
+/// their radius ([collisions]). Without it particles are points that pass through each other.
+struct CollisionsDesc {
+    double radius = 0.05;      // m, > 0: every particle's radius
+    double restitution = 0.5;  // in [0, 1]: of an impact faster than resting
+    double friction = 0.3;     // >= 0: Coulomb coefficient between two particles
+};
+
 struct WorldDesc {
     WorldSettings settings;
     std::vector<ParticleDesc> particles;
@@ -281,6 +289,7 @@ struct WorldDesc {
     std::vector<PlaneDesc> planes;
     std::vector<ColliderDesc> colliders;  // gust/colliders.h
     std::vector<EmitterDesc> emitters;
+    std::optional<CollisionsDesc> collisions;  // absent: particles do not meet each other
 };
 
 }  // namespace gust

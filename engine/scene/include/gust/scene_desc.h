@@ -103,6 +103,7 @@ struct TableSource {
 struct SceneSource {
     std::string path;  // as given to load_scene / parse_scene
     TableSource simulation;
+    TableSource collisions;
     TableSource camera;
     TableSource render;
     std::vector<TableSource> particles;

@@ -1,0 +1,469 @@
+// The contact stage of colliding particles: see particle_contacts.h.
+#include "engine/physics/particle_contacts.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace gust::detail {
+namespace {
+
+/// A coordinate's cell index, clamped far beyond any scene (and NaN put at the low end), so
+/// that a lost particle costs no more than any other.
+template <typename T>
+std::int64_t cell_of(T coordinate, T inv_cell) {
+    constexpr double kFar = 4.0e18;
+    const double q = std::floor(double(coordinate) * double(inv_cell));
+    if (!(q > -kFar))
+        return std::int64_t(-kFar);
+    return std::int64_t(std::min(q, kFar));
+}
+
+/// A cell as one 64-bit key, 21 bits a coordinate. Cells 2^21 apart share a key: their
+/// particles are tested as neighbours and found too far apart.
+std::uint64_t key_of(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
+    constexpr std::uint64_t kBits = 0x1fffff;
+    return (std::uint64_t(ix) & kBits) | ((std::uint64_t(iy) & kBits) << 21) |
+           ((std::uint64_t(iz) & kBits) << 42);
+}
+
+/// A cell's bucket: the key mixed (splitmix64's finaliser), then masked.
+std::uint32_t bucket_of(std::uint64_t key, std::uint64_t mask) {
+    key ^= key >> 30;
+    key *= 0xbf58476d1ce4e5b9ull;
+    key ^= key >> 27;
+    key *= 0x94d049bb133111ebull;
+    key ^= key >> 31;
+    return std::uint32_t(key & mask);
+}
+
+template <typename T>
+Vec3<T> position(const ParticleStore<T>& s, std::size_t i) {
+    return {s.x[i], s.y[i], s.z[i]};
+}
+template <typename T>
+Vec3<T> velocity(const ParticleStore<T>& s, std::size_t i) {
+    return {s.vx[i], s.vy[i], s.vz[i]};
+}
+template <typename T>
+void set_position(ParticleStore<T>& s, std::size_t i, const Vec3<T>& x) {
+    s.x[i] = x.x, s.y[i] = x.y, s.z[i] = x.z;
+}
+template <typename T>
+void set_velocity(ParticleStore<T>& s, std::size_t i, const Vec3<T>& v) {
+    s.vx[i] = v.x, s.vy[i] = v.y, s.vz[i] = v.z;
+}
+
+/// The unit vector along d, divided (so that an axis is exactly an axis); along +y for
+/// coincident centres, so that they part.
+template <typename T>
+Vec3<T> direction(const Vec3<T>& d, T length) {
+    if (!(length > T(0)))
+        return {T(0), T(1), T(0)};
+    return {d.x / length, d.y / length, d.z / length};
+}
+
+// The speculative margin, as a fraction of the contact distance: pairs this close are
+// found, and may approach at most as fast as closes their gap in a step.
+constexpr double kMargin = 0.05;
+// Parts of a split: below this many particles a part, the pool costs more than it saves.
+constexpr std::size_t kParticlesPerPart = 8192;
+// The fastest the resting contacts part two particles, m/s (Box2D's contact push velocity is
+// 3 m/s): an overlap deeper than a step's worth, such as two particles born inside each
+// other, is taken apart over several steps instead of flinging them apart.
+constexpr double kMaxPushSpeed = 3.0;
+// Slabs of the Gauss-Seidel split: enough for two threads to share the even (or odd) ones
+// evenly, few enough that a slab's work pays for its share of a pool job.
+constexpr std::int64_t kMaxSlabs = 64;
+
+}  // namespace
+
+template <typename T>
+void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::size_t capacity,
+                                    unsigned parts) {
+    set_ = settings;
+    // A cell is as wide as the reach of a pair: the contact distance and the margin.
+    inv_cell_ = T(1) / (T(2) * settings.radius * T(1.0 + kMargin));
+    max_parts_ = std::max(1u, parts);
+    const std::size_t buckets = std::bit_ceil(std::max<std::size_t>(capacity, 1));
+    key_.resize(capacity);
+    bucket_.resize(capacity);
+    order_.resize(capacity);
+    start_.reserve(buckets + 1);
+    counts_.reserve(buckets * max_parts_);
+    low_.resize(max_parts_);
+    high_.resize(max_parts_);
+    part_pairs_.resize(max_parts_);
+    slab_start_.reserve(kMaxSlabs + 1);
+    slab_next_.reserve(kMaxSlabs);
+    memory_.owner.reserve(capacity);
+    memory_.start.reserve(capacity + 1);
+}
+
+template <typename T>
+template <typename Fn>
+void ParticleContacts<T>::for_each_range(ThreadPool* pool, Fn&& fn) const {
+    const auto range = [&](unsigned p) { fn(p, n_ * p / parts_, n_ * (p + 1) / parts_); };
+    if (parts_ > 1)
+        pool->run(parts_, range);
+    else
+        range(0);
+}
+
+template <typename T>
+void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool) {
+    const std::size_t buckets = std::bit_ceil(std::max<std::size_t>(n_, 1));
+    mask_ = buckets - 1;
+    counts_.assign(buckets * parts_, 0);
+    start_.resize(buckets + 1);
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        std::uint32_t* count = counts_.data() + p * buckets;
+        std::int64_t low = std::numeric_limits<std::int64_t>::max();
+        std::int64_t high = std::numeric_limits<std::int64_t>::min();
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::int64_t ix = cell_of(s.x[i], inv_cell_);
+            key_[i] = key_of(ix, cell_of(s.y[i], inv_cell_), cell_of(s.z[i], inv_cell_));
+            bucket_[i] = bucket_of(key_[i], mask_);
+            ++count[bucket_[i]];
+            low = std::min(low, ix);
+            high = std::max(high, ix);
+        }
+        low_[p] = low;
+        high_[p] = high;
+    });
+    // Offsets in (bucket, part) order: a stable sort, by slot within a bucket.
+    std::uint32_t running = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+        start_[b] = running;
+        for (unsigned p = 0; p < parts_; ++p) {
+            const std::uint32_t c = counts_[p * buckets + b];
+            counts_[p * buckets + b] = running;
+            running += c;
+        }
+    }
+    start_[buckets] = running;
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        std::uint32_t* next = counts_.data() + p * buckets;
+        for (std::size_t i = begin; i < end; ++i)
+            order_[next[bucket_[i]]++] = std::uint32_t(i);
+    });
+
+    // Slabs along x, of whole cells, at most kMaxSlabs of them.
+    x_low_ = *std::min_element(low_.begin(), low_.begin() + parts_);
+    const std::int64_t x_high = *std::max_element(high_.begin(), high_.begin() + parts_);
+    const double span = double(x_high) - double(x_low_) + 1.0;  // cells; no overflow
+    slab_cells_ = std::int64_t(std::max(1.0, std::ceil(span / double(kMaxSlabs))));
+    slabs_ = std::uint32_t(std::min<double>(kMaxSlabs, std::ceil(span / double(slab_cells_))));
+}
+
+template <typename T>
+void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool) {
+    const T reach = T(2) * set_.radius * T(1.0 + kMargin);
+    const T reach2 = reach * reach;
+    const auto slab_of = [&](std::size_t i) {
+        const std::int64_t cells = cell_of(s.x[i], inv_cell_) - x_low_;
+        return std::uint32_t(std::min<std::int64_t>(slabs_ - 1, cells / slab_cells_));
+    };
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        std::vector<Pair>& out = part_pairs_[p];
+        out.clear();
+        for (std::size_t i = begin; i < end; ++i) {
+            const Vec3<T> xi = position(s, i);
+            const std::int64_t ix = cell_of(xi.x, inv_cell_);
+            const std::int64_t iy = cell_of(xi.y, inv_cell_);
+            const std::int64_t iz = cell_of(xi.z, inv_cell_);
+            const std::uint32_t slab_i = slab_of(i);
+            for (std::int64_t dz = -1; dz <= 1; ++dz) {
+                for (std::int64_t dy = -1; dy <= 1; ++dy) {
+                    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+                        const std::uint64_t key = key_of(ix + dx, iy + dy, iz + dz);
+                        const std::uint32_t b = bucket_of(key, mask_);
+                        for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
+                            const std::uint32_t j = order_[k];
+                            if (j <= i || key_[j] != key)
+                                continue;
+                            const Vec3<T> d = position(s, j) - xi;
+                            if (dot(d, d) < reach2)
+                                out.push_back({std::uint32_t(i), j, std::min(slab_i, slab_of(j))});
+                        }
+                    }
+                }
+            }
+        }
+    });
+    // By slab, stably: within a slab in slot order.
+    slab_start_.assign(slabs_ + 1, 0);
+    for (unsigned p = 0; p < parts_; ++p) {
+        for (const Pair& pair : part_pairs_[p])
+            ++slab_start_[pair.slab + 1];
+    }
+    for (std::uint32_t k = 0; k < slabs_; ++k)
+        slab_start_[k + 1] += slab_start_[k];
+    pairs_.resize(slab_start_[slabs_]);
+    slab_next_.assign(slab_start_.begin(), slab_start_.end() - 1);
+    std::uint32_t rank = 0;
+    for (unsigned p = 0; p < parts_; ++p) {
+        for (const Pair& pair : part_pairs_[p]) {
+            Pair& placed = pairs_[slab_next_[pair.slab]++];
+            placed = pair;
+            placed.rank = rank++;
+        }
+    }
+}
+
+template <typename T>
+template <typename Fn>
+void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
+    for (std::uint32_t parity = 0; parity < 2; ++parity) {
+        const auto slab = [&](unsigned k) {
+            const std::uint32_t slab = 2 * k + parity;
+            for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
+                fn(pairs_[q]);
+        };
+        const unsigned count = (slabs_ + 1 - parity) / 2;
+        if (parts_ > 1 && count > 1)
+            pool->run(count, slab);
+        else
+            for (unsigned k = 0; k < count; ++k)
+                slab(k);
+    }
+}
+
+template <typename T>
+void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T h,
+                                  ThreadPool* pool) {
+    n_ = s.count;
+    pairs_.clear();
+    if (n_ < 2) {
+        memory_.clear();
+        return;
+    }
+    parts_ = pool ? unsigned(std::clamp<std::size_t>(n_ / kParticlesPerPart, 1, max_parts_)) : 1;
+    build_grid(s, pool);
+    find_pairs(s, pool);
+    if (pairs_.empty()) {
+        memory_.clear();
+        return;
+    }
+
+    const T reach = T(2) * set_.radius;
+    const T reach2 = reach * reach;
+    const std::vector<T>& w = s.inv_mass;
+
+    // Impacts at their time inside the step.
+    for_each_pair_by_slab(pool, [&](Pair& c) {
+        const Vec3<T> d = position(s, c.j) - position(s, c.i);
+        const T dist2 = dot(d, d);
+        const Vec3<T> rel = velocity(s, c.j) - velocity(s, c.i);
+        const T closing = dot(d, rel);
+        const T weight = w[c.i] + w[c.j];
+        if (!(dist2 < reach2) || !(closing < T(0)) || weight == T(0))
+            return;
+        // |d - rel s| = reach, the root s > 0 of |rel|^2 s^2 - 2 closing s + dist2 - reach2,
+        // in the form without cancellation.
+        const T gap = dist2 - reach2;
+        const T root = std::sqrt(closing * closing - dot(rel, rel) * gap);
+        const T ago = -gap / (root - closing);
+        if (!(ago <= h))
+            return;  // in contact since before the step: resting
+        const Vec3<T> at = d - ago * rel;
+        const Vec3<T> n = direction(at, length(at));
+        const T normal = dot(rel, n);
+        if (!(-normal >= set_.rest_speed))
+            return;
+        const T bounce = -(T(1) + set_.restitution) * normal;
+        const Vec3<T> tangent = rel - normal * n;
+        const T slip = length(tangent);
+        const T stop = std::min(slip, set_.friction * bounce);
+        const Vec3<T> change = bounce * n - (slip > T(0) ? (stop / slip) * tangent : Vec3<T>{});
+        const T ci = w[c.i] / weight, cj = w[c.j] / weight;
+        set_velocity(s, c.i, velocity(s, c.i) - ci * change);
+        set_velocity(s, c.j, velocity(s, c.j) + cj * change);
+        set_position(s, c.i, position(s, c.i) - (ci * ago) * change);
+        set_position(s, c.j, position(s, c.j) + (cj * ago) * change);
+    });
+
+    // Resting contacts, velocities: sequential impulses, warm-started from the impulses the
+    // same pair needed a step ago. lambda is the change of the pair's relative velocity
+    // along the normal (kept >= 0: contacts push), friction the change across it (kept within
+    // the Coulomb disc of friction * lambda).
+    const T near = T(kMargin) * reach;  // the speculative margin
+    const T inv_h = T(1) / h;
+    for_each_pair_by_slab(pool, [&](Pair& c) {
+        const Vec3<T> d = position(s, c.j) - position(s, c.i);
+        const T dist = length(d);
+        c.normal = direction(d, dist);
+        c.gap = dist - reach;
+        c.touching = c.gap < T(kMargin) * reach && w[c.i] + w[c.j] > T(0);
+        if (!c.touching)
+            return;
+        warm_start(s, c);
+        const Vec3<T> change = c.lambda * c.normal + c.friction;
+        apply(s, c, change);
+    });
+    // The walls take their share of the warm start before the sweeps: a ball on the floor
+    // passes its neighbours' weight on to it, and the sweeps see a supported ball.
+    const auto stop_all_at_walls = [&] {
+        if (!walls.any())
+            return;
+        for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i)
+                stop_at_walls(s, walls, h, near, i);
+        });
+    };
+    stop_all_at_walls();
+    for (int it = 0; it < set_.iterations; ++it) {
+        for_each_pair_by_slab(pool, [&](Pair& c) {
+            if (!c.touching)
+                return;
+            const Vec3<T> rel = velocity(s, c.j) - velocity(s, c.i);
+            const T normal = dot(rel, c.normal);
+            // Apart by a gap, they may close it in the step; overlapping, they may not approach.
+            const T allowed = std::max(c.gap, T(0)) * inv_h;
+            const T lambda = std::max(c.lambda - (normal + allowed), T(0));
+            Vec3<T> change = (lambda - c.lambda) * c.normal;
+            c.lambda = lambda;
+            // Friction: stop the slip, within the disc.
+            const Vec3<T> slip = rel - normal * c.normal;
+            Vec3<T> friction = c.friction - slip;
+            const T bound = set_.friction * lambda;
+            const T size = length(friction);
+            if (size > bound)
+                friction = (bound / size) * friction;
+            change += friction - c.friction;
+            c.friction = friction;
+            apply(s, c, change);
+        });
+        stop_all_at_walls();
+    }
+
+    // Resting contacts, positions: what overlaps is moved apart, and out of the walls, with
+    // no change of velocity (the impulses above already stopped the approach).
+    const T most = T(kMaxPushSpeed) * h / T(set_.iterations);  // a pair's move in one sweep
+    for (int it = 0; it < set_.iterations; ++it) {
+        for_each_pair_by_slab(pool, [&](Pair& c) {
+            const Vec3<T> d = position(s, c.j) - position(s, c.i);
+            const T dist2 = dot(d, d);
+            const T weight = w[c.i] + w[c.j];
+            if (!(dist2 < reach2) || weight == T(0))
+                return;
+            const T dist = std::sqrt(dist2);
+            const Vec3<T> n = direction(d, dist);
+            const T overlap = std::min(reach - dist, most);
+            set_position(s, c.i, position(s, c.i) - (overlap * (w[c.i] / weight)) * n);
+            set_position(s, c.j, position(s, c.j) + (overlap * (w[c.j] / weight)) * n);
+        });
+        if (walls.any()) {
+            for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+                for (std::size_t i = begin; i < end; ++i) {
+                    Vec3<T> x = position(s, i);
+                    if (put_outside(walls, h, x, [](const Vec3<T>&, const auto&) {}))
+                        set_position(s, i, x);
+                }
+            });
+        }
+    }
+    remember(s);
+}
+
+template <typename T>
+void ParticleContacts<T>::apply(ParticleStore<T>& s, const Pair& c, const Vec3<T>& change) {
+    const T wi = s.inv_mass[c.i], wj = s.inv_mass[c.j];
+    const T weight = wi + wj;
+    set_velocity(s, c.i, velocity(s, c.i) - (wi / weight) * change);
+    set_velocity(s, c.j, velocity(s, c.j) + (wj / weight) * change);
+}
+
+template <typename T>
+void ParticleContacts<T>::stop_at_walls(ParticleStore<T>& s, const Walls<T>& walls, T h, T near,
+                                        std::size_t i) {
+    Vec3<T> x = position(s, i);
+    Vec3<T> v = velocity(s, i);
+    bool stopped = false;
+    // As for pairs, a wall within the margin may be approached as fast as closes the gap; what
+    // is stopped presses the particle on the wall, and the wall's friction takes off as much
+    // of the slip as the Coulomb bound allows (the wall's own tangential motion aside).
+    for_each_wall_seen(
+        walls, h, x,
+        [&](T dist, const Vec3<T>& normal, const Vec3<T>&, const auto& approach, T friction) {
+            const T vn = approach(v) + std::max(dist, T(0)) / h;
+            if (!(dist < near && vn < T(0)))
+                return;
+            v -= vn * normal;
+            const Vec3<T> slip = v - dot(v, normal) * normal;
+            const T size = length(slip);
+            if (size > T(0))
+                v -= (std::min(size, friction * -vn) / size) * slip;
+            stopped = true;
+        });
+    if (stopped)
+        set_velocity(s, i, v);
+}
+
+template <typename T>
+void ParticleContacts<T>::warm_start(const ParticleStore<T>& s, Pair& c) const {
+    const Memory& m = memory_;
+    c.lambda = T(0);
+    c.friction = {};
+    if (c.i >= m.owner.size() || m.owner[c.i] != s.id[c.i])
+        return;
+    const std::uint32_t other = s.id[c.j];
+    for (std::uint32_t k = m.start[c.i]; k < m.start[c.i + 1]; ++k) {
+        if (m.other[k] == other) {
+            c.lambda = m.lambda[k];
+            // The friction impulse, turned into this step's tangent plane.
+            const Vec3<T> f{m.friction[3 * k], m.friction[3 * k + 1], m.friction[3 * k + 2]};
+            c.friction = f - dot(f, c.normal) * c.normal;
+            return;
+        }
+    }
+}
+
+template <typename T>
+void ParticleContacts<T>::remember(const ParticleStore<T>& s) {
+    Memory& m = memory_;
+    m.owner.assign(s.id.begin(), s.id.begin() + n_);
+    m.start.assign(n_ + 1, 0);
+    std::size_t total = 0;
+    for (unsigned p = 0; p < parts_; ++p) {
+        for (const Pair& c : part_pairs_[p])
+            ++m.start[c.i + 1];
+        total += part_pairs_[p].size();
+    }
+    for (std::size_t i = 0; i < n_; ++i)
+        m.start[i + 1] += m.start[i];
+    m.other.resize(total);
+    m.lambda.resize(total);
+    m.friction.resize(3 * total);
+    for (const Pair& c : pairs_) {
+        m.other[c.rank] = s.id[c.j];
+        m.lambda[c.rank] = c.touching ? c.lambda : T(0);
+        const Vec3<T> f = c.touching ? c.friction : Vec3<T>{};
+        m.friction[3 * c.rank] = f.x;
+        m.friction[3 * c.rank + 1] = f.y;
+        m.friction[3 * c.rank + 2] = f.z;
+    }
+}
+
+template <typename T>
+bool ParticleContacts<T>::Memory::consistent(std::size_t count) const {
+    if (owner.empty())
+        return start.empty() && other.empty() && lambda.empty() && friction.empty();
+    if (owner.size() > count || start.size() != owner.size() + 1 || start.front() != 0 ||
+        start.back() != other.size() || lambda.size() != other.size() ||
+        friction.size() != 3 * other.size()) {
+        return false;
+    }
+    for (std::size_t i = 0; i + 1 < start.size(); ++i) {
+        if (start[i] > start[i + 1])
+            return false;
+    }
+    const auto finite = [](T x) { return std::isfinite(x); };
+    return std::all_of(lambda.begin(), lambda.end(), finite) &&
+           std::all_of(friction.begin(), friction.end(), finite);
+}
+
+template class ParticleContacts<float>;
+template class ParticleContacts<double>;
+
+}  // namespace gust::detail

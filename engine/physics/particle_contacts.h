@@ -1,0 +1,132 @@
+// Particles that collide with each other ([collisions]): the contact stage, run after the
+// integrator and the walls have taken a step. Internal to gust::physics.
+//
+// Every particle is a ball of the same radius r. The stage, on the step's end state:
+//  1. Neighbours. A uniform grid of cells 2r wide, its cells hashed into buckets and the
+//     particles counting-sorted by bucket (stable: by slot within a bucket). Each particle's
+//     pairs are the later slots within 2r in the 27 cells around it, so the pair list is in
+//     slot order whatever the threads.
+//  2. Impacts. A pair that overlaps at the step's end and came into contact inside the step
+//     (the relative motion, swept back from the end, reaches the contact distance less than
+//     a step ago) and approaches faster than resting gets an impulse along the line of centres
+//     at that contact (restitution, Coulomb friction), and both particles move on from there
+//     with their new velocities: exact for particles under the same uniform force, whose
+//     relative motion is straight.
+//  3. Resting contact, velocities: sequential impulses (Catto), a fixed number of Gauss-
+//     Seidel sweeps over the pairs that overlap or are about to (within a margin of 5% of
+//     the contact distance, where the approach may close the gap in a step: speculative
+//     contact, so a ball resting on a falling one is caught the step it touches), each impulse kept
+//     pushing (>= 0) and its friction within the Coulomb disc, each sweep also stopping what moves
+//     into a wall. Warm-started: a pair starts from the impulse it needed a step ago (found by the
+//     particles' ids), so a pile's weight is carried from the first sweep and the sweeps
+//     only correct the change.
+//  4. Resting contact, positions: the overlaps left are removed by moving both particles
+//     apart along the line of centres in inverse proportion to their masses, and out of the
+//     walls, the same number of sweeps, without touching velocities (split impulses: the
+//     correction adds no energy), at most 3 m/s a pair.
+//
+// Gauss-Seidel over threads, with the same bits for any thread count: the pairs are sorted by
+// slab (a slice of grid cells along x, at least one cell wide); a pair is in the slab of its
+// particle nearer -x, so it moves particles of that slab and the next only. The even slabs
+// are solved in parallel, then the odd ones, each in pair-list order.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/thread_pool.h"
+#include "engine/physics/collision.h"
+#include "gust/particle_store.h"
+
+namespace gust::detail {
+
+template <typename T>
+struct ContactSettings {
+    T radius = T(0.05);    // m, every particle's
+    T restitution = T(0);  // of an impact
+    T friction = T(0);     // Coulomb coefficient between particles
+    T rest_speed = T(0);   // m/s: an approach slower than this is resting contact, no bounce
+    int iterations = 8;    // Gauss-Seidel sweeps of the resting contacts
+};
+
+template <typename T>
+class ParticleContacts {
+public:
+    /// Sizes the scratch for `capacity` particles split into at most `parts` ranges, so that
+    /// resolve() allocates only when the pair count grows past what it has seen.
+    void configure(const ContactSettings<T>& settings, std::size_t capacity, unsigned parts);
+
+    /// Resolves the contacts among the live particles of s at the end of a step of h seconds;
+    /// walls (already met at the radius) are where the particles are kept out of.
+    void resolve(ParticleStore<T>& s, const Walls<T>& walls, T h, ThreadPool* pool);
+
+    /// The pairs within reach that the last resolve() found.
+    std::size_t pairs() const { return pairs_.size(); }
+
+    /// What a step leaves for the next one's warm starts: the step's pairs in slot order, as
+    /// rows by their first slot (row i is other[start[i], start[i + 1])), with the id each
+    /// slot held, the other particle's id, and the impulses (friction: 3 per pair). Part of
+    /// the world's state: a snapshot carries it, so that a replay has the same bits.
+    struct Memory {
+        std::vector<std::uint32_t> owner, start, other;
+        std::vector<T> lambda, friction;
+        /// Whether the rows index what they hold (a snapshot's may be anything), for a world
+        /// of `count` particles.
+        bool consistent(std::size_t count) const;
+        void clear() {
+            owner.clear(), start.clear(), other.clear(), lambda.clear(), friction.clear();
+        }
+    };
+    Memory& memory() { return memory_; }
+    const Memory& memory() const { return memory_; }
+
+private:
+    struct Pair {
+        std::uint32_t i = 0, j = 0;  // slots, i < j
+        std::uint32_t slab = 0;
+        std::uint32_t rank = 0;  // its place in slot order
+        bool touching = false;   // within the speculative margin, and not both pinned
+        T gap = T(0);            // m, how far apart the balls are (< 0: overlapping)
+        Vec3<T> normal;          // unit, from i to j
+        T lambda = T(0);         // m/s, the normal impulse (as a change of relative velocity)
+        Vec3<T> friction;        // m/s, the tangential one
+    };
+
+    void build_grid(const ParticleStore<T>& s, ThreadPool* pool);
+    void find_pairs(const ParticleStore<T>& s, ThreadPool* pool);
+    template <typename Fn>
+    void for_each_pair_by_slab(ThreadPool* pool, Fn&& fn);
+    template <typename Fn>
+    void for_each_range(ThreadPool* pool, Fn&& fn) const;
+    static void apply(ParticleStore<T>& s, const Pair& c, const Vec3<T>& change);
+    static void stop_at_walls(ParticleStore<T>& s, const Walls<T>& walls, T h, T near,
+                              std::size_t i);
+    void warm_start(const ParticleStore<T>& s, Pair& c) const;
+    void remember(const ParticleStore<T>& s);
+
+    ContactSettings<T> set_;
+    T inv_cell_ = T(0);
+    unsigned max_parts_ = 1;
+    unsigned parts_ = 1;  // of this resolve()
+    std::size_t n_ = 0;
+    std::uint64_t mask_ = 0;  // buckets - 1
+
+    std::vector<std::uint64_t> key_;     // per slot: its cell
+    std::vector<std::uint32_t> bucket_;  // per slot: its cell's bucket
+    std::vector<std::uint32_t> order_;   // slots, by bucket
+    std::vector<std::uint32_t> start_;   // buckets + 1: where each bucket's slots begin in order_
+    std::vector<std::uint32_t> counts_;  // parts x buckets
+    std::vector<std::int64_t> low_, high_;  // per part: the x cells it spans
+    std::int64_t x_low_ = 0, slab_cells_ = 1;
+    std::uint32_t slabs_ = 1;
+    std::vector<std::vector<Pair>> part_pairs_;
+    std::vector<Pair> pairs_;                // by slab, then slot order
+    std::vector<std::uint32_t> slab_start_;  // slabs + 1
+    std::vector<std::uint32_t> slab_next_;   // slabs: where the next pair of each goes
+    Memory memory_;                          // the last step's impulses
+};
+
+extern template class ParticleContacts<float>;
+extern template class ParticleContacts<double>;
+
+}  // namespace gust::detail
