@@ -94,6 +94,7 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     low_.resize(max_parts_);
     high_.resize(max_parts_);
     part_pairs_.resize(max_parts_);
+    part_walls_.resize(max_parts_);
     slab_start_.reserve(kMaxSlabs + 1);
     slab_next_.reserve(kMaxSlabs);
     memory_.owner.reserve(capacity);
@@ -303,13 +304,36 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
     });
     // The walls take their share of the warm start before the sweeps: a ball on the floor
     // passes its neighbours' weight on to it, and the sweeps see a supported ball.
-    const auto stop_all_at_walls = [&] {
+    // Only the particles near a wall visit the walls in the sweeps: within the margin and a
+    // diameter (what the position sweeps may push a particle by, but in a crush; one pushed
+    // further is put back by the next step's walls).
+    if (walls.any()) {
+        const T close = near + reach;
+        for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+            std::vector<std::uint32_t>& list = part_walls_[p];
+            list.clear();
+            for (std::size_t i = begin; i < end; ++i) {
+                Vec3<T> x = position(s, i);
+                bool near_one = false;
+                for_each_wall_seen(walls, h, x,
+                                   [&](T dist, const Vec3<T>&, const Vec3<T>&, const auto&, T) {
+                                       near_one |= dist < close;
+                                   });
+                if (near_one)
+                    list.push_back(std::uint32_t(i));
+            }
+        });
+    }
+    const auto for_each_near_wall = [&](auto&& fn) {
         if (!walls.any())
             return;
-        for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i)
-                stop_at_walls(s, walls, h, near, i);
+        for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
+            for (const std::uint32_t i : part_walls_[p])
+                fn(i);
         });
+    };
+    const auto stop_all_at_walls = [&] {
+        for_each_near_wall([&](std::uint32_t i) { stop_at_walls(s, walls, h, near, i); });
     };
     stop_all_at_walls();
     for (int it = 0; it < set_.iterations; ++it) {
@@ -353,15 +377,11 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             set_position(s, c.i, position(s, c.i) - (overlap * (w[c.i] / weight)) * n);
             set_position(s, c.j, position(s, c.j) + (overlap * (w[c.j] / weight)) * n);
         });
-        if (walls.any()) {
-            for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
-                for (std::size_t i = begin; i < end; ++i) {
-                    Vec3<T> x = position(s, i);
-                    if (put_outside(walls, h, x, [](const Vec3<T>&, const auto&) {}))
-                        set_position(s, i, x);
-                }
-            });
-        }
+        for_each_near_wall([&](std::uint32_t i) {
+            Vec3<T> x = position(s, i);
+            if (put_outside(walls, h, x, [](const Vec3<T>&, const auto&) {}))
+                set_position(s, i, x);
+        });
     }
     remember(s);
 }

@@ -120,10 +120,11 @@ private:
     std::int64_t x_low_ = 0, slab_cells_ = 1;
     std::uint32_t slabs_ = 1;
     std::vector<std::vector<Pair>> part_pairs_;
-    std::vector<Pair> pairs_;                // by slab, then slot order
-    std::vector<std::uint32_t> slab_start_;  // slabs + 1
-    std::vector<std::uint32_t> slab_next_;   // slabs: where the next pair of each goes
-    Memory memory_;                          // the last step's impulses
+    std::vector<std::vector<std::uint32_t>> part_walls_;  // per part: its slots near a wall
+    std::vector<Pair> pairs_;                             // by slab, then slot order
+    std::vector<std::uint32_t> slab_start_;               // slabs + 1
+    std::vector<std::uint32_t> slab_next_;                // slabs: where the next pair of each goes
+    Memory memory_;                                       // the last step's impulses
 };
 
 extern template class ParticleContacts<float>;

@@ -14,7 +14,7 @@ namespace gust {
 namespace {
 
 /// Gauss-Seidel sweeps of the particles' resting contacts in a step (StepPlan).
-constexpr int kContactIterations = 16;
+constexpr int kContactIterations = 8;
 
 bool is_zero(const Vec3d& v) {
     return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;

@@ -176,32 +176,37 @@ TEST_CASE("1000 balls poured into a box come to rest, without overlapping or sin
     World<double> world = World<double>::create(pour(1000, r, 1.0, pour_time)).value();
     const auto steps = [](double s) { return std::uint64_t(std::llround(s * 240.0)); };
     run_ok(world, steps(pour_time + 3.0));
-    const ParticleStore<double>& s = world.particles();
-    REQUIRE(s.size() == 1000);
-    double fastest = 0.0, lowest = 1e9, deepest = 0.0, highest = 0.0, mean = 0.0;
-    std::size_t moving = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const double speed = length(velocity_of(world, i));
-        fastest = std::max(fastest, speed);
-        mean += speed / double(s.size());
-        moving += speed >= 0.05;
-        lowest = std::min(lowest, s.y[i]);
-        highest = std::max(highest, s.y[i]);
-        for (std::size_t j = i + 1; j < s.size(); ++j)
-            deepest =
-                std::max(deepest, 2.0 * r - distance(position_of(world, i), position_of(world, j)));
+    // Measured every 0.25 s for a second: at rest but for the odd ball that still slips, down a
+    // wall or off the heap (docs/physics.md, "Particle collisions": what is left).
+    for (int sample = 0; sample < 5; ++sample) {
+        if (sample > 0)
+            run_ok(world, steps(0.25));
+        const ParticleStore<double>& s = world.particles();
+        REQUIRE(s.size() == 1000);
+        double fastest = 0.0, lowest = 1e9, deepest = 0.0, highest = 0.0, mean = 0.0;
+        std::size_t moving = 0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const double speed = length(velocity_of(world, i));
+            fastest = std::max(fastest, speed);
+            mean += speed / double(s.size());
+            moving += speed >= 0.05;
+            lowest = std::min(lowest, s.y[i]);
+            highest = std::max(highest, s.y[i]);
+            for (std::size_t j = i + 1; j < s.size(); ++j)
+                deepest = std::max(
+                    deepest, 2.0 * r - distance(position_of(world, i), position_of(world, j)));
+        }
+        std::cout << "poured pile of 1000 (r = " << r << " m), " << 3.0 + 0.25 * sample
+                  << " s after the pour: mean speed " << mean << " m/s, " << moving
+                  << " at 0.05 m/s or more (fastest " << fastest << " m/s), deepest overlap "
+                  << deepest / (2.0 * r) * 100.0 << "% of a diameter, lowest centre " << lowest
+                  << " m, top " << highest << " m\n";
+        CHECK(mean < 0.005);
+        CHECK(moving <= 10);
+        CHECK(deepest < 0.02 * 2.0 * r);
+        CHECK(lowest > r - 1e-9);
+        CHECK(highest > 5.0 * r);  // a pile, several balls deep, not a carpet
     }
-    std::cout << "poured pile of 1000 (r = " << r << " m), 3 s after the pour: mean speed " << mean
-              << " m/s, " << moving << " at 0.05 m/s or more (fastest " << fastest
-              << " m/s), deepest overlap " << deepest / (2.0 * r) * 100.0
-              << "% of a diameter, lowest centre " << lowest << " m, top " << highest << " m\n";
-    // At rest but for the odd ball still slipping down a wall or the heap (docs/physics.md,
-    // "Particle collisions": what is left).
-    CHECK(mean < 0.005);
-    CHECK(moving <= 10);
-    CHECK(deepest < 0.02 * 2.0 * r);
-    CHECK(lowest > r - 1e-9);
-    CHECK(highest > 5.0 * r);  // a pile, several balls deep, not a carpet
 }
 
 TEST_CASE("particle collisions give the same bits on one thread and two", "[collisions]") {
