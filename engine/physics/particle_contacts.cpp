@@ -66,6 +66,12 @@ Vec3<T> direction(const Vec3<T>& d, T length) {
 // The speculative margin, as a fraction of the contact distance: pairs this close are
 // found, and may approach at most as fast as closes their gap in a step.
 constexpr double kMargin = 0.05;
+// Bounds on one particle's share of the pair search, so that no radius and no position makes
+// it unbounded (a radius as large as the scene puts every particle in one cell): at most this
+// many pairs of its own (a ball touches 12 others without overlapping; a crush deeper than
+// this loses the extra contacts), and this many candidates looked at.
+constexpr std::size_t kMaxPairsPerParticle = 64;
+constexpr std::size_t kMaxCandidates = 4096;
 // Parts of a split: below this many particles a part, the pool costs more than it saves.
 constexpr std::size_t kParticlesPerPart = 8192;
 // The fastest the resting contacts part two particles, m/s (Box2D's contact push velocity is
@@ -174,6 +180,7 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
             const std::int64_t iy = cell_of(xi.y, inv_cell_);
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
             const std::uint32_t slab_i = slab_of(i);
+            std::size_t found = 0, looked = 0;
             for (std::int64_t dz = -1; dz <= 1; ++dz) {
                 for (std::int64_t dy = -1; dy <= 1; ++dy) {
                     for (std::int64_t dx = -1; dx <= 1; ++dx) {
@@ -183,9 +190,13 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
                             const std::uint32_t j = order_[k];
                             if (j <= i || key_[j] != key)
                                 continue;
+                            if (++looked > kMaxCandidates || found == kMaxPairsPerParticle)
+                                break;
                             const Vec3<T> d = position(s, j) - xi;
-                            if (dot(d, d) < reach2)
+                            if (dot(d, d) < reach2) {
                                 out.push_back({std::uint32_t(i), j, std::min(slab_i, slab_of(j))});
+                                ++found;
+                            }
                         }
                     }
                 }

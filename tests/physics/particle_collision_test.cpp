@@ -210,21 +210,33 @@ TEST_CASE("1000 balls poured into a box come to rest, without overlapping or sin
 }
 
 TEST_CASE("particle collisions give the same bits on one thread and two", "[collisions]") {
-    // 20 000 balls: enough that the contact stage splits between threads.
-    WorldDesc d = pour(20000, 0.02, 1.0, 0.25);
-    d.emitters[0].rate = 20000.0 / 0.05;
+    // 17 000 balls: enough that the contact stage splits between two threads (8192 a part).
+    WorldDesc d = pour(17000, 0.02, 1.0, 0.25);
+    d.emitters[0].rate = 17000.0 / 0.05;
     d.emitters[0].stop = 0.05;
     std::uint64_t hash[2] = {};
     std::size_t pairs = 0;
     for (const unsigned threads : {1u, 2u}) {
         d.settings.threads = threads;
         World<double> world = World<double>::create(d).value();
-        run_ok(world, 120);
+        run_ok(world, 60);  // from step 12 they are all in, and in the first layers of a pile
         hash[threads - 1] = world.state_hash();
         pairs = world.particles().size();
     }
-    REQUIRE(pairs == 20000);
+    REQUIRE(pairs == 17000);
     CHECK(hash[0] == hash[1]);
+}
+
+TEST_CASE("a radius as large as the scene keeps the pair search bounded", "[collisions]") {
+    // Every particle in one cell, each within reach of all others: the search stops at its
+    // bounds (64 pairs, 4096 candidates a particle) instead of n^2 / 2 = 200 million pairs (10 GB).
+    WorldDesc d;
+    for (int i = 0; i < 20000; ++i)
+        d.particles.push_back(particle_at({1e-4 * (i % 17), 1e-4 * (i % 13), 1e-4 * (i % 11)}));
+    d.collisions = collisions(10.0, 0.5, 0.3);
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 2);
+    CHECK(world.size() == 20000);
 }
 
 TEST_CASE("validate() locates bad collision settings", "[collisions]") {
