@@ -2,10 +2,11 @@
 // integrator and the walls have taken a step. Internal to gust::physics.
 //
 // Every particle is a ball of the same radius r. The stage, on the step's end state:
-//  1. Neighbours. A uniform grid of cells 2r wide, its cells hashed into buckets and the
-//     particles counting-sorted by bucket (stable: by slot within a bucket). Each particle's
-//     pairs are the later slots within 2r in the 27 cells around it, so the pair list is in
-//     slot order whatever the threads.
+//  1. Neighbours. A uniform grid of cells as wide as a pair's reach (2r and the margin of
+//     step 3), its cells hashed into buckets and the particles counting-sorted by bucket
+//     (stable: by slot within a bucket). Each particle's pairs are the later slots within
+//     reach in the 27 cells around it, so the pair list is in slot order whatever the
+//     threads; a particle's search stops at 64 pairs or 4096 candidates.
 //  2. Impacts. A pair that overlaps at the step's end and came into contact inside the step
 //     (the relative motion, swept back from the end, reaches the contact distance less than
 //     a step ago) and approaches faster than resting gets an impulse along the line of centres
@@ -15,9 +16,9 @@
 //  3. Resting contact, velocities: sequential impulses (Catto), a fixed number of Gauss-
 //     Seidel sweeps over the pairs that overlap or are about to (within a margin of 5% of
 //     the contact distance, where the approach may close the gap in a step: speculative
-//     contact, so a ball resting on a falling one is caught the step it touches), each impulse kept
-//     pushing (>= 0) and its friction within the Coulomb disc, each sweep also stopping what moves
-//     into a wall. Warm-started: a pair starts from the impulse it needed a step ago (found by the
+//     contact, so a ball resting on a falling one is caught the step it touches), each
+//     impulse kept pushing (>= 0) and its friction within the Coulomb disc, each sweep also
+//     stopping what moves into a wall (with its friction). Warm-started: a pair starts from the impulse it needed a step ago (found by the
 //     particles' ids), so a pile's weight is carried from the first sweep and the sweeps
 //     only correct the change.
 //  4. Resting contact, positions: the overlaps left are removed by moving both particles
