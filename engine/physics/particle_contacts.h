@@ -18,9 +18,9 @@
 //     the contact distance, where the approach may close the gap in a step: speculative
 //     contact, so a ball resting on a falling one is caught the step it touches), each
 //     impulse kept pushing (>= 0) and its friction within the Coulomb disc, each sweep also
-//     stopping what moves into a wall (with its friction). Warm-started: a pair starts from the impulse it needed a step ago (found by the
-//     particles' ids), so a pile's weight is carried from the first sweep and the sweeps
-//     only correct the change.
+//     stopping what moves into a wall (with its friction). Warm-started: a pair starts from the
+//     impulse it needed a step ago (found by the particles' ids), so a pile's weight is carried
+//     from the first sweep and the sweeps only correct the change.
 //  4. Resting contact, positions: the overlaps left are removed by moving both particles
 //     apart along the line of centres in inverse proportion to their masses, and out of the
 //     walls, the same number of sweeps, without touching velocities (split impulses: the
