@@ -477,10 +477,10 @@ void ParticleContacts<T>::remember(const ParticleStore<T>& s) {
 }
 
 template <typename T>
-bool ParticleContacts<T>::Memory::consistent(std::size_t count) const {
+bool ParticleContacts<T>::Memory::consistent(std::size_t capacity) const {
     if (owner.empty())
         return start.empty() && other.empty() && lambda.empty() && friction.empty();
-    if (owner.size() > count || start.size() != owner.size() + 1 || start.front() != 0 ||
+    if (owner.size() > capacity || start.size() != owner.size() + 1 || start.front() != 0 ||
         start.back() != other.size() || lambda.size() != other.size() ||
         friction.size() != 3 * other.size()) {
         return false;

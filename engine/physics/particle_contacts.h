@@ -72,8 +72,9 @@ public:
         std::vector<std::uint32_t> owner, start, other;
         std::vector<T> lambda, friction;
         /// Whether the rows index what they hold (a snapshot's may be anything), for a world
-        /// of `count` particles.
-        bool consistent(std::size_t count) const;
+        /// of `capacity` slots. There may be more rows than live particles: a step's deaths
+        /// come after its contacts, and a row whose owner id no longer matches is never read.
+        bool consistent(std::size_t capacity) const;
         void clear() {
             owner.clear(), start.clear(), other.clear(), lambda.clear(), friction.clear();
         }

@@ -457,7 +457,8 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     contacts.other = std::move(h.contact_other);
     contacts.lambda.assign(h.contact_lambda.begin(), h.contact_lambda.end());
     contacts.friction.assign(h.contact_friction.begin(), h.contact_friction.end());
-    if (!contacts.consistent(h.count) || (!plan_.collisions && !contacts.owner.empty()))
+    if (!contacts.consistent(std::size_t(h.capacity)) ||
+        (!plan_.collisions && !contacts.owner.empty()))
         return false;
     // The arrays must be exactly what is left.
     std::size_t per_particle = 11 * sizeof(T) + sizeof(std::uint32_t);

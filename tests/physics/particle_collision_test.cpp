@@ -227,6 +227,31 @@ TEST_CASE("particle collisions give the same bits on one thread and two", "[coll
     CHECK(hash[0] == hash[1]);
 }
 
+TEST_CASE("a snapshot taken after deaths among touching balls loads and replays the same bits",
+          "[collisions][snapshot]") {
+    // The contacts a step remembers are those before its deaths, so a snapshot may carry more
+    // rows than particles (fuzz_snapshot found a save_state that load_state refused).
+    WorldDesc d = pour(300, 0.05, 0.6, 0.2);
+    d.emitters[0].lifetime = {0.3, 0.5};
+    World<double> world = World<double>::create(d).value();
+    int steps_with_deaths = 0;
+    for (int k = 0; k < 240; ++k) {
+        const std::size_t before = world.size();
+        run_ok(world, 1);
+        if (world.size() < before)
+            ++steps_with_deaths;
+        const std::vector<std::uint8_t> snapshot = world.save_state();
+        World<double> again = World<double>::create(d).value();
+        REQUIRE(again.load_state(snapshot));
+        if (k % 40 == 39) {  // and goes on as the world it was taken from
+            run_ok(world, 5);
+            run_ok(again, 5);
+            REQUIRE(again.state_hash() == world.state_hash());
+        }
+    }
+    CHECK(steps_with_deaths > 10);
+}
+
 TEST_CASE("a radius as large as the scene keeps the pair search bounded", "[collisions]") {
     // Every particle in one cell, each within reach of all others: the search stops at its
     // bounds (64 pairs, 4096 candidates a particle) instead of n^2 / 2 = 200 million pairs (10 GB).
