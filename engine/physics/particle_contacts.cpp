@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <type_traits>
 
 namespace gust::detail {
 namespace {
@@ -37,20 +38,23 @@ std::uint32_t bucket_of(std::uint64_t key, std::uint64_t mask) {
     return std::uint32_t(key & mask);
 }
 
-template <typename T>
-Vec3<T> position(const ParticleStore<T>& s, std::size_t i) {
-    return {s.x[i], s.y[i], s.z[i]};
+// A particle's position and velocity, in the world's store or the stage's copy of it.
+template <typename S>
+auto position(const S& s, std::size_t i) {
+    using T = std::remove_cvref_t<decltype(s.x[i])>;
+    return Vec3<T>{s.x[i], s.y[i], s.z[i]};
 }
-template <typename T>
-Vec3<T> velocity(const ParticleStore<T>& s, std::size_t i) {
-    return {s.vx[i], s.vy[i], s.vz[i]};
+template <typename S>
+auto velocity(const S& s, std::size_t i) {
+    using T = std::remove_cvref_t<decltype(s.vx[i])>;
+    return Vec3<T>{s.vx[i], s.vy[i], s.vz[i]};
 }
-template <typename T>
-void set_position(ParticleStore<T>& s, std::size_t i, const Vec3<T>& x) {
+template <typename S, typename T>
+void set_position(S& s, std::size_t i, const Vec3<T>& x) {
     s.x[i] = x.x, s.y[i] = x.y, s.z[i] = x.z;
 }
-template <typename T>
-void set_velocity(ParticleStore<T>& s, std::size_t i, const Vec3<T>& v) {
+template <typename S, typename T>
+void set_velocity(S& s, std::size_t i, const Vec3<T>& v) {
     s.vx[i] = v.x, s.vy[i] = v.y, s.vz[i] = v.z;
 }
 
@@ -81,6 +85,9 @@ constexpr double kMaxPushSpeed = 3.0;
 // Slabs of the Gauss-Seidel split: enough for two threads to share the even (or odd) ones
 // evenly, few enough that a slab's work pays for its share of a pool job.
 constexpr std::int64_t kMaxSlabs = 64;
+// A grid of at most this many cells a particle (of the power of two above the count) is
+// stored whole, a bucket a cell: a pile is about one particle a cell.
+constexpr std::size_t kDenseCellsPerParticle = 2;
 
 }  // namespace
 
@@ -95,10 +102,15 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     key_.resize(capacity);
     bucket_.resize(capacity);
     order_.resize(capacity);
-    start_.reserve(buckets + 1);
-    counts_.reserve(buckets * max_parts_);
-    low_.resize(max_parts_);
-    high_.resize(max_parts_);
+    sorted_.resize(capacity);
+    place_.resize(capacity);
+    for (std::vector<T>* a :
+         {&local_.x, &local_.y, &local_.z, &local_.vx, &local_.vy, &local_.vz, &local_.inv_mass})
+        a->resize(capacity);
+    row_.reserve(capacity + 1);
+    start_.reserve(kDenseCellsPerParticle * buckets + 1);
+    counts_.reserve(kDenseCellsPerParticle * buckets * max_parts_);
+    bounds_.resize(max_parts_);
     part_pairs_.resize(max_parts_);
     part_walls_.resize(max_parts_);
     slab_start_.reserve(kMaxSlabs + 1);
@@ -118,25 +130,65 @@ void ParticleContacts<T>::for_each_range(ThreadPool* pool, Fn&& fn) const {
 }
 
 template <typename T>
+std::uint32_t ParticleContacts<T>::bucket_at(std::int64_t ix, std::int64_t iy,
+                                             std::int64_t iz) const {
+    if (!dense_)
+        return bucket_of(key_of(ix, iy, iz), mask_);
+    const std::int64_t x = ix - low_cell_[0], y = iy - low_cell_[1], z = iz - low_cell_[2];
+    if (x < 0 || y < 0 || z < 0 || x >= extent_[0] || y >= extent_[1] || z >= extent_[2])
+        return kNoBucket;
+    return std::uint32_t((x * extent_[1] + y) * extent_[2] + z);
+}
+
+template <typename T>
 void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool) {
-    const std::size_t buckets = std::bit_ceil(std::max<std::size_t>(n_, 1));
-    mask_ = buckets - 1;
+    // The cells, and the box of cells they span.
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        Bounds bounds;
+        bounds.low.fill(std::numeric_limits<std::int64_t>::max());
+        bounds.high.fill(std::numeric_limits<std::int64_t>::min());
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::int64_t c[3] = {cell_of(s.x[i], inv_cell_), cell_of(s.y[i], inv_cell_),
+                                       cell_of(s.z[i], inv_cell_)};
+            key_[i] = key_of(c[0], c[1], c[2]);
+            for (int a = 0; a < 3; ++a) {
+                bounds.low[a] = std::min(bounds.low[a], c[a]);
+                bounds.high[a] = std::max(bounds.high[a], c[a]);
+            }
+        }
+        bounds_[p] = bounds;
+    });
+    double cells = 1.0;  // in the box; no overflow
+    for (int a = 0; a < 3; ++a) {
+        low_cell_[a] = std::numeric_limits<std::int64_t>::max();
+        std::int64_t high = std::numeric_limits<std::int64_t>::min();
+        for (unsigned p = 0; p < parts_; ++p) {
+            low_cell_[a] = std::min(low_cell_[a], bounds_[p].low[a]);
+            high = std::max(high, bounds_[p].high[a]);
+        }
+        const double span = double(high) - double(low_cell_[a]) + 1.0;
+        cells *= span;
+        extent_[a] = std::int64_t(std::min(span, 4.0e18));
+    }
+    // A box of few enough cells is the grid itself, a bucket a cell (neighbouring cells are
+    // neighbours in memory); a sparse one is hashed into as many buckets as particles.
+    const std::size_t hashed = std::bit_ceil(std::max<std::size_t>(n_, 1));
+    dense_ = cells <= double(kDenseCellsPerParticle * hashed);
+    const std::size_t buckets = dense_ ? std::size_t(cells) : hashed;
+    mask_ = hashed - 1;
     counts_.assign(buckets * parts_, 0);
     start_.resize(buckets + 1);
     for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
         std::uint32_t* count = counts_.data() + p * buckets;
-        std::int64_t low = std::numeric_limits<std::int64_t>::max();
-        std::int64_t high = std::numeric_limits<std::int64_t>::min();
         for (std::size_t i = begin; i < end; ++i) {
-            const std::int64_t ix = cell_of(s.x[i], inv_cell_);
-            key_[i] = key_of(ix, cell_of(s.y[i], inv_cell_), cell_of(s.z[i], inv_cell_));
-            bucket_[i] = bucket_of(key_[i], mask_);
+            if (dense_) {
+                bucket_[i] = bucket_at(cell_of(s.x[i], inv_cell_), cell_of(s.y[i], inv_cell_),
+                                       cell_of(s.z[i], inv_cell_));
+            } else {
+                bucket_[i] = bucket_of(key_[i], mask_);
+            }
             ++count[bucket_[i]];
-            low = std::min(low, ix);
-            high = std::max(high, ix);
         }
-        low_[p] = low;
-        high_[p] = high;
     });
     // Offsets in (bucket, part) order: a stable sort, by slot within a bucket.
     std::uint32_t running = 0;
@@ -151,16 +203,19 @@ void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool
     start_[buckets] = running;
     for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
         std::uint32_t* next = counts_.data() + p * buckets;
-        for (std::size_t i = begin; i < end; ++i)
-            order_[next[bucket_[i]]++] = std::uint32_t(i);
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::uint32_t at = next[bucket_[i]]++;
+            order_[at] = std::uint32_t(i);
+            place_[i] = at;
+            sorted_[at] = {key_[i], s.x[i], s.y[i], s.z[i]};
+        }
     });
 
     // Slabs along x, of whole cells, at most kMaxSlabs of them.
-    x_low_ = *std::min_element(low_.begin(), low_.begin() + parts_);
-    const std::int64_t x_high = *std::max_element(high_.begin(), high_.begin() + parts_);
-    const double span = double(x_high) - double(x_low_) + 1.0;  // cells; no overflow
-    slab_cells_ = std::int64_t(std::max(1.0, std::ceil(span / double(kMaxSlabs))));
-    slabs_ = std::uint32_t(std::min<double>(kMaxSlabs, std::ceil(span / double(slab_cells_))));
+    x_low_ = low_cell_[0];
+    slab_cells_ = std::int64_t(std::max(1.0, std::ceil(double(extent_[0]) / double(kMaxSlabs))));
+    slabs_ = std::uint32_t(
+        std::min<double>(kMaxSlabs, std::ceil(double(extent_[0]) / double(slab_cells_))));
 }
 
 template <typename T>
@@ -181,20 +236,34 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
             const std::uint32_t slab_i = slab_of(i);
             std::size_t found = 0, looked = 0;
-            for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+            // Its own cell (the others of higher slot) and the 13 cells after it in (z, y, x)
+            // order: each pair is found once, by the particle in the earlier cell.
+            for (std::int64_t dz = 0; dz <= 1; ++dz) {
+                for (std::int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy) {
+                    for (std::int64_t dx = dz == 0 && dy == 0 ? 0 : -1; dx <= 1; ++dx) {
+                        const bool own = dz == 0 && dy == 0 && dx == 0;
                         const std::uint64_t key = key_of(ix + dx, iy + dy, iz + dz);
-                        const std::uint32_t b = bucket_of(key, mask_);
+                        const std::uint32_t b = bucket_at(ix + dx, iy + dy, iz + dz);
+                        if (b == kNoBucket)
+                            continue;
                         for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
+                            const Candidate& c = sorted_[k];
                             const std::uint32_t j = order_[k];
-                            if (j <= i || key_[j] != key)
+                            if (c.key != key || (own && j <= i))
                                 continue;
                             if (++looked > kMaxCandidates || found == kMaxPairsPerParticle)
                                 break;
-                            const Vec3<T> d = position(s, j) - xi;
+                            const Vec3<T> d = Vec3<T>{c.x, c.y, c.z} - xi;
                             if (dot(d, d) < reach2) {
-                                out.push_back({std::uint32_t(i), j, std::min(slab_i, slab_of(j))});
+                                const std::uint32_t slab = std::min(slab_i, slab_of(j));
+                                Pair pair;
+                                const bool first = i < j;
+                                pair.i = first ? std::uint32_t(i) : j;
+                                pair.j = first ? j : std::uint32_t(i);
+                                pair.a = first ? place_[i] : k;
+                                pair.b = first ? k : place_[i];
+                                pair.slab = slab;
+                                out.push_back(pair);
                                 ++found;
                             }
                         }
@@ -203,24 +272,37 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
             }
         }
     });
-    // By slab, stably: within a slab in slot order.
+    // By slab, stably: within a slab in the order found (by the finder's slot). The rank is
+    // the pair's place in the rows by first slot (remember()), stably too.
     slab_start_.assign(slabs_ + 1, 0);
+    row_.assign(n_ + 1, 0);
     for (unsigned p = 0; p < parts_; ++p) {
-        for (const Pair& pair : part_pairs_[p])
+        for (const Pair& pair : part_pairs_[p]) {
             ++slab_start_[pair.slab + 1];
+            ++row_[pair.i + 1];
+        }
     }
     for (std::uint32_t k = 0; k < slabs_; ++k)
         slab_start_[k + 1] += slab_start_[k];
-    pairs_.resize(slab_start_[slabs_]);
+    for (std::size_t i = 0; i < n_; ++i)
+        row_[i + 1] += row_[i];
+    // Grown by half again when it must: a pile whose pairs grow one by one reallocates rarely.
+    const std::size_t total = slab_start_[slabs_];
+    if (total > pairs_.capacity())
+        pairs_.reserve(total + total / 2);
+    pairs_.resize(total);
     slab_next_.assign(slab_start_.begin(), slab_start_.end() - 1);
-    std::uint32_t rank = 0;
     for (unsigned p = 0; p < parts_; ++p) {
         for (const Pair& pair : part_pairs_[p]) {
             Pair& placed = pairs_[slab_next_[pair.slab]++];
             placed = pair;
-            placed.rank = rank++;
+            placed.rank = row_[pair.i]++;
         }
     }
+    // row_[i] is now where row i ends: shift it back to where it begins.
+    for (std::size_t i = n_; i > 0; --i)
+        row_[i] = row_[i - 1];
+    row_[0] = 0;
 }
 
 template <typename T>
@@ -258,17 +340,30 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         return;
     }
 
+    // The sweeps run on a copy in cell order (order_): a slab's particles are together in
+    // memory, and two threads' slabs share no cache line but at their ends. The same
+    // arithmetic on the same values in the same order: the bits do not depend on it.
+    ContactState<T>& l = local_;
+    for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::uint32_t i = order_[k];
+            l.x[k] = s.x[i], l.y[k] = s.y[i], l.z[k] = s.z[i];
+            l.vx[k] = s.vx[i], l.vy[k] = s.vy[i], l.vz[k] = s.vz[i];
+            l.inv_mass[k] = s.inv_mass[i];
+        }
+    });
+
     const T reach = T(2) * set_.radius;
     const T reach2 = reach * reach;
-    const std::vector<T>& w = s.inv_mass;
+    const std::vector<T>& w = l.inv_mass;
 
     // Impacts at their time inside the step.
     for_each_pair_by_slab(pool, [&](Pair& c) {
-        const Vec3<T> d = position(s, c.j) - position(s, c.i);
+        const Vec3<T> d = position(l, c.b) - position(l, c.a);
         const T dist2 = dot(d, d);
-        const Vec3<T> rel = velocity(s, c.j) - velocity(s, c.i);
+        const Vec3<T> rel = velocity(l, c.b) - velocity(l, c.a);
         const T closing = dot(d, rel);
-        const T weight = w[c.i] + w[c.j];
+        const T weight = w[c.a] + w[c.b];
         if (!(dist2 < reach2) || !(closing < T(0)) || weight == T(0))
             return;
         // |d - rel s| = reach, the root s > 0 of |rel|^2 s^2 - 2 closing s + dist2 - reach2,
@@ -288,11 +383,11 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         const T slip = length(tangent);
         const T stop = std::min(slip, set_.friction * bounce);
         const Vec3<T> change = bounce * n - (slip > T(0) ? (stop / slip) * tangent : Vec3<T>{});
-        const T ci = w[c.i] / weight, cj = w[c.j] / weight;
-        set_velocity(s, c.i, velocity(s, c.i) - ci * change);
-        set_velocity(s, c.j, velocity(s, c.j) + cj * change);
-        set_position(s, c.i, position(s, c.i) - (ci * ago) * change);
-        set_position(s, c.j, position(s, c.j) + (cj * ago) * change);
+        const T ci = w[c.a] / weight, cj = w[c.b] / weight;
+        set_velocity(l, c.a, velocity(l, c.a) - ci * change);
+        set_velocity(l, c.b, velocity(l, c.b) + cj * change);
+        set_position(l, c.a, position(l, c.a) - (ci * ago) * change);
+        set_position(l, c.b, position(l, c.b) + (cj * ago) * change);
     });
 
     // Resting contacts, velocities: sequential impulses, warm-started from the impulses the
@@ -302,16 +397,19 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
     const T near = T(kMargin) * reach;  // the speculative margin
     const T inv_h = T(1) / h;
     for_each_pair_by_slab(pool, [&](Pair& c) {
-        const Vec3<T> d = position(s, c.j) - position(s, c.i);
+        const Vec3<T> d = position(l, c.b) - position(l, c.a);
         const T dist = length(d);
         c.normal = direction(d, dist);
         c.gap = dist - reach;
-        c.touching = c.gap < T(kMargin) * reach && w[c.i] + w[c.j] > T(0);
+        const T weight = w[c.a] + w[c.b];
+        c.touching = c.gap < T(kMargin) * reach && weight > T(0);
+        if (weight > T(0))
+            c.share_i = w[c.a] / weight, c.share_j = w[c.b] / weight;
         if (!c.touching)
             return;
         warm_start(s, c);
         const Vec3<T> change = c.lambda * c.normal + c.friction;
-        apply(s, c, change);
+        apply(l, c, change);
     });
     // The walls take their share of the warm start before the sweeps: a ball on the floor
     // passes its neighbours' weight on to it, and the sweeps see a supported ball.
@@ -324,7 +422,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             std::vector<std::uint32_t>& list = part_walls_[p];
             list.clear();
             for (std::size_t i = begin; i < end; ++i) {
-                Vec3<T> x = position(s, i);
+                Vec3<T> x = position(l, i);
                 bool near_one = false;
                 for_each_wall_seen(walls, h, x,
                                    [&](T dist, const Vec3<T>&, const Vec3<T>&, const auto&, T) {
@@ -344,14 +442,14 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         });
     };
     const auto stop_all_at_walls = [&] {
-        for_each_near_wall([&](std::uint32_t i) { stop_at_walls(s, walls, h, near, i); });
+        for_each_near_wall([&](std::uint32_t i) { stop_at_walls(l, walls, h, near, i); });
     };
     stop_all_at_walls();
     for (int it = 0; it < set_.iterations; ++it) {
         for_each_pair_by_slab(pool, [&](Pair& c) {
             if (!c.touching)
                 return;
-            const Vec3<T> rel = velocity(s, c.j) - velocity(s, c.i);
+            const Vec3<T> rel = velocity(l, c.b) - velocity(l, c.a);
             const T normal = dot(rel, c.normal);
             // Apart by a gap, they may close it in the step; overlapping, they may not approach.
             const T allowed = std::max(c.gap, T(0)) * inv_h;
@@ -367,7 +465,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
                 friction = (bound / size) * friction;
             change += friction - c.friction;
             c.friction = friction;
-            apply(s, c, change);
+            apply(l, c, change);
         });
         stop_all_at_walls();
     }
@@ -377,36 +475,34 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
     const T most = T(kMaxPushSpeed) * h / T(set_.iterations);  // a pair's move in one sweep
     for (int it = 0; it < set_.iterations; ++it) {
         for_each_pair_by_slab(pool, [&](Pair& c) {
-            const Vec3<T> d = position(s, c.j) - position(s, c.i);
+            const Vec3<T> d = position(l, c.b) - position(l, c.a);
             const T dist2 = dot(d, d);
-            const T weight = w[c.i] + w[c.j];
-            if (!(dist2 < reach2) || weight == T(0))
+            if (!(dist2 < reach2) || (c.share_i == T(0) && c.share_j == T(0)))
                 return;
             const T dist = std::sqrt(dist2);
             const Vec3<T> n = direction(d, dist);
             const T overlap = std::min(reach - dist, most);
-            set_position(s, c.i, position(s, c.i) - (overlap * (w[c.i] / weight)) * n);
-            set_position(s, c.j, position(s, c.j) + (overlap * (w[c.j] / weight)) * n);
+            set_position(l, c.a, position(l, c.a) - (overlap * c.share_i) * n);
+            set_position(l, c.b, position(l, c.b) + (overlap * c.share_j) * n);
         });
         for_each_near_wall([&](std::uint32_t i) {
-            Vec3<T> x = position(s, i);
+            Vec3<T> x = position(l, i);
             if (put_outside(walls, h, x, [](const Vec3<T>&, const auto&) {}))
-                set_position(s, i, x);
+                set_position(l, i, x);
         });
     }
+    for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::uint32_t i = order_[k];
+            s.x[i] = l.x[k], s.y[i] = l.y[k], s.z[i] = l.z[k];
+            s.vx[i] = l.vx[k], s.vy[i] = l.vy[k], s.vz[i] = l.vz[k];
+        }
+    });
     remember(s);
 }
 
 template <typename T>
-void ParticleContacts<T>::apply(ParticleStore<T>& s, const Pair& c, const Vec3<T>& change) {
-    const T wi = s.inv_mass[c.i], wj = s.inv_mass[c.j];
-    const T weight = wi + wj;
-    set_velocity(s, c.i, velocity(s, c.i) - (wi / weight) * change);
-    set_velocity(s, c.j, velocity(s, c.j) + (wj / weight) * change);
-}
-
-template <typename T>
-void ParticleContacts<T>::stop_at_walls(ParticleStore<T>& s, const Walls<T>& walls, T h, T near,
+void ParticleContacts<T>::stop_at_walls(ContactState<T>& s, const Walls<T>& walls, T h, T near,
                                         std::size_t i) {
     Vec3<T> x = position(s, i);
     Vec3<T> v = velocity(s, i);
@@ -454,15 +550,8 @@ template <typename T>
 void ParticleContacts<T>::remember(const ParticleStore<T>& s) {
     Memory& m = memory_;
     m.owner.assign(s.id.begin(), s.id.begin() + n_);
-    m.start.assign(n_ + 1, 0);
-    std::size_t total = 0;
-    for (unsigned p = 0; p < parts_; ++p) {
-        for (const Pair& c : part_pairs_[p])
-            ++m.start[c.i + 1];
-        total += part_pairs_[p].size();
-    }
-    for (std::size_t i = 0; i < n_; ++i)
-        m.start[i + 1] += m.start[i];
+    m.start.assign(row_.begin(), row_.begin() + std::ptrdiff_t(n_ + 1));
+    const std::size_t total = pairs_.size();
     m.other.resize(total);
     m.lambda.resize(total);
     m.friction.resize(3 * total);

@@ -4,9 +4,11 @@
 // Every particle is a ball of the same radius r. The stage, on the step's end state:
 //  1. Neighbours. A uniform grid of cells as wide as a pair's reach (2r and the margin of
 //     step 3), its cells hashed into buckets and the particles counting-sorted by bucket
-//     (stable: by slot within a bucket). Each particle's pairs are the later slots within
-//     reach in the 27 cells around it, so the pair list is in slot order whatever the
-//     threads; a particle's search stops at 64 pairs or 4096 candidates.
+//     (stable: by slot within a bucket), each with a copy of its cell and position. Each
+//     particle looks in its own cell (for later slots) and the 13 cells after it (half the
+//     stencil of 27, so each pair is found once), and the pair list is in the order of the
+//     finders' slots whatever the threads; a particle's search stops at 64 pairs or 4096
+//     candidates.
 //  2. Impacts. A pair that overlaps at the step's end and came into contact inside the step
 //     (the relative motion, swept back from the end, reaches the contact distance less than
 //     a step ago) and approaches faster than resting gets an impulse along the line of centres
@@ -32,6 +34,7 @@
 // are solved in parallel, then the odd ones, each in pair-list order.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -50,6 +53,12 @@ struct ContactSettings {
     int iterations = 8;    // Gauss-Seidel sweeps of the resting contacts
 };
 
+/// What the contact sweeps read and write of each particle, copied into the grid's cell order.
+template <typename T>
+struct ContactState {
+    std::vector<T> x, y, z, vx, vy, vz, inv_mass;
+};
+
 template <typename T>
 class ParticleContacts {
 public:
@@ -64,8 +73,8 @@ public:
     /// The pairs within reach that the last resolve() found.
     std::size_t pairs() const { return pairs_.size(); }
 
-    /// What a step leaves for the next one's warm starts: the step's pairs in slot order, as
-    /// rows by their first slot (row i is other[start[i], start[i + 1])), with the id each
+    /// What a step leaves for the next one's warm starts: the step's pairs as rows by their
+    /// first slot (row i is other[start[i], start[i + 1])), with the id each
     /// slot held, the other particle's id, and the impulses (friction: 3 per pair). Part of
     /// the world's state: a snapshot carries it, so that a replay has the same bits.
     struct Memory {
@@ -85,13 +94,15 @@ public:
 private:
     struct Pair {
         std::uint32_t i = 0, j = 0;  // slots, i < j
+        std::uint32_t a = 0, b = 0;  // their places in the cell order (the sweeps' copy)
         std::uint32_t slab = 0;
-        std::uint32_t rank = 0;  // its place in slot order
-        bool touching = false;   // within the speculative margin, and not both pinned
-        T gap = T(0);            // m, how far apart the balls are (< 0: overlapping)
-        Vec3<T> normal;          // unit, from i to j
-        T lambda = T(0);         // m/s, the normal impulse (as a change of relative velocity)
-        Vec3<T> friction;        // m/s, the tangential one
+        std::uint32_t rank = 0;            // its place in slot order: by i, then as found
+        bool touching = false;             // within the speculative margin, and not both pinned
+        T gap = T(0);                      // m, how far apart the balls are (< 0: overlapping)
+        T share_i = T(0), share_j = T(0);  // of a change of relative motion: w_i / (w_i + w_j)
+        Vec3<T> normal;                    // unit, from i to j
+        T lambda = T(0);   // m/s, the normal impulse (as a change of relative velocity)
+        Vec3<T> friction;  // m/s, the tangential one
     };
 
     void build_grid(const ParticleStore<T>& s, ThreadPool* pool);
@@ -100,8 +111,13 @@ private:
     void for_each_pair_by_slab(ThreadPool* pool, Fn&& fn);
     template <typename Fn>
     void for_each_range(ThreadPool* pool, Fn&& fn) const;
-    static void apply(ParticleStore<T>& s, const Pair& c, const Vec3<T>& change);
-    static void stop_at_walls(ParticleStore<T>& s, const Walls<T>& walls, T h, T near,
+    static void apply(ContactState<T>& s, const Pair& c, const Vec3<T>& change) {
+        s.vx[c.a] -= c.share_i * change.x, s.vy[c.a] -= c.share_i * change.y;
+        s.vz[c.a] -= c.share_i * change.z;
+        s.vx[c.b] += c.share_j * change.x, s.vy[c.b] += c.share_j * change.y;
+        s.vz[c.b] += c.share_j * change.z;
+    }
+    static void stop_at_walls(ContactState<T>& s, const Walls<T>& walls, T h, T near,
                               std::size_t i);
     void warm_start(const ParticleStore<T>& s, Pair& c) const;
     void remember(const ParticleStore<T>& s);
@@ -116,14 +132,29 @@ private:
     std::vector<std::uint64_t> key_;     // per slot: its cell
     std::vector<std::uint32_t> bucket_;  // per slot: its cell's bucket
     std::vector<std::uint32_t> order_;   // slots, by bucket
+    struct Candidate {
+        std::uint64_t key;  // its cell
+        T x, y, z;          // its position
+    };
+    std::vector<Candidate> sorted_;      // per place in order_: the slot's cell and position
+    std::vector<std::uint32_t> place_;   // per slot: its place in order_
+    ContactState<T> local_;              // the particles in order_'s order, for the sweeps
+    std::vector<std::uint32_t> row_;     // slots + 1: where each slot's pairs begin, by rank
     std::vector<std::uint32_t> start_;   // buckets + 1: where each bucket's slots begin in order_
     std::vector<std::uint32_t> counts_;  // parts x buckets
-    std::vector<std::int64_t> low_, high_;  // per part: the x cells it spans
+    struct Bounds {
+        std::array<std::int64_t, 3> low, high;
+    };
+    std::vector<Bounds> bounds_;  // per part: the box of cells its particles are in
+    std::array<std::int64_t, 3> low_cell_{}, extent_{};  // the box of every particle's cell
+    bool dense_ = false;  // the buckets are the box's cells, x slowest (else: hashed cells)
+    static constexpr std::uint32_t kNoBucket = 0xffffffffu;
+    std::uint32_t bucket_at(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
     std::int64_t x_low_ = 0, slab_cells_ = 1;
     std::uint32_t slabs_ = 1;
     std::vector<std::vector<Pair>> part_pairs_;
     std::vector<std::vector<std::uint32_t>> part_walls_;  // per part: its slots near a wall
-    std::vector<Pair> pairs_;                             // by slab, then slot order
+    std::vector<Pair> pairs_;                             // by slab, then as found
     std::vector<std::uint32_t> slab_start_;               // slabs + 1
     std::vector<std::uint32_t> slab_next_;                // slabs: where the next pair of each goes
     Memory memory_;                                       // the last step's impulses

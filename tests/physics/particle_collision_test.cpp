@@ -8,6 +8,7 @@
 #include <iostream>
 #include <random>
 
+#include "tests/physics/allocation_counter.h"
 #include "tests/physics/physics_test_support.h"
 
 namespace gust::test {
@@ -250,6 +251,15 @@ TEST_CASE("a snapshot taken after deaths among touching balls loads and replays 
         }
     }
     CHECK(steps_with_deaths > 10);
+}
+
+TEST_CASE("a settled pile steps without allocating", "[collisions][allocation]") {
+    // The grid, the pairs and the rows of warm-start impulses are sized once warm.
+    World<double> world = World<double>::create(pour(500, 0.05, 0.8, 0.5)).value();
+    run_ok(world, 480);
+    const std::uint64_t before = allocation_count();
+    run_ok(world, 240);
+    CHECK(allocation_count() == before);
 }
 
 TEST_CASE("a radius as large as the scene keeps the pair search bounded", "[collisions]") {
