@@ -296,4 +296,215 @@ void cloth_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std
     pin(s, ax, ay, az, cloth, corner_x, corner_y, corner_z);
 }
 
+namespace {
+
+/// One axis of the box's walls: a ball beyond [low, high] is put back on it, and its velocity
+/// across the wall reflected with the restitution (only if it still moves outwards).
+inline void clamp_axis(float& x, float& v, float low, float high, float restitution) {
+    if (x < low) {
+        x = low;
+        v = v < 0.0f ? -restitution * v : v;
+    } else if (x > high) {
+        x = high;
+        v = v > 0.0f ? -restitution * v : v;
+    }
+}
+
+/// The grid cell of a position, clamped into the grid.
+inline std::uint32_t cell_index(const BallBox& b, float x, float y, float z) {
+    const auto axis = [&](float c, float low, std::size_t cells) {
+        const float q = (c - low) * b.inv_cell;
+        return std::size_t(std::clamp(q, 0.0f, float(cells - 1)));
+    };
+    const std::size_t ix = axis(x, b.low.x, b.cells_x), iy = axis(y, b.low.y, b.cells_y);
+    const std::size_t iz = axis(z, b.low.z, b.cells_z);
+    return std::uint32_t((ix * b.cells_y + iy) * b.cells_z + iz);
+}
+
+constexpr float kBallMargin = 0.05f;  // gust's speculative margin, of the contact distance
+constexpr float kBallMaxPush = 3.0f;  // m/s, gust's cap on the position sweeps
+
+/// fn(pair) for every pair of the slabs of one parity, the slabs on the pool.
+template <typename Fn>
+void sweep(BallBox& b, ThreadPool* pool, Fn&& fn) {
+    const unsigned slabs = unsigned(b.slabs.size());
+    for (unsigned parity = 0; parity < 2; ++parity) {
+        const unsigned count = (slabs + 1 - parity) / 2;
+        const auto slab = [&](unsigned k) {
+            for (BallBox::Pair& c : b.slabs[2 * k + parity])
+                fn(c);
+        };
+        if (pool != nullptr && count > 1)
+            pool->run(count, slab);
+        else
+            for (unsigned k = 0; k < count; ++k)
+                slab(k);
+    }
+}
+
+}  // namespace
+
+void collisions_step(SoaState& s, BallBox& b, float h, Vec3<float> g, ThreadPool* pool) {
+    const std::size_t n = s.size();
+    const float r = b.radius;
+    const float reach = 2.0f * r * (1.0f + kBallMargin);
+    if (b.inv_cell == 0.0f) {
+        b.inv_cell = 1.0f / reach;
+        const auto cells = [&](float span) { return std::size_t(std::ceil(span / reach)) + 1; };
+        b.cells_x = cells(b.high.x - b.low.x);
+        b.cells_y = cells(b.high.y - b.low.y);
+        b.cells_z = cells(b.high.z - b.low.z);
+        b.cell.resize(n), b.order.resize(n);
+        b.start.resize(b.cells_x * b.cells_y * b.cells_z + 1);
+        const unsigned threads = pool != nullptr ? pool->size() : 1;
+        b.slabs.resize(std::min<std::size_t>(8 * threads, b.cells_x));
+    }
+
+    // Gravity, the walls, the cell.
+    const float hh = 0.5f * h * h;
+    parallel_ranges(pool, n, kAlign, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            s.x[i] += h * s.vx[i] + hh * g.x, s.vx[i] += h * g.x;
+            s.y[i] += h * s.vy[i] + hh * g.y, s.vy[i] += h * g.y;
+            s.z[i] += h * s.vz[i] + hh * g.z, s.vz[i] += h * g.z;
+            clamp_axis(s.x[i], s.vx[i], b.low.x + r, b.high.x - r, b.restitution);
+            clamp_axis(s.y[i], s.vy[i], b.low.y + r, INFINITY, b.restitution);
+            clamp_axis(s.z[i], s.vz[i], b.low.z + r, b.high.z - r, b.restitution);
+            b.cell[i] = cell_index(b, s.x[i], s.y[i], s.z[i]);
+        }
+    });
+
+    // Counting sort by cell.
+    std::fill(b.start.begin(), b.start.end(), 0u);
+    for (std::size_t i = 0; i < n; ++i)
+        ++b.start[b.cell[i] + 1];
+    for (std::size_t c = 1; c < b.start.size(); ++c)
+        b.start[c] += b.start[c - 1];
+    b.offset.assign(b.start.begin(), b.start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+        b.order[b.offset[b.cell[i]]++] = std::uint32_t(i);
+    // The particles themselves move into cell order (the box's particles have no identity to
+    // keep): a slab's balls are together in memory.
+    b.sorted.resize(n);
+    parallel_ranges(pool, n, kAlign, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::uint32_t i = b.order[k];
+            b.sorted.x[k] = s.x[i], b.sorted.y[k] = s.y[i], b.sorted.z[k] = s.z[i];
+            b.sorted.vx[k] = s.vx[i], b.sorted.vy[k] = s.vy[i], b.sorted.vz[k] = s.vz[i];
+        }
+    });
+    std::swap(s, b.sorted);
+
+    // Pairs: each cell with itself and its 13 forward neighbours, slab by slab.
+    const std::size_t cy = b.cells_y, cz = b.cells_z, column = cy * cz;
+    const unsigned slabs = unsigned(b.slabs.size());
+    const float reach2 = reach * reach;
+    const auto find = [&](unsigned k) {
+        std::vector<BallBox::Pair>& out = b.slabs[k];
+        out.clear();
+        const std::size_t first = b.cells_x * k / slabs, last = b.cells_x * (k + 1) / slabs;
+        for (std::size_t ix = first; ix < last; ++ix) {
+            for (std::size_t iy = 0; iy < cy; ++iy) {
+                for (std::size_t iz = 0; iz < cz; ++iz) {
+                    const std::size_t c = ix * column + iy * cz + iz;
+                    for (std::uint32_t i = b.start[c]; i < b.start[c + 1]; ++i) {
+                        const auto test = [&](std::uint32_t j) {
+                            const float dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+                            const float dz = s.z[j] - s.z[i];
+                            const float d2 = dx * dx + dy * dy + dz * dz;
+                            if (!(d2 < reach2))
+                                return;
+                            const float d = std::sqrt(d2);
+                            const float inv = d > 0.0f ? 1.0f / d : 0.0f;
+                            out.push_back({i, j, dx * inv, d > 0.0f ? dy * inv : 1.0f, dz * inv,
+                                           d - 2.0f * r, 0.0f, 0.0f, 0.0f, 0.0f});
+                        };
+                        for (std::uint32_t j = i + 1; j < b.start[c + 1]; ++j)
+                            test(j);
+                        // The forward neighbours: (dx, dy, dz) after (0, 0, 0) in x-major order.
+                        for (int dx = 0; dx <= 1; ++dx) {
+                            for (int dy = -1; dy <= 1; ++dy) {
+                                for (int dz = -1; dz <= 1; ++dz) {
+                                    if (dx == 0 && (dy < 0 || (dy == 0 && dz <= 0)))
+                                        continue;
+                                    const std::ptrdiff_t jx = std::ptrdiff_t(ix) + dx;
+                                    const std::ptrdiff_t jy = std::ptrdiff_t(iy) + dy;
+                                    const std::ptrdiff_t jz = std::ptrdiff_t(iz) + dz;
+                                    if (jx >= std::ptrdiff_t(b.cells_x) || jy < 0 ||
+                                        jy >= std::ptrdiff_t(cy) || jz < 0 ||
+                                        jz >= std::ptrdiff_t(cz))
+                                        continue;
+                                    const std::size_t e = std::size_t(jx) * column +
+                                                          std::size_t(jy) * cz + std::size_t(jz);
+                                    for (std::uint32_t j = b.start[e]; j < b.start[e + 1]; ++j)
+                                        test(j);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    };
+    if (pool != nullptr)
+        pool->run(slabs, find);
+    else
+        for (unsigned k = 0; k < slabs; ++k)
+            find(k);
+
+    // Velocity sweeps: equal masses share every impulse half and half.
+    const float inv_h = 1.0f / h;
+    const float margin = kBallMargin * 2.0f * r;
+    for (int it = 0; it < b.iterations; ++it) {
+        sweep(b, pool, [&](BallBox::Pair& c) {
+            if (!(c.gap < margin))
+                return;
+            const float rx = s.vx[c.j] - s.vx[c.i], ry = s.vy[c.j] - s.vy[c.i];
+            const float rz = s.vz[c.j] - s.vz[c.i];
+            const float normal = rx * c.nx + ry * c.ny + rz * c.nz;
+            const float lambda =
+                std::max(c.lambda - (normal + std::max(c.gap, 0.0f) * inv_h), 0.0f);
+            float cx = (lambda - c.lambda) * c.nx, cy2 = (lambda - c.lambda) * c.ny;
+            float cz2 = (lambda - c.lambda) * c.nz;
+            c.lambda = lambda;
+            float fx = c.fx - (rx - normal * c.nx), fy = c.fy - (ry - normal * c.ny);
+            float fz = c.fz - (rz - normal * c.nz);
+            const float bound = b.friction * lambda;
+            const float size = std::sqrt(fx * fx + fy * fy + fz * fz);
+            if (size > bound) {
+                const float scale = bound / size;
+                fx *= scale, fy *= scale, fz *= scale;
+            }
+            cx += fx - c.fx, cy2 += fy - c.fy, cz2 += fz - c.fz;
+            c.fx = fx, c.fy = fy, c.fz = fz;
+            s.vx[c.i] -= 0.5f * cx, s.vy[c.i] -= 0.5f * cy2, s.vz[c.i] -= 0.5f * cz2;
+            s.vx[c.j] += 0.5f * cx, s.vy[c.j] += 0.5f * cy2, s.vz[c.j] += 0.5f * cz2;
+        });
+    }
+
+    // Position sweeps, then the walls once more.
+    const float contact2 = 4.0f * r * r;
+    const float most = kBallMaxPush * h / float(b.iterations);
+    for (int it = 0; it < b.iterations; ++it) {
+        sweep(b, pool, [&](BallBox::Pair& c) {
+            const float dx = s.x[c.j] - s.x[c.i], dy = s.y[c.j] - s.y[c.i];
+            const float dz = s.z[c.j] - s.z[c.i];
+            const float d2 = dx * dx + dy * dy + dz * dz;
+            if (!(d2 < contact2) || !(d2 > 0.0f))
+                return;
+            const float d = std::sqrt(d2);
+            const float push = 0.5f * std::min(2.0f * r - d, most) / d;
+            s.x[c.i] -= push * dx, s.y[c.i] -= push * dy, s.z[c.i] -= push * dz;
+            s.x[c.j] += push * dx, s.y[c.j] += push * dy, s.z[c.j] += push * dz;
+        });
+    }
+    parallel_ranges(pool, n, kAlign, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            clamp_axis(s.x[i], s.vx[i], b.low.x + r, b.high.x - r, b.restitution);
+            clamp_axis(s.y[i], s.vy[i], b.low.y + r, INFINITY, b.restitution);
+            clamp_axis(s.z[i], s.vz[i], b.low.z + r, b.high.z - r, b.restitution);
+        }
+    });
+}
+
 }  // namespace gust::bench

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "engine/core/thread_pool.h"
@@ -69,5 +70,34 @@ void cloth_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std
                 ClothGrid& cloth, float h, Vec3<float> g, ThreadPool* pool);
 void cloth_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                         std::vector<float>& az, ClothGrid& cloth, Vec3<float> g);
+
+/// collisions: balls of one radius and one mass in an open-topped box (the floor y = low.y and
+/// four side walls), colliding with each other, as a game programmer who knows the box would
+/// write it: the exact gravity update, the walls as a clamp at the radius, a dense grid over
+/// the box (cells as wide as a pair's reach, x the slowest index), the particles counting-sorted
+/// by cell and moved into that order (so the state's order changes every step), the pairs of each
+/// cell with itself and its 13 forward neighbours, then `iterations` velocity sweeps (normal
+/// impulses kept >= 0, Coulomb friction, the same speculative margin as gust) and as many position
+/// sweeps, in Gauss-Seidel order within slabs of whole x columns (the even slabs on the pool, then
+/// the odd ones). What gust does beyond it: impacts at their time inside the step, warm starting
+/// from the last step's impulses, walls of any kind in the sweeps, and a grid that needs no bounds
+/// (hashed cells).
+struct BallBox {
+    Vec3<float> low, high;  // the box's inside: floor, walls at x and z
+    float radius = 0, restitution = 0, friction = 0;
+    int iterations = 8;
+    // Scratch, sized by the first step.
+    std::size_t cells_x = 0, cells_y = 0, cells_z = 0;
+    float inv_cell = 0;
+    std::vector<std::uint32_t> cell, start, offset, order;
+    SoaState sorted;  // the particles in cell order, swapped in
+    struct Pair {
+        std::uint32_t i, j;
+        float nx, ny, nz, gap;
+        float lambda, fx, fy, fz;
+    };
+    std::vector<std::vector<Pair>> slabs;  // pairs by slab of whole x columns
+};
+void collisions_step(SoaState& s, BallBox& box, float h, Vec3<float> g, ThreadPool* pool);
 
 }  // namespace gust::bench

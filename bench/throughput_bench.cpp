@@ -41,6 +41,16 @@ constexpr double kClothMass = 0.01;       // kg
 constexpr double kClothStiffness = 50.0;  // N/m: w_max dt = sqrt(8 k / m) dt = 0.83
 constexpr double kClothDrag = 0.002;      // kg/s
 
+// Collisions constants: balls of 5 cm on a cubic lattice 2% wider than a diameter, each
+// within the speculative margin of its six neighbours (a resting stack), jittered, in an
+// open-topped box of the lattice's size.
+constexpr double kBallRadius = 0.05;  // m
+constexpr double kBallSpacing = 2.04 * kBallRadius;
+constexpr double kBallMass = 0.01;  // kg
+constexpr double kBallRestitution = 0.3;
+constexpr double kBallFriction = 0.5;
+constexpr std::size_t kMostBalls = 1000000;  // the largest n the collisions scene runs
+
 TornadoDesc tornado_desc() {
     TornadoDesc t;
     t.vortex.center = {0.0, 0.0, 0.0};
@@ -138,6 +148,55 @@ WorldDesc cloth_scene(std::size_t n) {
         }
     }
     d.forces = {GravityDesc{kGravity}, DragDesc{kClothDrag}};
+    return d;
+}
+
+std::size_t ball_side(std::size_t n) {
+    return std::max<std::size_t>(2, std::size_t(std::llround(std::cbrt(double(n)))));
+}
+
+/// A number in [-1, 1) from an index (splitmix64's finaliser).
+double jitter(std::uint64_t i) {
+    i += 0x9e3779b97f4a7c15ull;
+    i = (i ^ (i >> 30)) * 0xbf58476d1ce4e5b9ull;
+    i = (i ^ (i >> 27)) * 0x94d049bb133111ebull;
+    i ^= i >> 31;
+    return double(i >> 11) * 0x1p-52 - 1.0;
+}
+
+WorldDesc collisions_scene(std::size_t n) {
+    const std::size_t side = ball_side(n);
+    const double wide = kBallSpacing * double(side);
+    WorldDesc d;
+    d.settings.dt = kDt;
+    d.particles.reserve(side * side * side);
+    for (std::size_t k = 0; k < side; ++k) {
+        for (std::size_t j = 0; j < side; ++j) {
+            for (std::size_t i = 0; i < side; ++i) {
+                const std::uint64_t at = 6 * d.particles.size();
+                const auto place = [&](std::size_t c, std::uint64_t q) {
+                    return kBallSpacing * (double(c) + 0.5) + 0.01 * kBallRadius * jitter(at + q);
+                };
+                ParticleDesc p;
+                p.position = {place(i, 0), place(j, 1), place(k, 2)};
+                p.velocity = {0.1 * jitter(at + 3), 0.1 * jitter(at + 4), 0.1 * jitter(at + 5)};
+                p.mass = kBallMass;
+                d.particles.push_back(p);
+            }
+        }
+    }
+    const auto wall = [](Vec3d point, Vec3d normal) {
+        return PlaneDesc{point, normal, kBallRestitution, kBallFriction};
+    };
+    d.planes = {wall({0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}), wall({0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}),
+                wall({wide, 0.0, 0.0}, {-1.0, 0.0, 0.0}), wall({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}),
+                wall({0.0, 0.0, wide}, {0.0, 0.0, -1.0})};
+    d.forces = {GravityDesc{kGravity}};
+    CollisionsDesc c;
+    c.radius = kBallRadius;
+    c.restitution = kBallRestitution;
+    c.friction = kBallFriction;
+    d.collisions = c;
     return d;
 }
 
@@ -258,7 +317,7 @@ Kernel gust_kernel(Subject& s) {
 }  // namespace
 
 std::vector<std::string> throughput_scenes() {
-    return {"gravity_only", "fountain", "tornado", "cloth"};
+    return {"gravity_only", "fountain", "tornado", "cloth", "collisions"};
 }
 
 int run_throughput(const BenchOptions& o) {
@@ -292,6 +351,12 @@ int run_throughput(const BenchOptions& o) {
         o.threads.empty() ? std::vector<unsigned>{1, 2} : o.threads;
     for (const std::string& name : scenes) {
         for (std::size_t n : sizes) {
+            if (name == "collisions" && n > kMostBalls) {
+                if (o.verbose)
+                    std::printf("gust bench throughput: collisions runs up to n = %zu, not %zu\n",
+                                kMostBalls, n);
+                continue;
+            }
             for (unsigned threads : thread_counts) {
                 // The gust worlds of this measurement.
                 auto world = [threads](WorldDesc d) {
@@ -313,8 +378,10 @@ int run_throughput(const BenchOptions& o) {
                     subjects.push_back({"fountain_events", world(recorded), {}});
                 } else if (name == "tornado") {
                     subjects.push_back({name, world(tornado_scene(n)), {}});
-                } else {
+                } else if (name == "cloth") {
                     subjects.push_back({name, world(cloth_scene(n)), {}});
+                } else {
+                    subjects.push_back({name, world(collisions_scene(n)), {}});
                 }
                 for (Subject& s : subjects) {
                     if (!warm_up(s))
@@ -341,6 +408,7 @@ int run_throughput(const BenchOptions& o) {
                 std::vector<float> ax0, ay0, az0;
                 TornadoField field;
                 ClothGrid cloth;
+                BallBox balls;
                 if (name == "tornado") {
                     const TornadoDesc t = tornado_desc();
                     field = {float(t.vortex.magnitude),
@@ -361,6 +429,14 @@ int run_throughput(const BenchOptions& o) {
                     cloth.fx.assign(count, 0.0f), cloth.fy.assign(count, 0.0f);
                     cloth.fz.assign(count, 0.0f);
                     cloth_acceleration(start, ax, ay, az, cloth, g);
+                } else if (name == "collisions") {
+                    const float wide = float(kBallSpacing * double(ball_side(n)));
+                    balls.low = {0.0f, 0.0f, 0.0f};
+                    balls.high = {wide, wide, wide};
+                    balls.radius = float(kBallRadius);
+                    balls.restitution = float(kBallRestitution);
+                    balls.friction = float(kBallFriction);
+                    balls.iterations = subjects.front().world->plan().contact_iterations;
                 }
                 ax0 = ax, ay0 = ay, az0 = az;
                 Kernel handwritten{
@@ -387,8 +463,10 @@ int run_throughput(const BenchOptions& o) {
                         else if (name == "tornado")
                             tornado_step(hand, ax, ay, az, h, g, field, float(kTornadoRestitution),
                                          float(kTornadoFriction), pool.get());
-                        else
+                        else if (name == "cloth")
                             cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
+                        else
+                            collisions_step(hand, balls, h, g, pool.get());
                         return true;
                     }};
                 SoaState probe;
@@ -528,6 +606,27 @@ int run_throughput(const BenchOptions& o) {
         }
     }
     target("fountain against the probe at n = 10M", "fountain", 10000000, 1.15, true);
+    target("collisions against the hand-written grid at n = 1M", "collisions", 1000000, 1.5, false);
+    {
+        const auto ns = [&](unsigned threads) {
+            for (const Row& r : rows) {
+                if (r.scene == "collisions" && r.n == kMostBalls && r.threads == threads)
+                    return r.ns;
+            }
+            return 0.0;
+        };
+        if (ns(1) > 0.0 && ns(2) > 0.0) {
+            const double speedup = ns(1) / ns(2);
+            md << "- collisions on 2 threads against 1 at n = 1M: " << fmt("%.2f", speedup)
+               << "x faster (target >= 1.60): "
+               << (speedup >= 1.6 ? std::string("met")
+                                  : "missed by " + fmt("%.1f", 100.0 * (1.6 / speedup - 1.0)) + "%")
+               << "\n";
+        } else {
+            md << "- collisions on 2 threads against 1: not measured (n = 1M, 1 and 2 threads, "
+                  "not in the run)\n";
+        }
+    }
 
     for (CsvWriter* w : {&csv, &ref, &zero}) {
         if (!w->commit()) {

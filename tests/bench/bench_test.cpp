@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <random>
 #include <set>
 #include <string>
 #include <tuple>
@@ -13,6 +15,7 @@
 #include "bench/accuracy_bench.h"
 #include "bench/accuracy_problem.h"
 #include "bench/csv_writer.h"
+#include "bench/handwritten_kernels.h"
 #include "bench/method_run.h"
 #include "bench/odeint_methods.h"
 #include "bench/stability_bench.h"
@@ -252,16 +255,78 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
             CHECK(v > 0.0);
         }
     }
-    // Seven worlds, two sizes, one and two threads: every combination once.
-    CHECK(rows.size() == 28);
-    CHECK(measured.size() == 28);
+    // Eight worlds, two sizes, one and two threads: every combination once.
+    CHECK(rows.size() == 32);
+    CHECK(measured.size() == 32);
     CHECK(scenes == std::set<std::string>{"gravity_only", "gravity_zero_forces",
                                           "gravity_unchecked", "fountain", "fountain_events",
-                                          "tornado", "cloth"});
+                                          "tornado", "cloth", "collisions"});
     load(dir + "/zero_forces.csv", {"n", "threads", "ns_without", "ns_with", "ratio"});
     load(dir + "/throughput_reference.csv",
          {"scene", "n", "threads", "handwritten_ns_per_particle_step", "probe_ns_per_particle_step",
           "probe_gb_per_s"});
+}
+
+TEST_CASE("the hand-written grid finds every pair within reach and keeps the balls apart",
+          "[bench]") {
+    // 1000 balls at random in a 1 m box, on one thread and on two: the grid's pairs are those a
+    // search of all n^2 / 2 finds, and after a second of gravity no ball is outside the box or
+    // deeper than 15% of a diameter in another (a reference, not warm-started: its crushed
+    // pile overlaps by 10%).
+    for (const unsigned threads : {1u, 2u}) {
+        std::unique_ptr<ThreadPool> pool;
+        if (threads > 1)
+            pool = std::make_unique<ThreadPool>(threads);
+        SoaState s;
+        s.resize(1000);
+        std::mt19937 random(7);
+        std::uniform_real_distribution<float> at(0.1f, 0.9f);
+        for (std::size_t i = 0; i < s.size(); ++i)
+            s.x[i] = at(random), s.y[i] = at(random), s.z[i] = at(random);
+        BallBox box;
+        box.low = {0.0f, 0.0f, 0.0f};
+        box.high = {1.0f, 1.0f, 1.0f};
+        box.radius = 0.03f;
+        box.restitution = 0.3f;
+        box.friction = 0.5f;
+        const float h = 1.0f / 240.0f;
+        const Vec3<float> g{0.0f, -9.81f, 0.0f};
+        const SoaState before = s;
+        collisions_step(s, box, h, g, pool.get());
+        std::size_t found = 0;
+        for (const auto& slab : box.slabs)
+            found += slab.size();
+        // The pairs are of the positions after the step's gravity and walls: redo those.
+        SoaState moved = before;
+        BallBox lone = box;
+        lone.iterations = 0;
+        lone.inv_cell = 0.0f;
+        collisions_step(moved, lone, h, g, nullptr);
+        const float reach = 2.0f * 0.03f * 1.05f;
+        std::size_t brute = 0;
+        for (std::size_t i = 0; i < moved.size(); ++i) {
+            for (std::size_t j = i + 1; j < moved.size(); ++j) {
+                const float dx = moved.x[j] - moved.x[i], dy = moved.y[j] - moved.y[i];
+                const float dz = moved.z[j] - moved.z[i];
+                brute += dx * dx + dy * dy + dz * dz < reach * reach ? 1 : 0;
+            }
+        }
+        CHECK(brute > 100);
+        CHECK(found == brute);
+
+        for (int step = 1; step < 240; ++step)
+            collisions_step(s, box, h, g, pool.get());
+        float deepest = 0.0f;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            CHECK(s.y[i] >= 0.03f - 1e-6f);
+            CHECK((s.x[i] >= 0.03f - 1e-6f && s.x[i] <= 0.97f + 1e-6f));
+            for (std::size_t j = i + 1; j < s.size(); ++j) {
+                const float dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i];
+                deepest = std::max(deepest, 0.06f - std::sqrt(dx * dx + dy * dy + dz * dz));
+            }
+        }
+        CHECK(deepest < 0.15f * 0.06f);  // without its sweeps: 0.06, the balls pass through
+    }
 }
 
 }  // namespace gust::bench
