@@ -46,7 +46,7 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
         ->delimiter(',')
         ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
     sub->add_option("--scenes", command->options.scenes,
-                    "Throughput scenes (default gravity_only,fountain,tornado,cloth)")
+                    "Throughput scenes (default gravity_only,fountain,tornado,cloth,collisions)")
         ->delimiter(',')
         ->check(CLI::IsMember(bench::throughput_scenes()));
     sub->add_option("--threads", command->options.threads, "Throughput thread counts (default 1,2)")
