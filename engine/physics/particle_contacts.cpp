@@ -114,7 +114,7 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     part_pairs_.resize(max_parts_);
     part_walls_.resize(max_parts_);
     slab_start_.reserve(kMaxSlabs + 1);
-    slab_next_.reserve(kMaxSlabs);
+    slab_counts_.reserve(std::size_t(kMaxSlabs) * max_parts_);
     memory_.owner.reserve(capacity);
     memory_.start.reserve(capacity + 1);
 }
@@ -222,19 +222,19 @@ template <typename T>
 void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool) {
     const T reach = T(2) * set_.radius * T(1.0 + kMargin);
     const T reach2 = reach * reach;
-    const auto slab_of = [&](std::size_t i) {
-        const std::int64_t cells = cell_of(s.x[i], inv_cell_) - x_low_;
+    const auto slab_of = [&](T x) {
+        const std::int64_t cells = cell_of(x, inv_cell_) - x_low_;
         return std::uint32_t(std::min<std::int64_t>(slabs_ - 1, cells / slab_cells_));
     };
     for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
-        std::vector<Pair>& out = part_pairs_[p];
+        std::vector<Found>& out = part_pairs_[p];
         out.clear();
         for (std::size_t i = begin; i < end; ++i) {
             const Vec3<T> xi = position(s, i);
             const std::int64_t ix = cell_of(xi.x, inv_cell_);
             const std::int64_t iy = cell_of(xi.y, inv_cell_);
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
-            const std::uint32_t slab_i = slab_of(i);
+            const std::uint32_t slab_i = slab_of(xi.x);
             std::size_t found = 0, looked = 0;
             // Its own cell (the others of higher slot) and the 13 cells after it in (z, y, x)
             // order: each pair is found once, by the particle in the earlier cell.
@@ -255,15 +255,12 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
                                 break;
                             const Vec3<T> d = Vec3<T>{c.x, c.y, c.z} - xi;
                             if (dot(d, d) < reach2) {
-                                const std::uint32_t slab = std::min(slab_i, slab_of(j));
-                                Pair pair;
-                                const bool first = i < j;
-                                pair.i = first ? std::uint32_t(i) : j;
-                                pair.j = first ? j : std::uint32_t(i);
-                                pair.a = first ? place_[i] : k;
-                                pair.b = first ? k : place_[i];
-                                pair.slab = slab;
-                                out.push_back(pair);
+                                const std::uint32_t slab = std::min(slab_i, slab_of(c.x));
+                                const std::uint32_t at = place_[i];
+                                if (i < j)
+                                    out.push_back({std::uint32_t(i), j, at, k, slab});
+                                else
+                                    out.push_back({j, std::uint32_t(i), k, at, slab});
                                 ++found;
                             }
                         }
@@ -272,37 +269,38 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
             }
         }
     });
-    // By slab, stably: within a slab in the order found (by the finder's slot). The rank is
-    // the pair's place in the rows by first slot (remember()), stably too.
+    // By slab, stably: within a slab in the order found (by the finder's slot). Each part
+    // places its own pairs, from offsets in (slab, part) order.
+    slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
+    for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
+        std::uint32_t* count = slab_counts_.data() + std::size_t(p) * slabs_;
+        for (const Found& f : part_pairs_[p])
+            ++count[f.slab];
+    });
     slab_start_.assign(slabs_ + 1, 0);
-    row_.assign(n_ + 1, 0);
-    for (unsigned p = 0; p < parts_; ++p) {
-        for (const Pair& pair : part_pairs_[p]) {
-            ++slab_start_[pair.slab + 1];
-            ++row_[pair.i + 1];
+    std::uint32_t running = 0;
+    for (std::uint32_t k = 0; k < slabs_; ++k) {
+        slab_start_[k] = running;
+        for (unsigned p = 0; p < parts_; ++p) {
+            std::uint32_t& count = slab_counts_[std::size_t(p) * slabs_ + k];
+            const std::uint32_t c = count;
+            count = running;
+            running += c;
         }
     }
-    for (std::uint32_t k = 0; k < slabs_; ++k)
-        slab_start_[k + 1] += slab_start_[k];
-    for (std::size_t i = 0; i < n_; ++i)
-        row_[i + 1] += row_[i];
+    slab_start_[slabs_] = running;
     // Grown by half again when it must: a pile whose pairs grow one by one reallocates rarely.
-    const std::size_t total = slab_start_[slabs_];
-    if (total > pairs_.capacity())
-        pairs_.reserve(total + total / 2);
-    pairs_.resize(total);
-    slab_next_.assign(slab_start_.begin(), slab_start_.end() - 1);
-    for (unsigned p = 0; p < parts_; ++p) {
-        for (const Pair& pair : part_pairs_[p]) {
-            Pair& placed = pairs_[slab_next_[pair.slab]++];
-            placed = pair;
-            placed.rank = row_[pair.i]++;
+    if (running > pairs_.capacity())
+        pairs_.reserve(running + running / 2);
+    pairs_.resize(running);
+    for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
+        std::uint32_t* next = slab_counts_.data() + std::size_t(p) * slabs_;
+        for (const Found& f : part_pairs_[p]) {
+            Pair& placed = pairs_[next[f.slab]++];
+            placed = Pair{};
+            placed.i = f.i, placed.j = f.j, placed.a = f.a, placed.b = f.b, placed.slab = f.slab;
         }
-    }
-    // row_[i] is now where row i ends: shift it back to where it begins.
-    for (std::size_t i = n_; i > 0; --i)
-        row_[i] = row_[i - 1];
-    row_[0] = 0;
+    });
 }
 
 template <typename T>
@@ -550,18 +548,25 @@ template <typename T>
 void ParticleContacts<T>::remember(const ParticleStore<T>& s) {
     Memory& m = memory_;
     m.owner.assign(s.id.begin(), s.id.begin() + n_);
-    m.start.assign(row_.begin(), row_.begin() + std::ptrdiff_t(n_ + 1));
+    // Rows by first slot, each in pair-list order (any order would do: a row is searched).
+    m.start.assign(n_ + 1, 0);
+    for (const Pair& c : pairs_)
+        ++m.start[c.i + 1];
+    for (std::size_t i = 0; i < n_; ++i)
+        m.start[i + 1] += m.start[i];
+    row_.assign(m.start.begin(), m.start.end() - 1);
     const std::size_t total = pairs_.size();
     m.other.resize(total);
     m.lambda.resize(total);
     m.friction.resize(3 * total);
     for (const Pair& c : pairs_) {
-        m.other[c.rank] = s.id[c.j];
-        m.lambda[c.rank] = c.touching ? c.lambda : T(0);
+        const std::uint32_t at = row_[c.i]++;
+        m.other[at] = s.id[c.j];
+        m.lambda[at] = c.touching ? c.lambda : T(0);
         const Vec3<T> f = c.touching ? c.friction : Vec3<T>{};
-        m.friction[3 * c.rank] = f.x;
-        m.friction[3 * c.rank + 1] = f.y;
-        m.friction[3 * c.rank + 2] = f.z;
+        m.friction[3 * at] = f.x;
+        m.friction[3 * at + 1] = f.y;
+        m.friction[3 * at + 2] = f.z;
     }
 }
 

@@ -96,7 +96,6 @@ private:
         std::uint32_t i = 0, j = 0;  // slots, i < j
         std::uint32_t a = 0, b = 0;  // their places in the cell order (the sweeps' copy)
         std::uint32_t slab = 0;
-        std::uint32_t rank = 0;            // its place in slot order: by i, then as found
         bool touching = false;             // within the speculative margin, and not both pinned
         T gap = T(0);                      // m, how far apart the balls are (< 0: overlapping)
         T share_i = T(0), share_j = T(0);  // of a change of relative motion: w_i / (w_i + w_j)
@@ -139,7 +138,7 @@ private:
     std::vector<Candidate> sorted_;      // per place in order_: the slot's cell and position
     std::vector<std::uint32_t> place_;   // per slot: its place in order_
     ContactState<T> local_;              // the particles in order_'s order, for the sweeps
-    std::vector<std::uint32_t> row_;     // slots + 1: where each slot's pairs begin, by rank
+    std::vector<std::uint32_t> row_;     // slots: where the next pair of each row goes
     std::vector<std::uint32_t> start_;   // buckets + 1: where each bucket's slots begin in order_
     std::vector<std::uint32_t> counts_;  // parts x buckets
     struct Bounds {
@@ -152,12 +151,15 @@ private:
     std::uint32_t bucket_at(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
     std::int64_t x_low_ = 0, slab_cells_ = 1;
     std::uint32_t slabs_ = 1;
-    std::vector<std::vector<Pair>> part_pairs_;
+    struct Found {  // a pair as the search finds it (Pair's first fields)
+        std::uint32_t i, j, a, b, slab;
+    };
+    std::vector<std::vector<Found>> part_pairs_;          // per part: the pairs its particles found
     std::vector<std::vector<std::uint32_t>> part_walls_;  // per part: its slots near a wall
     std::vector<Pair> pairs_;                             // by slab, then as found
     std::vector<std::uint32_t> slab_start_;               // slabs + 1
-    std::vector<std::uint32_t> slab_next_;                // slabs: where the next pair of each goes
-    Memory memory_;                                       // the last step's impulses
+    std::vector<std::uint32_t> slab_counts_;  // parts x slabs: where each part's pairs go
+    Memory memory_;                           // the last step's impulses
 };
 
 extern template class ParticleContacts<float>;
