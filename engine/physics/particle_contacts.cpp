@@ -171,9 +171,10 @@ void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool
         extent_[a] = std::int64_t(std::min(span, 4.0e18));
     }
     // A box of few enough cells is the grid itself, a bucket a cell (neighbouring cells are
-    // neighbours in memory); a sparse one is hashed into as many buckets as particles.
+    // neighbours in memory; a bucket is a 32-bit index); a sparse one is hashed into as many
+    // buckets as particles.
     const std::size_t hashed = std::bit_ceil(std::max<std::size_t>(n_, 1));
-    dense_ = cells <= double(kDenseCellsPerParticle * hashed);
+    dense_ = cells <= double(kDenseCellsPerParticle * hashed) && cells < 4294967295.0;
     const std::size_t buckets = dense_ ? std::size_t(cells) : hashed;
     mask_ = hashed - 1;
     counts_.assign(buckets * parts_, 0);
