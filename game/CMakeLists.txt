@@ -21,6 +21,8 @@ if(GUST_BUILD_RENDER)
   target_sources(gust_game PRIVATE particle_view.cpp fireworks_view.cpp)
   target_link_libraries(gust_game PUBLIC gust::render)
   target_sources(gust PRIVATE cmd_run.cpp)
+  find_package(nlohmann_json 3.10 REQUIRED)  # the --stats document
+  target_link_libraries(gust PRIVATE nlohmann_json::nlohmann_json)
   target_sources(gust PRIVATE cmd_compare.cpp)
   target_compile_definitions(gust PRIVATE GUST_WITH_RENDER=1)
 endif()

@@ -28,6 +28,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -363,38 +364,47 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
                   ws.wait.total_ms / n);
     if (!o.quiet || status != kExitOk)
         std::fprintf(stderr, "%s\n", line);
-    std::string game_json;
+    // The --stats document, in the order a reader expects (ordered_json keeps it).
+    nlohmann::ordered_json stats;
+    stats["scene"] = name;
+    stats["frames"] = ws.frames_written;
+    stats["width"] = width;
+    stats["height"] = height;
+    stats["backend"] = std::string(gl.name());
+    stats["wall_seconds"] = wall;
+    stats["steps"] = tel.steps;
+    stats["substeps_min"] = tel.min_substeps;
+    stats["substeps_max"] = tel.max_substeps;
+    stats["capped_frames"] = tel.capped_frames;
+    stats["dropped_seconds"] = tel.dropped_seconds;
+    stats["particles_final"] = world.size();
+    stats["ms_per_frame"] = {
+        {"simulate", stage.simulate / n},   {"draw", stage.draw / n},
+        {"read_back", stage.read_back / n}, {"encode", ws.encode.mean_ms()},
+        {"write", ws.write.mean_ms()},      {"queue_wait", ws.wait.total_ms / n}};
+    stats["bytes_written"] = ws.bytes_written;
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "0x%016llx", (unsigned long long)world.state_hash());
+    stats["state_hash"] = hash;
     if (game) {
         const FireworksStats& fs = game->stats();
-        char counts[256];
-        std::snprintf(counts, sizeof counts,
-                      "{\"rockets\": %llu, \"bursts\": %llu, \"landings\": %llu, "
-                      "\"flashes\": %llu}",
-                      (unsigned long long)fs.rockets, (unsigned long long)fs.bursts,
-                      (unsigned long long)fs.landings, (unsigned long long)fs.flashes);
-        game_json = std::string(",\n  \"fireworks\": ") + counts;
+        const nlohmann::ordered_json counts = {{"rockets", fs.rockets},
+                                               {"bursts", fs.bursts},
+                                               {"landings", fs.landings},
+                                               {"flashes", fs.flashes}};
+        stats["fireworks"] = counts;
         if (!o.quiet)
-            std::fprintf(stderr, "gust run: fireworks: %s\n", counts);
+            std::fprintf(stderr,
+                         "gust run: fireworks: %llu rockets, %llu bursts, %llu landings, "
+                         "%llu flashes\n",
+                         (unsigned long long)fs.rockets, (unsigned long long)fs.bursts,
+                         (unsigned long long)fs.landings, (unsigned long long)fs.flashes);
     }
 
     if (!o.stats.empty()) {
-        char json[2048];
-        std::snprintf(
-            json, sizeof json,
-            "{\n  \"scene\": \"%s\",\n  \"frames\": %llu,\n  \"width\": %d,\n  \"height\": %d,\n"
-            "  \"backend\": \"%s\",\n  \"wall_seconds\": %.6f,\n  \"steps\": %lld,\n"
-            "  \"substeps_min\": %d,\n  \"substeps_max\": %d,\n  \"capped_frames\": %lld,\n"
-            "  \"dropped_seconds\": %.9f,\n  \"particles_final\": %zu,\n"
-            "  \"ms_per_frame\": {\"simulate\": %.4f, \"draw\": %.4f, \"read_back\": %.4f, "
-            "\"encode\": %.4f, \"write\": %.4f, \"queue_wait\": %.4f},\n"
-            "  \"bytes_written\": %llu,\n  \"state_hash\": \"0x%016llx\"%s\n}\n",
-            name.c_str(), (unsigned long long)ws.frames_written, width, height,
-            std::string(gl.name()).c_str(), wall, (long long)tel.steps, tel.min_substeps,
-            tel.max_substeps, (long long)tel.capped_frames, tel.dropped_seconds, world.size(),
-            stage.simulate / n, stage.draw / n, stage.read_back / n, ws.encode.mean_ms(),
-            ws.write.mean_ms(), ws.wait.total_ms / n, (unsigned long long)ws.bytes_written,
-            (unsigned long long)world.state_hash(), game_json.c_str());
-        const std::string_view text(json);
+        // Two-space indent; a name that is not UTF-8 has its bad bytes replaced, not thrown.
+        const std::string text =
+            stats.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
         const render::Status written = render::write_file_atomically_cause_only(
             o.stats, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
         if (!written) {

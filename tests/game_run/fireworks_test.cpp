@@ -1,6 +1,7 @@
 // The fireworks game (game/fireworks.h) in process: its script, its reaction to the world's
 // events, and its replay; and `gust run --demo fireworks` as a real process.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -145,9 +146,10 @@ TEST_CASE("gust run --demo fireworks writes its frames and its counts in --stats
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(fs::exists(out / "frame_000020.png"));
-    const std::string json = gust::test::read_text(stats.string());
-    INFO(json);
-    CHECK_THAT(json, Catch::Contains("\"fireworks\": {\"rockets\": "));
+    const std::string text = gust::test::read_text(stats.string());
+    INFO(text);
+    const nlohmann::json json = nlohmann::json::parse(text);
+    REQUIRE(json.contains("fireworks"));
     // The same counts as the game in process after 960 steps.
     World<double> world = World<double>::create(game::fireworks_scene().world).value();
     FireworksGame<double> show;
@@ -155,11 +157,13 @@ TEST_CASE("gust run --demo fireworks writes its frames and its counts in --stats
         REQUIRE(show.step(world) == StepStatus::Ok);
     const game::FireworksStats& s = show.stats();
     CHECK(s.landings > 0);
-    CHECK_THAT(json, Catch::Contains("\"bursts\": " + std::to_string(s.bursts) +
-                                     ", \"landings\": " + std::to_string(s.landings)));
+    CHECK(json["fireworks"].at("rockets") == s.rockets);
+    CHECK(json["fireworks"].at("bursts") == s.bursts);
+    CHECK(json["fireworks"].at("landings") == s.landings);
+    CHECK(json["fireworks"].at("flashes") == s.flashes);
     char hash[32];
     std::snprintf(hash, sizeof hash, "0x%016llx", (unsigned long long)world.state_hash());
-    CHECK_THAT(json, Catch::Contains(std::string("\"state_hash\": \"") + hash + "\""));
+    CHECK(json.at("state_hash") == hash);
 }
 
 TEST_CASE("an unknown demo's error lists fireworks among the demos", "[fireworks][run]") {

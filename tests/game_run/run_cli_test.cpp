@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
@@ -115,6 +116,26 @@ TEST_CASE("run of a bad scene writes no frame and exits 2 with a located error",
     CHECK(r.exit_code == 2);
     CHECK(r.output.find(scene.string() + ":2:6: error:") != std::string::npos);
     CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("the --stats file is valid JSON for a scene named with quotes and backslashes", "[run]") {
+    const fs::path dir = fresh_dir("odd_name");
+    fs::create_directories(dir);
+    const std::string name = "say \"hi\" \\ to\tme";  // a quote, a backslash, a tab
+    const fs::path scene = dir / (name + ".toml");
+    std::ofstream(scene)
+        << "[simulation]\ndt = 0.01\n\n[[particles]]\nposition = [0.0, 1.0, 0.0]\n";
+    const fs::path stats = dir / "stats.json";
+    const auto r =
+        run_process({kGust, "run", scene.string(), "--frames", "2", "--size", "32x32", "--out",
+                     (dir / "frames").string(), "--stats", stats.string(), "--quiet"});
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const nlohmann::json json = nlohmann::json::parse(gust::test::read_text(stats.string()));
+    CHECK(json.at("scene") == name);
+    CHECK(json.at("frames") == 2);
+    CHECK(json.at("particles_final") == 1);
+    CHECK(json.at("ms_per_frame").size() == 6);
 }
 
 TEST_CASE("a run that gets no GL context exits 1 and leaves no frame directory", "[run]") {
