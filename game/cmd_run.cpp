@@ -33,6 +33,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/render/contact_sheet.h"
 #include "engine/render/frame_writer.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/png_io.h"
@@ -63,6 +64,7 @@ struct RunOptions {
     std::string threads;  // parsed here, like frames
     std::string precision = "double";
     std::string stats;
+    std::string contact_sheet;
     bool quiet = false;
 };
 
@@ -236,6 +238,9 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     int status = kExitOk;
     bool capacity_warned = false;
     const StopSignals stop_signals;
+    std::optional<render::ContactSheet> sheet;
+    if (!o.contact_sheet.empty())
+        sheet.emplace(0, frames, width, height);
     for (std::uint64_t frame = 0; frame < frames; ++frame) {
         if (const char* signal = StopSignals::received()) {
             error(std::string("stopped by ") + signal + " before frame " + std::to_string(frame));
@@ -337,6 +342,8 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         t0 = std::chrono::steady_clock::now();
         render::Image image = writer.recycled_image();
         renderer.read_pixels(image);
+        if (sheet && sheet->wants(frame))
+            sheet->add(frame, image);
         stage.read_back += ms_since(t0);
         writer.submit(frame, std::move(image));
         if (writer.has_errors())
@@ -401,6 +408,17 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
                          (unsigned long long)fs.landings, (unsigned long long)fs.flashes);
     }
 
+    if (sheet) {
+        const auto png = render::encode_png(sheet->image());
+        const render::Status written =
+            png ? render::write_file_atomically_cause_only(o.contact_sheet, png->bytes())
+                : render::Status::failure(png.error());
+        if (!written) {
+            error("--contact-sheet " + o.contact_sheet + ": " + written.error());
+            if (status == kExitOk)
+                status = kExitFailure;
+        }
+    }
     if (!o.stats.empty()) {
         // Two-space indent; a name that is not UTF-8 has its bad bytes replaced, not thrown.
         const std::string text =
@@ -512,6 +530,8 @@ void register_run(CLI::App& app, std::function<int()>& run_command) {
     sub->add_option("--seed", options->seed, "Replaces the scene's [simulation] seed");
     sub->add_option("--precision", options->precision, "double (default) or float");
     sub->add_option("--stats", options->stats, "Write the run's telemetry as JSON");
+    sub->add_option("--contact-sheet", options->contact_sheet,
+                    "Also write one PNG of up to 16 evenly chosen frames, numbered");
     sub->add_flag("--quiet", options->quiet, "No progress bar or summary");
     sub->add_option("--threads", options->threads,
                     "Threads a physics step runs on (default 1; 0: one per hardware thread); "

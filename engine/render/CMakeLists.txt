@@ -15,6 +15,7 @@ endif()
 
 add_library(gust_render STATIC
   camera.cpp
+  contact_sheet.cpp
   frame_writer.cpp
   gl_api.cpp
   gl_context.cpp

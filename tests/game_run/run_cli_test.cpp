@@ -138,6 +138,57 @@ TEST_CASE("the --stats file is valid JSON for a scene named with quotes and back
     CHECK(json.at("ms_per_frame").size() == 6);
 }
 
+TEST_CASE("gust run --contact-sheet writes the chosen frames' pixels in a grid, each numbered",
+          "[run]") {
+    const fs::path dir = fresh_dir("contact_sheet");
+    const fs::path sheet = dir / "sheet.png";
+    // 40 frames of 64x48: 16 tiles of the frames round(i 39 / 15), four columns, at full size.
+    const auto r = run_process({kGust, "run", "--demo", "fountain", "--frames", "40", "--size",
+                                "64x48", "--out", (dir / "frames").string(), "--contact-sheet",
+                                sheet.string(), "--quiet"});
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto image = gust::render::read_png(sheet);
+    REQUIRE(image);
+    REQUIRE(image->width == 4 * 64);
+    REQUIRE(image->height == 4 * 48);
+    for (int k = 0; k < 16; ++k) {
+        const int frame = (2 * k * 39 + 15) / 30;
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06d.png", frame);
+        const auto expected = gust::render::read_png(dir / "frames" / name);
+        REQUIRE(expected);
+        const int x0 = (k % 4) * 64, y0 = (k / 4) * 48;
+        int same = 0, white_in_label = 0, outside_label = 0;
+        for (int y = 0; y < 48; ++y) {
+            for (int x = 0; x < 64; ++x) {
+                const auto got = image->pixel(x0 + x, y0 + y);
+                const bool in_label = y < 20 && x < 40;  // the number's box, top left
+                if (in_label) {
+                    white_in_label += got == gust::render::rgba8(255, 255, 255);
+                } else {
+                    ++outside_label;
+                    same += got == expected->pixel(x, y);
+                }
+            }
+        }
+        INFO("tile " << k << ", frame " << frame);
+        CHECK(same == outside_label);  // the frame itself, to the pixel
+        CHECK(white_in_label > 10);    // its number
+    }
+}
+
+TEST_CASE("gust run --contact-sheet into a missing directory exits 1 with the cause", "[run]") {
+    const fs::path dir = fresh_dir("contact_sheet_missing");
+    const fs::path sheet = dir / "missing" / "sheet.png";
+    const auto r = run_process({kGust, "run", "--demo", "fountain", "--frames", "2", "--size",
+                                "32x32", "--out", (dir / "frames").string(), "--contact-sheet",
+                                sheet.string(), "--quiet"});
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("gust run: error: --contact-sheet " + sheet.string() + ": cannot create") !=
+          std::string::npos);
+}
+
 TEST_CASE("a run that gets no GL context exits 1 and leaves no frame directory", "[run]") {
     // Mesa finds no driver under LIBGL_DRIVERS_PATH, so EGL (the only backend asked for) fails
     // to initialise: the error comes before the frame directory is made.
