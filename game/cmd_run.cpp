@@ -28,6 +28,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -54,7 +55,8 @@ namespace {
 struct RunOptions {
     std::string scene;
     std::string demo;
-    std::string frames;  // parsed here, as in simulate: CLI11 2.1 reads "-4" as 2^64 - 4
+    std::string frames;       // parsed here, as in simulate: CLI11 2.1 reads "-4" as 2^64 - 4
+    std::string first_frame;  // parsed here, like frames
     double fps = 30.0;
     std::string out;
     std::string size = "1280x720";
@@ -165,7 +167,8 @@ private:
 
 template <typename T>
 int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string& name, int width,
-              int height, std::uint64_t frames, const std::vector<render::Backend>& backends) {
+              int height, std::uint64_t first, std::uint64_t frames,
+              const std::vector<render::Backend>& backends) {
     const auto step = Rational::from_double(sc.world.settings.dt);
     const auto fps = Rational::from_double(o.fps);
     if (!step || !fps) {
@@ -240,8 +243,10 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     const StopSignals stop_signals;
     std::optional<render::ContactSheet> sheet;
     if (!o.contact_sheet.empty())
-        sheet.emplace(0, frames, width, height);
-    for (std::uint64_t frame = 0; frame < frames; ++frame) {
+        sheet.emplace(first, frames, width, height);
+    // Frames before the first are stepped as a whole run steps them, and not drawn: a render
+    // split into chunks at any frames has the pixels of the whole one.
+    for (std::uint64_t frame = 0; frame < first + frames; ++frame) {
         if (const char* signal = StopSignals::received()) {
             error(std::string("stopped by ") + signal + " before frame " + std::to_string(frame));
             status = kExitFailure;
@@ -283,6 +288,8 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         if (steps == 0)
             view.remember(world);
         stage.simulate += ms_since(t0);
+        if (frame < first)
+            continue;
 
         // Draw.
         t0 = std::chrono::steady_clock::now();
@@ -348,7 +355,7 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         writer.submit(frame, std::move(image));
         if (writer.has_errors())
             break;
-        progress.update(frame + 1, ms_since(start) / 1000.0);
+        progress.update(frame + 1 - first, ms_since(start) / 1000.0);
     }
     const render::FrameWriterStats ws = writer.finish();
     const double wall = ms_since(start) / 1000.0;
@@ -456,6 +463,19 @@ int run(const RunOptions& o) {
             return kExitBadInput;
         }
     }
+    std::uint64_t first = 0;
+    if (!o.first_frame.empty()) {
+        const std::optional<std::uint64_t> k = parse_count(o.first_frame);
+        if (!k) {
+            error("--first-frame must be a whole number >= 0 (got '" + o.first_frame + "')");
+            return kExitBadInput;
+        }
+        if (o.realtime) {
+            error("--first-frame renders offline: it cannot go with --realtime");
+            return kExitBadInput;
+        }
+        first = *k;
+    }
     auto backends = render::parse_backends(o.backend);
     if (!backends) {
         error(backends.error());
@@ -503,13 +523,29 @@ int run(const RunOptions& o) {
     const scene::SceneDesc& sc = *loaded.scene;
     for (const auto& w : sc.warnings)
         std::fprintf(stderr, "%s\n", w.to_string().c_str());
-    const std::uint64_t frame_count =
-        frames ? *frames : std::uint64_t(std::llround(sc.duration * o.fps));
+    // Without --frames the run is the scene's duration, and --first-frame starts within it.
+    std::uint64_t frame_count = 0;
+    if (frames) {
+        if (*frames > std::numeric_limits<std::uint64_t>::max() - first) {
+            error("--first-frame plus --frames is beyond 2^64 frames");
+            return kExitBadInput;
+        }
+        frame_count = *frames;
+    } else {
+        const auto whole = std::uint64_t(std::llround(sc.duration * o.fps));
+        if (first >= whole) {
+            error("--first-frame " + std::to_string(first) + " is past the run's last frame (" +
+                  std::to_string(whole) + " frames: the scene's duration at --fps)");
+            return kExitBadInput;
+        }
+        frame_count = whole - first;
+    }
     if (o.precision == "float") {
-        return run_scene<float>(o, sc, name, size->first, size->second, frame_count,
+        return run_scene<float>(o, sc, name, size->first, size->second, first, frame_count,
                                 backends.value());
     }
-    return run_scene<double>(o, sc, name, size->first, size->second, frame_count, backends.value());
+    return run_scene<double>(o, sc, name, size->first, size->second, first, frame_count,
+                             backends.value());
 }
 
 }  // namespace
@@ -521,6 +557,9 @@ void register_run(CLI::App& app, std::function<int()>& run_command) {
     sub->add_option("--demo", options->demo, "A built-in demo: " + demo_scene_names());
     sub->add_option("--frames", options->frames,
                     "Frames to render (default: the scene's duration)");
+    sub->add_option("--first-frame", options->first_frame,
+                    "Render frames K.. (stepped to without drawing, the same pixels as in a "
+                    "whole run; files keep their numbers)");
     sub->add_option("--fps", options->fps, "Frames per second of simulated time (default 30)");
     sub->add_option("--out", options->out, "Output directory (default out/NAME)");
     sub->add_option("--size", options->size, "Frame size WxH (default 1280x720)");

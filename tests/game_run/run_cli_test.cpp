@@ -189,6 +189,58 @@ TEST_CASE("gust run --contact-sheet into a missing directory exits 1 with the ca
           std::string::npos);
 }
 
+TEST_CASE("a render split with --first-frame has the pixels of the whole run", "[run]") {
+    // Every demo, the code-driven fireworks too: frames 0-7 whole, then as chunks 0-2, 3-5, 6-7.
+    for (const char* demo : {"fountain", "tornado", "cloth", "aurora", "box", "fireworks"}) {
+        const fs::path dir = fresh_dir(std::string("split_") + demo);
+        const auto render = [&](const std::string& out, const char* first, const char* frames) {
+            std::vector<std::string> argv = {kGust,     "run",      "--demo", demo,    "--size",
+                                             "64x48",   "--fps",    "10",     "--out", out,
+                                             "--quiet", "--frames", frames};
+            if (first != nullptr)
+                argv.insert(argv.end(), {"--first-frame", first});
+            const auto r = run_process(argv);
+            INFO(r.output);
+            REQUIRE(r.exit_code == 0);
+        };
+        render((dir / "whole").string(), nullptr, "8");
+        render((dir / "chunks").string(), "0", "3");
+        render((dir / "chunks").string(), "3", "3");
+        render((dir / "chunks").string(), "6", "2");
+        for (int frame = 0; frame < 8; ++frame) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%06d.png", frame);
+            INFO(demo << " " << name);
+            const auto whole = gust::render::read_png(dir / "whole" / name);
+            const auto chunk = gust::render::read_png(dir / "chunks" / name);
+            REQUIRE(whole);
+            REQUIRE(chunk);
+            CHECK(whole.value() == chunk.value());
+        }
+        CHECK_FALSE(fs::exists(dir / "chunks" / "frame_000008.png"));
+    }
+}
+
+TEST_CASE("gust run --first-frame past the end, or with --realtime, exits 2 and writes nothing",
+          "[run]") {
+    const fs::path dir = fresh_dir("first_frame_bad");
+    const fs::path out = dir / "frames";
+    // The fountain's 5 s at 30 frames/s: frames 0-149.
+    auto r = run_process({kGust, "run", "--demo", "fountain", "--first-frame", "150", "--out",
+                          out.string(), "--quiet"});
+    CHECK(r.exit_code == 2);
+    CHECK(r.output ==
+          "gust run: error: --first-frame 150 is past the run's last frame (150 frames: the "
+          "scene's duration at --fps)\n");
+    r = run_process({kGust, "run", "--demo", "fountain", "--first-frame", "3", "--realtime",
+                     "--frames", "2", "--out", out.string(), "--quiet"});
+    CHECK(r.exit_code == 2);
+    r = run_process({kGust, "run", "--demo", "fountain", "--first-frame", "-1", "--out",
+                     out.string(), "--quiet"});
+    CHECK(r.exit_code == 2);
+    CHECK_FALSE(fs::exists(out));
+}
+
 TEST_CASE("a run that gets no GL context exits 1 and leaves no frame directory", "[run]") {
     // Mesa finds no driver under LIBGL_DRIVERS_PATH, so EGL (the only backend asked for) fails
     // to initialise: the error comes before the frame directory is made.
