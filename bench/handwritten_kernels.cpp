@@ -484,7 +484,7 @@ void collisions_step(SoaState& s, BallBox& b, float h, Vec3<float> g, ThreadPool
 
     // Position sweeps, then the walls once more.
     const float contact2 = 4.0f * r * r;
-    const float most = kBallMaxPush * h / float(b.iterations);
+    const float most = b.iterations > 0 ? kBallMaxPush * h / float(b.iterations) : 0.0f;
     for (int it = 0; it < b.iterations; ++it) {
         sweep(b, pool, [&](BallBox::Pair& c) {
             const float dx = s.x[c.j] - s.x[c.i], dy = s.y[c.j] - s.y[c.i];
