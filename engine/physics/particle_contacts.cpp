@@ -299,7 +299,7 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
         for (const Found& f : part_pairs_[p]) {
             Pair& placed = pairs_[next[f.slab]++];
             placed = Pair{};
-            placed.i = f.i, placed.j = f.j, placed.a = f.a, placed.b = f.b, placed.slab = f.slab;
+            placed.i = f.i, placed.j = f.j, placed.a = f.a, placed.b = f.b;
         }
     });
 }

@@ -93,9 +93,8 @@ public:
 
 private:
     struct Pair {
-        std::uint32_t i = 0, j = 0;  // slots, i < j
-        std::uint32_t a = 0, b = 0;  // their places in the cell order (the sweeps' copy)
-        std::uint32_t slab = 0;
+        std::uint32_t i = 0, j = 0;        // slots, i < j
+        std::uint32_t a = 0, b = 0;        // their places in the cell order (the sweeps' copy)
         bool touching = false;             // within the speculative margin, and not both pinned
         T gap = T(0);                      // m, how far apart the balls are (< 0: overlapping)
         T share_i = T(0), share_j = T(0);  // of a change of relative motion: w_i / (w_i + w_j)
@@ -151,7 +150,7 @@ private:
     std::uint32_t bucket_at(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
     std::int64_t x_low_ = 0, slab_cells_ = 1;
     std::uint32_t slabs_ = 1;
-    struct Found {  // a pair as the search finds it (Pair's first fields)
+    struct Found {  // a pair as the search finds it: Pair's first fields, and its slab
         std::uint32_t i, j, a, b, slab;
     };
     std::vector<std::vector<Found>> part_pairs_;          // per part: the pairs its particles found
