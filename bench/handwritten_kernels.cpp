@@ -360,6 +360,13 @@ void collisions_step(SoaState& s, BallBox& b, float h, Vec3<float> g, ThreadPool
         b.slabs.resize(std::min<std::size_t>(8 * threads, b.cells_x));
     }
 
+    // The open-topped box's walls, at the radius.
+    const auto walls = [&](std::size_t i) {
+        clamp_axis(s.x[i], s.vx[i], b.low.x + r, b.high.x - r, b.restitution);
+        clamp_axis(s.y[i], s.vy[i], b.low.y + r, INFINITY, b.restitution);
+        clamp_axis(s.z[i], s.vz[i], b.low.z + r, b.high.z - r, b.restitution);
+    };
+
     // Gravity, the walls, the cell.
     const float hh = 0.5f * h * h;
     parallel_ranges(pool, n, kAlign, [&](std::size_t begin, std::size_t end) {
@@ -367,9 +374,7 @@ void collisions_step(SoaState& s, BallBox& b, float h, Vec3<float> g, ThreadPool
             s.x[i] += h * s.vx[i] + hh * g.x, s.vx[i] += h * g.x;
             s.y[i] += h * s.vy[i] + hh * g.y, s.vy[i] += h * g.y;
             s.z[i] += h * s.vz[i] + hh * g.z, s.vz[i] += h * g.z;
-            clamp_axis(s.x[i], s.vx[i], b.low.x + r, b.high.x - r, b.restitution);
-            clamp_axis(s.y[i], s.vy[i], b.low.y + r, INFINITY, b.restitution);
-            clamp_axis(s.z[i], s.vz[i], b.low.z + r, b.high.z - r, b.restitution);
+            walls(i);
             b.cell[i] = cell_index(b, s.x[i], s.y[i], s.z[i]);
         }
     });
@@ -500,9 +505,7 @@ void collisions_step(SoaState& s, BallBox& b, float h, Vec3<float> g, ThreadPool
     }
     parallel_ranges(pool, n, kAlign, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            clamp_axis(s.x[i], s.vx[i], b.low.x + r, b.high.x - r, b.restitution);
-            clamp_axis(s.y[i], s.vy[i], b.low.y + r, INFINITY, b.restitution);
-            clamp_axis(s.z[i], s.vz[i], b.low.z + r, b.high.z - r, b.restitution);
+            walls(i);
         }
     });
 }
