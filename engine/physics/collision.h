@@ -11,6 +11,7 @@
 // colliders runs the plane path alone, with the same operations as before colliders existed.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -29,14 +30,30 @@ struct ShapeRef {
     friend bool operator==(const ShapeRef&, const ShapeRef&) = default;
 };
 
-/// Everything a particle can hit, where it is at the start of the step.
+template <typename T>
+struct SizedWalls;
+
+/// Everything a particle can hit, where it is at the start of the step. With [collisions] the
+/// walls are compiled moved out by the particles' radius (`radius`); particles of radii of
+/// their own meet copies moved out by theirs (`sized`), chosen by the radius each has.
 template <typename T>
 struct Walls {
     std::vector<Plane<T>> planes;  // the world's planes
     ColliderSet<T> colliders;
     ContactTolerances<T> tol;
+    T radius = T(0);  // m: how far out of the scene's walls these are (the [collisions] radius)
+    std::vector<SizedWalls<T>> sized;  // by increasing radius, none at `radius`
+    const T* radii = nullptr;          // per slot, with `sized`: each particle's radius
 
     bool any() const { return !planes.empty() || !colliders.empty(); }
+    /// The walls a particle of radius r meets.
+    const Walls& at_radius(T r) const;
+    /// The walls the particle in slot i meets.
+    const Walls& of(std::size_t i) const { return sized.empty() ? *this : at_radius(radii[i]); }
+    /// The walls moved out the furthest, which every particle is at least as close to.
+    const Walls& widest() const {
+        return sized.empty() || !(sized.back().radius > radius) ? *this : sized.back().walls;
+    }
     /// fn(plane) for the world's planes, then the colliders' planes.
     template <typename Fn>
     void for_each_plane(Fn&& fn) const {
@@ -59,6 +76,20 @@ struct Walls {
     template <typename Fn>
     void with_shape(const ShapeRef& ref, Fn&& fn) const;
 };
+
+/// The walls a radius of its own meets.
+template <typename T>
+struct SizedWalls {
+    T radius = T(0);
+    Walls<T> walls;
+};
+
+template <typename T>
+const Walls<T>& Walls<T>::at_radius(T r) const {
+    const auto it = std::lower_bound(sized.begin(), sized.end(), r,
+                                     [](const SizedWalls<T>& w, T x) { return w.radius < x; });
+    return it != sized.end() && it->radius == r ? it->walls : *this;
+}
 
 template <typename T>
 template <typename Fn>

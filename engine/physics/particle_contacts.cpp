@@ -95,27 +95,31 @@ template <typename T>
 void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::size_t capacity,
                                     unsigned parts) {
     set_ = settings;
-    // A cell is as wide as the reach of a pair: the contact distance and the margin.
-    inv_cell_ = T(1) / (T(2) * settings.radius * T(1.0 + kMargin));
+    // A cell is as wide as the reach of the largest pair: the contact distance and the margin.
+    inv_cell_ = T(1) / (T(2) * settings.largest * T(1.0 + kMargin));
     max_parts_ = std::max(1u, parts);
     const std::size_t buckets = std::bit_ceil(std::max<std::size_t>(capacity, 1));
     key_.resize(capacity);
     bucket_.resize(capacity);
     order_.resize(capacity);
     sorted_.resize(capacity);
-    place_.resize(capacity);
     for (std::vector<T>* a :
          {&local_.x, &local_.y, &local_.z, &local_.vx, &local_.vy, &local_.vz, &local_.inv_mass})
         a->resize(capacity);
+    local_.radius.resize(settings.sized ? capacity : 0);
+    local_.id.resize(capacity);
+    local_.row.resize(capacity);
     row_.reserve(capacity + 1);
     start_.reserve(kDenseCellsPerParticle * buckets + 1);
     counts_.reserve(kDenseCellsPerParticle * buckets * max_parts_);
     bounds_.resize(max_parts_);
     part_pairs_.resize(max_parts_);
     part_walls_.resize(max_parts_);
+    part_wall_contacts_.resize(max_parts_);
     slab_start_.reserve(kMaxSlabs + 1);
     slab_counts_.reserve(std::size_t(kMaxSlabs) * max_parts_);
     memory_.owner.reserve(capacity);
+    memory_.row.reserve(capacity);
     memory_.start.reserve(capacity + 1);
 }
 
@@ -207,8 +211,7 @@ void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool
         for (std::size_t i = begin; i < end; ++i) {
             const std::uint32_t at = next[bucket_[i]]++;
             order_[at] = std::uint32_t(i);
-            place_[i] = at;
-            sorted_[at] = {key_[i], s.x[i], s.y[i], s.z[i]};
+            sorted_[at] = {key_[i], s.x[i], s.y[i], s.z[i], sized_ ? s.radius[i] : T(0)};
         }
     });
 
@@ -220,8 +223,9 @@ void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool
 }
 
 template <typename T>
-void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool) {
-    const T reach = T(2) * set_.radius * T(1.0 + kMargin);
+void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
+    const T grow = T(1.0 + kMargin);
+    const T reach = (set_.radius + set_.radius) * grow;  // of two balls of the [collisions] radius
     const T reach2 = reach * reach;
     const auto slab_of = [&](T x) {
         const std::int64_t cells = cell_of(x, inv_cell_) - x_low_;
@@ -230,8 +234,13 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
     for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
         std::vector<Found>& out = part_pairs_[p];
         out.clear();
-        for (std::size_t i = begin; i < end; ++i) {
-            const Vec3<T> xi = position(s, i);
+        // The finders in cell order: their pairs are, and the sweeps go through the particles'
+        // copy in that order.
+        for (std::size_t at = begin; at < end; ++at) {
+            const Candidate& me = sorted_[at];
+            const std::uint32_t i = order_[at];
+            const Vec3<T> xi{me.x, me.y, me.z};
+            const T ri = me.radius;
             const std::int64_t ix = cell_of(xi.x, inv_cell_);
             const std::int64_t iy = cell_of(xi.y, inv_cell_);
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
@@ -255,13 +264,14 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
                             if (++looked > kMaxCandidates || found == kMaxPairsPerParticle)
                                 break;
                             const Vec3<T> d = Vec3<T>{c.x, c.y, c.z} - xi;
-                            if (dot(d, d) < reach2) {
+                            const T within = sized_ ? (ri + c.radius) * grow : reach;
+                            if (dot(d, d) < (sized_ ? within * within : reach2)) {
                                 const std::uint32_t slab = std::min(slab_i, slab_of(c.x));
-                                const std::uint32_t at = place_[i];
+                                const std::uint32_t place = std::uint32_t(at);
                                 if (i < j)
-                                    out.push_back({std::uint32_t(i), j, at, k, slab});
+                                    out.push_back({i, j, place, k, slab});
                                 else
-                                    out.push_back({j, std::uint32_t(i), k, at, slab});
+                                    out.push_back({j, i, k, place, slab});
                                 ++found;
                             }
                         }
@@ -270,7 +280,7 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
             }
         }
     });
-    // By slab, stably: within a slab in the order found (by the finder's slot). Each part
+    // By slab, stably: within a slab in the order found (the finders' sorted order). Each part
     // places its own pairs, from offsets in (slab, part) order.
     slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
     for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
@@ -291,15 +301,19 @@ void ParticleContacts<T>::find_pairs(const ParticleStore<T>& s, ThreadPool* pool
     }
     slab_start_[slabs_] = running;
     // Grown by half again when it must: a pile whose pairs grow one by one reallocates rarely.
-    if (running > pairs_.capacity())
-        pairs_.reserve(running + running / 2);
-    pairs_.resize(running);
+    if (running > links_.capacity()) {
+        const std::size_t room = running + running / 2;
+        links_.reserve(room), contacts_.reserve(room);
+    }
+    links_.resize(running), contacts_.resize(running);
     for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
         std::uint32_t* next = slab_counts_.data() + std::size_t(p) * slabs_;
         for (const Found& f : part_pairs_[p]) {
-            Pair& placed = pairs_[next[f.slab]++];
-            placed = Pair{};
-            placed.i = f.i, placed.j = f.j, placed.a = f.a, placed.b = f.b;
+            const std::uint32_t q = next[f.slab]++;
+            Link& link = links_[q];
+            link.a = f.a, link.b = f.b;
+            link.reach =
+                sized_ ? sorted_[f.a].radius + sorted_[f.b].radius : set_.radius + set_.radius;
         }
     });
 }
@@ -311,7 +325,7 @@ void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
         const auto slab = [&](unsigned k) {
             const std::uint32_t slab = 2 * k + parity;
             for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
-                fn(pairs_[q]);
+                fn(q);
         };
         const unsigned count = (slabs_ + 1 - parity) / 2;
         if (parts_ > 1 && count > 1)
@@ -326,15 +340,16 @@ template <typename T>
 void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T h,
                                   ThreadPool* pool) {
     n_ = s.count;
-    pairs_.clear();
+    links_.clear(), contacts_.clear();
     if (n_ < 2) {
         memory_.clear();
         return;
     }
+    sized_ = set_.sized;  // with it the store has radii
     parts_ = pool ? unsigned(std::clamp<std::size_t>(n_ / kParticlesPerPart, 1, max_parts_)) : 1;
     build_grid(s, pool);
-    find_pairs(s, pool);
-    if (pairs_.empty()) {
+    find_pairs(pool);
+    if (links_.empty()) {
         memory_.clear();
         return;
     }
@@ -349,21 +364,41 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             l.x[k] = s.x[i], l.y[k] = s.y[i], l.z[k] = s.z[i];
             l.vx[k] = s.vx[i], l.vy[k] = s.vy[i], l.vz[k] = s.vz[i];
             l.inv_mass[k] = s.inv_mass[i];
+            l.id[k] = s.id[i];
+            l.row[k] = i < memory_.row.size() ? memory_.row[i] : Memory::kNoRow;
+            if (sized_)
+                l.radius[k] = s.radius[i];
         }
     });
 
-    const T reach = T(2) * set_.radius;
-    const T reach2 = reach * reach;
     const std::vector<T>& w = l.inv_mass;
+    // A particle's radius, and the walls it meets.
+    const auto radius_of = [&](std::size_t k) { return sized_ ? l.radius[k] : set_.radius; };
+    const auto walls_of = [&](std::size_t k) -> const Walls<T>& {
+        return sized_ ? walls.at_radius(l.radius[k]) : walls;
+    };
 
     // Impacts at their time inside the step.
-    for_each_pair_by_slab(pool, [&](Pair& c) {
+    for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+        const Link& c = links_[q];
         const Vec3<T> d = position(l, c.b) - position(l, c.a);
         const T dist2 = dot(d, d);
         const Vec3<T> rel = velocity(l, c.b) - velocity(l, c.a);
         const T closing = dot(d, rel);
         const T weight = w[c.a] + w[c.b];
-        if (!(dist2 < reach2) || !(closing < T(0)) || weight == T(0))
+        const T reach2 = c.reach * c.reach;
+        // Apart (or just touching) and approaching faster than resting: the bounce that the
+        // speculative sweeps would stop, given back after them (Box2D's restitution pass). The
+        // approach is the particles' own, before any impulse (the impacts are the first).
+        T& parting = contacts_[q].bounce;
+        parting = T(0);
+        if (!(dist2 < reach2)) {
+            const T approach = -closing / std::sqrt(dist2);
+            if (approach >= set_.rest_speed)
+                parting = set_.restitution * approach;
+            return;
+        }
+        if (!(closing < T(0)) || weight == T(0))
             return;
         // |d - rel s| = reach, the root s > 0 of |rel|^2 s^2 - 2 closing s + dist2 - reach2,
         // in the form without cancellation.
@@ -393,40 +428,59 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
     // same pair needed a step ago. lambda is the change of the pair's relative velocity
     // along the normal (kept >= 0: contacts push), friction the change across it (kept within
     // the Coulomb disc of friction * lambda).
-    const T near = T(kMargin) * reach;  // the speculative margin
     const T inv_h = T(1) / h;
-    for_each_pair_by_slab(pool, [&](Pair& c) {
+    for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+        Link& c = links_[q];
+        Contact& k = contacts_[q];
         const Vec3<T> d = position(l, c.b) - position(l, c.a);
         const T dist = length(d);
-        c.normal = direction(d, dist);
-        c.gap = dist - reach;
+        k.normal = direction(d, dist);
+        k.gap = dist - c.reach;
         const T weight = w[c.a] + w[c.b];
-        c.touching = c.gap < T(kMargin) * reach && weight > T(0);
+        k.touching = k.gap < T(kMargin) * c.reach && weight > T(0);
+        c.share_i = c.share_j = T(0);
         if (weight > T(0))
             c.share_i = w[c.a] / weight, c.share_j = w[c.b] / weight;
-        if (!c.touching)
+        if (!k.touching) {
+            k.lambda = T(0), k.friction = {};
             return;
-        warm_start(s, c);
-        const Vec3<T> change = c.lambda * c.normal + c.friction;
+        }
+        warm_start(c, k);
+        const Vec3<T> change = k.lambda * k.normal + k.friction;
         apply(l, c, change);
     });
     // The walls take their share of the warm start before the sweeps: a ball on the floor
     // passes its neighbours' weight on to it, and the sweeps see a supported ball.
-    // Only the particles near a wall visit the walls in the sweeps: within the margin and a
-    // diameter (what the position sweeps may push a particle by, but in a crush; one pushed
-    // further is put back by the next step's walls).
+    // Only the particles near a wall visit the walls: within the margin and a diameter (what
+    // the position sweeps may push a particle by, but in a crush; one pushed further is put
+    // back by the next step's walls). Those within the margin of a wall keep it as a contact
+    // for the velocity sweeps, which move no particle.
     if (walls.any()) {
-        const T close = near + reach;
         for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
             std::vector<std::uint32_t>& list = part_walls_[p];
+            std::vector<WallContact>& contacts = part_wall_contacts_[p];
             list.clear();
+            contacts.clear();
             for (std::size_t i = begin; i < end; ++i) {
+                const T diameter = T(2) * radius_of(i);
+                const T near = T(kMargin) * diameter;  // the speculative margin
+                const T close = near + diameter;
                 Vec3<T> x = position(l, i);
                 bool near_one = false;
-                for_each_wall_seen(walls, h, x,
-                                   [&](T dist, const Vec3<T>&, const Vec3<T>&, const auto&, T) {
-                                       near_one |= dist < close;
-                                   });
+                for_each_wall_seen(
+                    walls_of(i), h, x,
+                    [&](T dist, const Vec3<T>& normal, const Vec3<T>&, const auto& approach,
+                        T friction) {
+                        near_one |= dist < close;
+                        // Apart and approaching faster than resting, the particle is left to the
+                        // next step's wall stage, which bounces it at its time.
+                        const Vec3<T> v = velocity(s, order_[i]);  // before any impulse
+                        const bool impact = dist >= T(0) && -approach(v) >= set_.rest_speed;
+                        if (dist < near && w[i] > T(0) && !impact) {
+                            const T bias = approach(Vec3<T>{}) + std::max(dist, T(0)) * inv_h;
+                            contacts.push_back({std::uint32_t(i), normal, bias, friction});
+                        }
+                    });
                 if (near_one)
                     list.push_back(std::uint32_t(i));
             }
@@ -441,52 +495,74 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         });
     };
     const auto stop_all_at_walls = [&] {
-        for_each_near_wall([&](std::uint32_t i) { stop_at_walls(l, walls, h, near, i); });
+        if (!walls.any())
+            return;
+        for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
+            for (WallContact& c : part_wall_contacts_[p])
+                stop_at_wall(l, c);
+        });
     };
     stop_all_at_walls();
     for (int it = 0; it < set_.iterations; ++it) {
-        for_each_pair_by_slab(pool, [&](Pair& c) {
-            if (!c.touching)
+        for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+            Contact& k = contacts_[q];
+            if (!k.touching)
                 return;
+            const Link& c = links_[q];
             const Vec3<T> rel = velocity(l, c.b) - velocity(l, c.a);
-            const T normal = dot(rel, c.normal);
+            const T normal = dot(rel, k.normal);
             // Apart by a gap, they may close it in the step; overlapping, they may not approach.
-            const T allowed = std::max(c.gap, T(0)) * inv_h;
-            const T lambda = std::max(c.lambda - (normal + allowed), T(0));
-            Vec3<T> change = (lambda - c.lambda) * c.normal;
-            c.lambda = lambda;
+            const T allowed = std::max(k.gap, T(0)) * inv_h;
+            const T lambda = std::max(k.lambda - (normal + allowed), T(0));
+            Vec3<T> change = (lambda - k.lambda) * k.normal;
+            k.lambda = lambda;
             // Friction: stop the slip, within the disc.
-            const Vec3<T> slip = rel - normal * c.normal;
-            Vec3<T> friction = c.friction - slip;
+            const Vec3<T> slip = rel - normal * k.normal;
+            Vec3<T> friction = k.friction - slip;
             const T bound = set_.friction * lambda;
             const T size = length(friction);
             if (size > bound)
                 friction = (bound / size) * friction;
-            change += friction - c.friction;
-            c.friction = friction;
+            change += friction - k.friction;
+            k.friction = friction;
             apply(l, c, change);
         });
         stop_all_at_walls();
+    }
+    // Restitution: a pair that met approaching faster than resting, and that the sweeps
+    // stopped (lambda > 0), parts at its bounce speed.
+    if (set_.restitution > T(0)) {
+        for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+            Contact& k = contacts_[q];
+            if (!k.touching || !(k.bounce > T(0)) || !(k.lambda > T(0)))
+                return;
+            const Link& c = links_[q];
+            const T normal = dot(velocity(l, c.b) - velocity(l, c.a), k.normal);
+            const T lambda = std::max(k.lambda + (k.bounce - normal), T(0));
+            apply(l, c, (lambda - k.lambda) * k.normal);
+            k.lambda = lambda;
+        });
     }
 
     // Resting contacts, positions: what overlaps is moved apart, and out of the walls, with
     // no change of velocity (the impulses above already stopped the approach).
     const T most = T(kMaxPushSpeed) * h / T(set_.iterations);  // a pair's move in one sweep
     for (int it = 0; it < set_.iterations; ++it) {
-        for_each_pair_by_slab(pool, [&](Pair& c) {
+        for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+            const Link& c = links_[q];
             const Vec3<T> d = position(l, c.b) - position(l, c.a);
             const T dist2 = dot(d, d);
-            if (!(dist2 < reach2) || (c.share_i == T(0) && c.share_j == T(0)))
+            if (!(dist2 < c.reach * c.reach) || (c.share_i == T(0) && c.share_j == T(0)))
                 return;
             const T dist = std::sqrt(dist2);
             const Vec3<T> n = direction(d, dist);
-            const T overlap = std::min(reach - dist, most);
+            const T overlap = std::min(c.reach - dist, most);
             set_position(l, c.a, position(l, c.a) - (overlap * c.share_i) * n);
             set_position(l, c.b, position(l, c.b) + (overlap * c.share_j) * n);
         });
         for_each_near_wall([&](std::uint32_t i) {
             Vec3<T> x = position(l, i);
-            if (put_outside(walls, h, x, [](const Vec3<T>&, const auto&) {}))
+            if (put_outside(walls_of(i), h, x, [](const Vec3<T>&, const auto&) {}))
                 set_position(l, i, x);
         });
     }
@@ -497,44 +573,41 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             s.vx[i] = l.vx[k], s.vy[i] = l.vy[k], s.vz[i] = l.vz[k];
         }
     });
-    remember(s);
+    remember();
 }
 
 template <typename T>
-void ParticleContacts<T>::stop_at_walls(ContactState<T>& s, const Walls<T>& walls, T h, T near,
-                                        std::size_t i) {
-    Vec3<T> x = position(s, i);
-    Vec3<T> v = velocity(s, i);
-    bool stopped = false;
-    // As for pairs, a wall within the margin may be approached as fast as closes the gap; what
-    // is stopped presses the particle on the wall, and the wall's friction takes off as much
-    // of the slip as the Coulomb bound allows (the wall's own tangential motion aside).
-    for_each_wall_seen(
-        walls, h, x,
-        [&](T dist, const Vec3<T>& normal, const Vec3<T>&, const auto& approach, T friction) {
-            const T vn = approach(v) + std::max(dist, T(0)) / h;
-            if (!(dist < near && vn < T(0)))
-                return;
-            v -= vn * normal;
-            const Vec3<T> slip = v - dot(v, normal) * normal;
-            const T size = length(slip);
-            if (size > T(0))
-                v -= (std::min(size, friction * -vn) / size) * slip;
-            stopped = true;
-        });
-    if (stopped)
-        set_velocity(s, i, v);
+void ParticleContacts<T>::stop_at_wall(ContactState<T>& s, WallContact& c) {
+    // As for pairs: a wall within the margin may be approached as fast as closes the gap, the
+    // accumulated push kept >= 0; the friction takes off the slip (the wall's own tangential
+    // motion aside) within the Coulomb disc of the accumulated push.
+    Vec3<T> v = velocity(s, c.i);
+    const T vn = dot(v, c.normal) + c.bias;
+    const T lambda = std::max(c.lambda - vn, T(0));
+    v += (lambda - c.lambda) * c.normal;
+    c.lambda = lambda;
+    const Vec3<T> slip = v - dot(v, c.normal) * c.normal;
+    Vec3<T> friction = c.tangent - slip;
+    const T bound = c.friction * lambda;
+    const T size = length(friction);
+    if (size > bound)
+        friction = (bound / size) * friction;
+    v += friction - c.tangent;
+    c.tangent = friction;
+    set_velocity(s, c.i, v);
 }
 
 template <typename T>
-void ParticleContacts<T>::warm_start(const ParticleStore<T>& s, Pair& c) const {
+void ParticleContacts<T>::warm_start(const Link& link, Contact& c) const {
     const Memory& m = memory_;
+    const ContactState<T>& l = local_;
     c.lambda = T(0);
     c.friction = {};
-    if (c.i >= m.owner.size() || m.owner[c.i] != s.id[c.i])
+    const std::uint32_t row = l.row[link.a];
+    if (row >= m.owner.size() || m.owner[row] != l.id[link.a])
         return;
-    const std::uint32_t other = s.id[c.j];
-    for (std::uint32_t k = m.start[c.i]; k < m.start[c.i + 1]; ++k) {
+    const std::uint32_t other = l.id[link.b];
+    for (std::uint32_t k = m.start[row]; k < m.start[row + 1]; ++k) {
         if (m.other[k] == other) {
             c.lambda = m.lambda[k];
             // The friction impulse, turned into this step's tangent plane.
@@ -546,23 +619,30 @@ void ParticleContacts<T>::warm_start(const ParticleStore<T>& s, Pair& c) const {
 }
 
 template <typename T>
-void ParticleContacts<T>::remember(const ParticleStore<T>& s) {
+void ParticleContacts<T>::remember() {
     Memory& m = memory_;
-    m.owner.assign(s.id.begin(), s.id.begin() + n_);
-    // Rows by first slot, each in pair-list order (any order would do: a row is searched).
+    const ContactState<T>& l = local_;
+    // A row a place, its particle's pairs in pair-list order (any order would do: a row is
+    // searched). A pair is in the row of its lower slot, `a`.
+    m.owner.assign(l.id.begin(), l.id.begin() + n_);
+    m.row.resize(n_);
+    for (std::size_t k = 0; k < n_; ++k)
+        m.row[order_[k]] = std::uint32_t(k);
     m.start.assign(n_ + 1, 0);
-    for (const Pair& c : pairs_)
-        ++m.start[c.i + 1];
-    for (std::size_t i = 0; i < n_; ++i)
-        m.start[i + 1] += m.start[i];
+    for (const Link& c : links_)
+        ++m.start[c.a + 1];
+    for (std::size_t k = 0; k < n_; ++k)
+        m.start[k + 1] += m.start[k];
     row_.assign(m.start.begin(), m.start.end() - 1);
-    const std::size_t total = pairs_.size();
+    const std::size_t total = links_.size();
     m.other.resize(total);
     m.lambda.resize(total);
     m.friction.resize(3 * total);
-    for (const Pair& c : pairs_) {
-        const std::uint32_t at = row_[c.i]++;
-        m.other[at] = s.id[c.j];
+    for (std::size_t q = 0; q < total; ++q) {
+        const Link& link = links_[q];
+        const Contact& c = contacts_[q];
+        const std::uint32_t at = row_[link.a]++;
+        m.other[at] = l.id[link.b];
         m.lambda[at] = c.touching ? c.lambda : T(0);
         const Vec3<T> f = c.touching ? c.friction : Vec3<T>{};
         m.friction[3 * at] = f.x;
@@ -573,13 +653,16 @@ void ParticleContacts<T>::remember(const ParticleStore<T>& s) {
 
 template <typename T>
 bool ParticleContacts<T>::Memory::consistent(std::size_t capacity) const {
-    if (owner.empty())
-        return start.empty() && other.empty() && lambda.empty() && friction.empty();
+    if (owner.empty()) {
+        return start.empty() && other.empty() && row.empty() && lambda.empty() && friction.empty();
+    }
     if (owner.size() > capacity || start.size() != owner.size() + 1 || start.front() != 0 ||
         start.back() != other.size() || lambda.size() != other.size() ||
-        friction.size() != 3 * other.size()) {
+        friction.size() != 3 * other.size() || row.size() > capacity) {
         return false;
     }
+    if (std::any_of(row.begin(), row.end(), [&](std::uint32_t r) { return r >= owner.size(); }))
+        return false;
     for (std::size_t i = 0; i + 1 < start.size(); ++i) {
         if (start[i] > start[i + 1])
             return false;

@@ -265,6 +265,17 @@ double spring_frequency_bound(const WorldDesc& desc) {
     return std::sqrt(worst);
 }
 
+std::vector<double> own_radii(const WorldDesc& desc, const SpawnedTraits& spawned) {
+    std::vector<double> radii = spawned.radii;
+    for (const ParticleDesc& p : desc.particles)
+        radii.push_back(p.radius);
+    const double common = desc.collisions ? desc.collisions->radius : 0.0;
+    std::erase_if(radii, [&](double r) { return !(r > 0.0) || r == common; });
+    std::sort(radii.begin(), radii.end());
+    radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+    return radii;
+}
+
 StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
     StepPlan plan;
     plan.requested = desc.settings.integrator;
@@ -300,6 +311,7 @@ StepPlan make_step_plan(const WorldDesc& desc, const SpawnedTraits& spawned) {
         plan.contact_iterations = kContactIterations;
         plan.rest_speed =
             std::max(desc.settings.contact_speed, 2.0 * length(gravity) * desc.settings.dt);
+        plan.radii = own_radii(desc, spawned);
     }
     plan.emitters = !desc.emitters.empty();
     // A lifetime range whose max is infinite never ends (sample_emission gives infinity).
@@ -426,6 +438,8 @@ std::string StepPlan::describe() const {
     if (collisions) {
         std::snprintf(line, sizeof line, "contact iterations:    %d, rest below %.6g m/s\n",
                       contact_iterations, rest_speed);
+        out += line;
+        std::snprintf(line, sizeof line, "radii of their own:    %zu\n", radii.size());
         out += line;
     }
     if (springs) {

@@ -54,12 +54,18 @@ std::string format_number(double value);
 
 void check_settings(const WorldSettings& settings, std::size_t explicit_particles,
                     std::vector<DescError>& out);
-void check_particle(const ParticleDesc& particle, const std::string& path,
+/// `collisions`: whether the world has [collisions] (a particle's own radius needs it).
+void check_particle(const ParticleDesc& particle, bool collisions, const std::string& path,
                     std::vector<DescError>& out);
 /// Every field of the force by its schema's rule (world_desc.h), as check_collider.
 void check_force(const ForceDesc& force, const std::string& path, std::vector<DescError>& out);
 void check_plane(const PlaneDesc& plane, const std::string& path, std::vector<DescError>& out);
+/// [collisions], the particles' radii of their own (at most kMaxRadii of them), and the room
+/// the hollow colliders keep for the largest radius.
 void check_collisions(const WorldDesc& desc, std::vector<DescError>& out);
+/// Whether each hollow collider of desc holds a ball of this radius; `path`'s radius if not.
+void check_room(const WorldDesc& desc, double radius, const std::string& path,
+                std::vector<DescError>& out);
 /// Every field of the collider by its schema's rule: numbers finite, then Positive, NonNegative,
 /// UnitInterval, AllPositive (each component), Direction (non-zero, normalisable) and Grid (at
 /// least 2 x 2 and at most kMaxHeightfieldSide a side, rows of equal length).

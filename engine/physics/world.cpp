@@ -62,7 +62,7 @@ void check_step_invariants(const ParticleStore<T>& s, const detail::IdMap& ids,
     // The arrays the plan allocates only when the scene needs them.
     for (const std::size_t size :
          {s.fx.size(), s.fy.size(), s.fz.size(), s.inv_mass.size(), s.mass.size(), s.charge.size(),
-          s.age.size(), s.lifetime.size(), s.born.size(), s.emitter.size()}) {
+          s.age.size(), s.lifetime.size(), s.born.size(), s.emitter.size(), s.radius.size()}) {
         if (size != 0 && size != capacity)
             violated("an optional particle array is neither empty nor of the capacity", size);
     }
@@ -165,7 +165,21 @@ void World<T>::compile() {
     fs.magnetic = cast<T>(plan_.magnetic_field);
     im.terms = {plan_.gravity, plan_.drag, plan_.magnetic, plan_.fields || plan_.attractors};
 
+    // The walls at the [collisions] radius, and a copy at each radius of their own (their
+    // values in T, so that a particle's radius finds its walls).
     im.walls.tol = {T(settings_.contact_distance), T(settings_.contact_speed)};
+    im.walls.radius = T(common_radius());
+    im.walls.sized.clear();
+    for (const double r : plan_.radii) {
+        const T radius = T(r);
+        if (radius == im.walls.radius ||
+            (!im.walls.sized.empty() && im.walls.sized.back().radius == radius))
+            continue;
+        im.walls.sized.push_back({radius, {}});
+        im.walls.sized.back().walls.tol = im.walls.tol;
+        im.walls.sized.back().walls.radius = radius;
+    }
+    im.walls.radii = store_.has_radius() ? store_.radius.data() : nullptr;
     place_planes();
     place_colliders();
 
@@ -218,9 +232,12 @@ void World<T>::compile() {
     }
     if (plan_.collisions) {
         const CollisionsDesc& c = *desc.collisions;
-        im.contacts.configure({T(c.radius), T(c.restitution), T(c.friction), T(plan_.rest_speed),
-                               plan_.contact_iterations},
-                              cap, parts);
+        detail::ContactSettings<T> settings{T(c.radius), T(c.restitution), T(c.friction),
+                                            T(plan_.rest_speed), plan_.contact_iterations};
+        settings.largest =
+            T(plan_.radii.empty() ? c.radius : std::max(c.radius, plan_.radii.back()));
+        settings.sized = !plan_.radii.empty();
+        im.contacts.configure(settings, cap, parts);
     }
     // The forces, springs or scheme may have changed: a_n is recomputed before the next kick.
     im.accel_valid = 0;
@@ -249,6 +266,12 @@ void World<T>::allocate(std::size_t cap) {
     }
     if (plan_.emitters)
         grow_all<std::uint32_t>(cap, {&s.emitter});
+    if (!plan_.radii.empty()) {
+        const bool fresh = s.radius.empty();
+        grow_all<T>(cap, {&s.radius});
+        if (fresh)
+            std::fill_n(s.radius.begin(), s.count, T(common_radius()));
+    }
     im.id_map.reserve(cap);
 }
 
@@ -279,38 +302,54 @@ void World<T>::compile_springs() {
 }
 
 template <typename T>
+double World<T>::common_radius() const {
+    return impl_->desc.collisions ? impl_->desc.collisions->radius : 0.0;
+}
+
+template <typename T>
 void World<T>::place_planes() {
     Impl& im = *impl_;
-    im.walls.planes.clear();
-    for (std::size_t k = 0; k < im.desc.planes.size(); ++k) {
-        const PlaneDesc& p = im.desc.planes[k];
-        const detail::Motion& m = im.plane_state[k];
-        const Vec3d n = normalized(p.normal);
-        // Where it is now: from the point where it was set, at its velocity since (in double,
-        // from the step count, so that a moving wall does not drift by a rounding a step).
-        const double moved = double(steps_ - m.since) * settings_.dt;
-        Vec3d point = m.velocity == Vec3d{} ? p.point : p.point + moved * m.velocity;
-        if (im.desc.collisions)
-            point += im.desc.collisions->radius * n;  // met at the particles' radius
-        T speed = T(dot(m.velocity, n));
-        if (speed == T(0))
-            speed = T(0);  // +0: a static wall's distances keep their bits
-        im.walls.planes.push_back(
-            {cast<T>(point), cast<T>(n), T(p.restitution), T(p.friction), speed, m.id});
-    }
+    const auto place = [&](detail::Walls<T>& walls, double radius) {
+        walls.planes.clear();
+        for (std::size_t k = 0; k < im.desc.planes.size(); ++k) {
+            const PlaneDesc& p = im.desc.planes[k];
+            const detail::Motion& m = im.plane_state[k];
+            const Vec3d n = normalized(p.normal);
+            // Where it is now: from the point where it was set, at its velocity since (in
+            // double, from the step count, so that a moving wall does not drift by a rounding
+            // a step).
+            const double moved = double(steps_ - m.since) * settings_.dt;
+            Vec3d point = m.velocity == Vec3d{} ? p.point : p.point + moved * m.velocity;
+            if (im.desc.collisions)
+                point += radius * n;  // met at the particles' radius
+            T speed = T(dot(m.velocity, n));
+            if (speed == T(0))
+                speed = T(0);  // +0: a static wall's distances keep their bits
+            walls.planes.push_back(
+                {cast<T>(point), cast<T>(n), T(p.restitution), T(p.friction), speed, m.id});
+        }
+    };
+    place(im.walls, common_radius());
+    for (detail::SizedWalls<T>& sized : im.walls.sized)
+        place(sized.walls, double(sized.radius));
 }
 
 template <typename T>
 void World<T>::place_colliders() {
     Impl& im = *impl_;
     im.walls.colliders.clear();
+    for (detail::SizedWalls<T>& sized : im.walls.sized)
+        sized.walls.colliders.clear();
     for (std::size_t k = 0; k < im.desc.colliders.size(); ++k) {
         const detail::Motion& m = im.collider_state[k];
         // Where it is now, as for planes: from where it was set, in double, from the step count.
         const double moved = double(steps_ - m.since) * settings_.dt;
         const Vec3d offset = m.velocity == Vec3d{} ? Vec3d{} : moved * m.velocity;
-        const double margin = im.desc.collisions ? im.desc.collisions->radius : 0.0;
-        im.walls.colliders.add(im.desc.colliders[k], {offset, m.velocity, m.id, margin});
+        im.walls.colliders.add(im.desc.colliders[k], {offset, m.velocity, m.id, common_radius()});
+        for (detail::SizedWalls<T>& sized : im.walls.sized) {
+            sized.walls.colliders.add(im.desc.colliders[k],
+                                      {offset, m.velocity, m.id, double(sized.radius)});
+        }
     }
 }
 
@@ -555,6 +594,8 @@ std::uint64_t World<T>::state_hash() const {
         h.add_span(s.live(*a));
     if (plan_.needs_age)  // not has_age(): arrays a change grew and a load left unused
         h.add_span(s.live(s.age));
+    if (!plan_.radii.empty())
+        h.add_span(s.live(s.radius));
     return h.value();
 }
 
@@ -564,7 +605,19 @@ template <typename T>
 ParticleId World<T>::spawn(const ParticleDesc& particle) {
     Impl& im = *impl_;
     std::vector<DescError> errors;
-    detail::check_particle(particle, "particle", errors);
+    detail::check_particle(particle, im.desc.collisions.has_value(), "particle", errors);
+    throw_if(errors);
+    // A radius of its own that no particle has had yet: walls compiled for it too.
+    const double common = common_radius();
+    const bool new_radius =
+        particle.radius > 0.0 && particle.radius != common &&
+        !std::binary_search(plan_.radii.begin(), plan_.radii.end(), particle.radius);
+    if (new_radius && plan_.radii.size() == kMaxRadii) {
+        throw std::invalid_argument("particle: radius: a world's particles may have at most " +
+                                    std::to_string(kMaxRadii) + " radii of their own");
+    }
+    if (new_radius)
+        detail::check_room(im.desc, particle.radius, "particle", errors);
     throw_if(errors);
     ParticleStore<T>& s = store_;
     if (im.next_id == ParticleId::kNone)
@@ -586,8 +639,10 @@ ParticleId World<T>::spawn(const ParticleDesc& particle) {
             t.mass = particle.mass;
         t.mixed_mass |= *t.mass != particle.mass;
     }
+    if (new_radius)
+        t.radii.push_back(particle.radius);
     const bool breaks_plan =
-        t.charge != before.charge || t.pinned != before.pinned ||
+        new_radius || t.charge != before.charge || t.pinned != before.pinned ||
         t.mixed_mass != before.mixed_mass ||
         (plan_.uniform_mass && !particle.pinned && particle.mass != plan_.mass);
     if (breaks_plan)
@@ -622,6 +677,8 @@ std::size_t World<T>::append(const ParticleDesc& p) {
     }
     if (s.has_emitter())
         s.emitter[i] = 0;
+    if (s.has_radius())
+        s.radius[i] = T(p.radius > 0.0 ? p.radius : common_radius());
     im.id_map.set(s.id[i], std::uint32_t(i));
     return i;
 }

@@ -137,6 +137,8 @@ bool World<T>::give_birth(std::uint32_t emitter, const Emission& em, double t) {
         s.born[i] = t;
     }
     s.emitter[i] = emitter + 1;
+    if (s.has_radius())
+        s.radius[i] = T(common_radius());  // emitted particles have the [collisions] radius
     im.id_map.set(s.id[i], std::uint32_t(i));
     if (im.record.birth) {
         Event e;

@@ -255,24 +255,41 @@ struct BlockState {
 /// branch-free over sub-blocks for the planes, so it vectorises, and only the rare particle
 /// that passes it goes through collide(): the same bits as calling collide() on every
 /// particle. Each changed particle is passed to on_change(i), so a kernel can refresh its
-/// caches; its impacts go to `log` when there is one.
+/// caches; its impacts go to `log` when there is one. Particles of radii of their own
+/// (walls.sized) are each collided with their own walls; the test is then made against the
+/// widest walls, with room for the rounding of the distances to the others.
 template <typename T, typename Skip, typename OnChange>
 void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::size_t begin,
                    std::size_t end, const StateView<const T>& s0, const Skip& skip,
                    OnChange&& on_change, const ImpactLog<T>* log) {
     using Mask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
     constexpr std::size_t kSub = 128;
+    const Walls<T>& widest = walls.widest();
     const ContactTolerances<T>& tol = walls.tol;
     const bool shapes = !walls.colliders.only_faces();
+    const bool sized = !walls.sized.empty();
     std::array<Mask, kSub> near;
     for (std::size_t first = begin; first < end; first += kSub) {
         const std::size_t len = std::min(kSub, end - first);
         const std::size_t at = first - begin;  // index of `first` in s0
         std::fill_n(near.begin(), len, Mask(0));
-        walls.for_each_plane([&](const Plane<T>& p) {
+        widest.for_each_plane([&](const Plane<T>& p) {
             // d(x1) - speed h < 0 as d(x1) < speed h: the same test but where the subtraction
             // would flush a tiny difference to zero, where it only lets one more particle by.
             const T moved = p.speed * h;
+            if (sized) {
+                // A particle is no further from these than from its own walls but for the
+                // rounding of the two distances, within a contact distance.
+                for (std::size_t k = 0; k < len; ++k) {
+                    const Vec3<T> x1 = now.pos(first + k);
+                    const Vec3<T> x0 = s0.pos(at + k);
+                    const T band1 = contact_distance(p, x1, tol.distance);
+                    const T band0 = contact_distance(p, x0, tol.distance);
+                    near[k] |= Mask(signed_distance(p, x1) < moved + band1) |
+                               Mask(signed_distance(p, x0) < band0 + band0);
+                }
+                return;
+            }
             GUST_IVDEP
             for (std::size_t k = 0; k < len; ++k) {
                 const Vec3<T> x1 = now.pos(first + k);
@@ -289,9 +306,10 @@ void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::siz
                 const Vec3<T> x0 = s0.pos(at + k);
                 const Vec3<T> v0 = s0.vel(at + k);
                 // The parabola's sag |v1 - v0| h / 8, and the contact band with its rounding.
+                const T rounding = T(16) * std::numeric_limits<T>::epsilon() * (l1(x0) + l1(x1));
                 const T reach = (h / T(8)) * length(now.vel(first + k) - v0) + tol.distance +
-                                T(16) * std::numeric_limits<T>::epsilon() * (l1(x0) + l1(x1));
-                walls.for_each_shape([&](const auto& c, ShapeRef) {
+                                (sized ? T(2) * rounding : rounding);
+                widest.for_each_shape([&](const auto& c, ShapeRef) {
                     if (near[k] == 0 && may_touch(c, x0, x1 - h * c.velocity, reach))
                         near[k] = 1;
                 });
@@ -316,7 +334,7 @@ void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::siz
                 if (log != nullptr)
                     log->record(i, t, xc, vb, va, p);
             };
-            if (collide(walls, h, x0, v0, x, v, T(0), impact)) {
+            if (collide(walls.of(i), h, x0, v0, x, v, T(0), impact)) {
                 now.set(i, x, v);
                 on_change(i);
             }

@@ -23,7 +23,8 @@ namespace gust {
 namespace {
 
 constexpr std::uint32_t kSnapshotMagic = 0x54535547;  // "GUST"
-constexpr std::uint32_t kSnapshotVersion = 5;         // 4: colliders, 5: contact impulses
+// 4: colliders, 5: contact impulses, 6: radii of their own, contact rows in cell order
+constexpr std::uint32_t kSnapshotVersion = 6;
 
 class Writer {
 public:
@@ -208,7 +209,7 @@ void io(A& a, ParticleId& id) {
 }
 template <typename A>
 void io(A& a, SpawnedTraits& t) {
-    io(a, t.charge), io(a, t.pinned), io(a, t.mass), io(a, t.mixed_mass);
+    io(a, t.charge), io(a, t.pinned), io(a, t.mass), io(a, t.mixed_mass), io(a, t.radii);
 }
 
 template <typename A>
@@ -254,10 +255,10 @@ struct Header {
     std::vector<detail::EmitterState> emitter_state;
     std::vector<ParticleId> pending_kills;
     SpawnedTraits spawned;
-    // Which optional arrays follow (charge, age + lifetime + born, emitter).
-    bool charge = false, age = false, emitter = false;
+    // Which optional arrays follow (charge, age + lifetime + born, emitter, radius).
+    bool charge = false, age = false, emitter = false, radius = false;
     // With [collisions]: the last step's contact impulses (ParticleContacts::Memory), in double.
-    std::vector<std::uint32_t> contact_owner, contact_start, contact_other;
+    std::vector<std::uint32_t> contact_owner, contact_start, contact_other, contact_row;
     std::vector<double> contact_lambda, contact_friction;
 };
 
@@ -275,8 +276,8 @@ void io(A& a, Header& h) {
     io(a, h.planes), io(a, h.plane_state), io(a, h.next_plane_id);
     io(a, h.colliders), io(a, h.collider_state), io(a, h.next_collider_id);
     io(a, h.emitters), io(a, h.emitter_state), io(a, h.pending_kills), io(a, h.spawned);
-    io(a, h.charge), io(a, h.age), io(a, h.emitter);
-    io(a, h.contact_owner), io(a, h.contact_start), io(a, h.contact_other);
+    io(a, h.charge), io(a, h.age), io(a, h.emitter), io(a, h.radius);
+    io(a, h.contact_owner), io(a, h.contact_start), io(a, h.contact_other), io(a, h.contact_row);
     io(a, h.contact_lambda), io(a, h.contact_friction);
 }
 
@@ -300,16 +301,17 @@ bool colliders_consistent(const Header& h) {
 
 /// The particle arrays of a store, in snapshot order, with whether each is present.
 template <typename T, typename Fn>
-void for_each_array(ParticleStore<T>& s, bool charge, bool age, bool emitter, Fn&& fn) {
+void for_each_array(ParticleStore<T>& s, const Header& h, Fn&& fn) {
     for (std::vector<T>* v :
          {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass, &s.mass})
         fn(*v, true);
     fn(s.id, true);
-    fn(s.charge, charge);
-    fn(s.age, age);
-    fn(s.lifetime, age);
-    fn(s.born, age);
-    fn(s.emitter, emitter);
+    fn(s.charge, h.charge);
+    fn(s.age, h.age);
+    fn(s.lifetime, h.age);
+    fn(s.born, h.age);
+    fn(s.emitter, h.emitter);
+    fn(s.radius, h.radius);
 }
 
 /// Element i of the array of `V` that starts `offset` bytes into `bytes`.
@@ -325,9 +327,11 @@ V element(std::span<const std::uint8_t> bytes, std::size_t offset, std::size_t i
 /// one distinct id a particle, each below next_id; ages in [0, lifetime) and finite birth times
 /// no later than the snapshot's time `now` (as every step leaves them: a birth is in the step
 /// that makes it, at its end at the latest);
-/// emitter indices of the snapshot's emitters. Read from the bytes, before the world changes.
+/// emitter indices of the snapshot's emitters; radii that the world has walls for (`radii`,
+/// in T). Read from the bytes, before the world changes.
 template <typename T>
-bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h, double now) {
+bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h, double now,
+                          const std::vector<T>& radii) {
     const std::size_t n = std::size_t(h.count);
     std::size_t offset = 11 * n * sizeof(T);  // x, y, z, vx, vy, vz, fx, fy, fz, inv_mass, mass
     std::vector<std::uint32_t> ids(n);
@@ -358,6 +362,14 @@ bool particles_consistent(std::span<const std::uint8_t> arrays, const Header& h,
             if (element<std::uint32_t>(arrays, offset, i) > h.emitters.size())
                 return false;
         }
+        offset += n * sizeof(std::uint32_t);
+    }
+    if (h.radius) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const T r = element<T>(arrays, offset, i);
+            if (std::find(radii.begin(), radii.end(), r) == radii.end())
+                return false;
+        }
     }
     return true;
 }
@@ -372,6 +384,12 @@ std::uint64_t detail::fingerprint(const WorldDesc& desc) {
     io(w, copy.planes), io(w, copy.colliders), io(w, copy.emitters);
     if (copy.collisions)  // absent, the description's fingerprint is what it was before them
         io(w, *copy.collisions);
+    // As for [collisions]: only a description with radii of their own has them in its print.
+    std::vector<double> radii;
+    for (const ParticleDesc& p : copy.particles)
+        radii.push_back(p.radius);
+    if (std::any_of(radii.begin(), radii.end(), [](double r) { return r != 0.0; }))
+        io(w, radii);
     Fnv1a h;
     h.add_bytes(bytes.data(), bytes.size());
     return h.value();
@@ -407,16 +425,18 @@ std::vector<std::uint8_t> World<T>::save_state() const {
     h.charge = s.has_charge();
     h.age = s.has_age();
     h.emitter = s.has_emitter();
+    h.radius = s.has_radius();
     const auto& memory = im.contacts.memory();
     h.contact_owner = memory.owner;
     h.contact_start = memory.start;
     h.contact_other = memory.other;
+    h.contact_row = memory.row;
     h.contact_lambda.assign(memory.lambda.begin(), memory.lambda.end());
     h.contact_friction.assign(memory.friction.begin(), memory.friction.end());
     std::vector<std::uint8_t> out;
     Writer w(out);
     io(w, h);
-    for_each_array(s, h.charge, h.age, h.emitter, [&](auto& v, bool present) {
+    for_each_array(s, h, [&](auto& v, bool present) {
         if (present)
             w.raw(v.data(), s.count);
     });
@@ -455,6 +475,7 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     contacts.owner = std::move(h.contact_owner);
     contacts.start = std::move(h.contact_start);
     contacts.other = std::move(h.contact_other);
+    contacts.row = std::move(h.contact_row);
     contacts.lambda.assign(h.contact_lambda.begin(), h.contact_lambda.end());
     contacts.friction.assign(h.contact_friction.begin(), h.contact_friction.end());
     if (!contacts.consistent(std::size_t(h.capacity)) ||
@@ -465,9 +486,21 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     per_particle += h.charge ? sizeof(T) : 0;
     per_particle += h.age ? 2 * sizeof(T) + sizeof(double) : 0;
     per_particle += h.emitter ? sizeof(std::uint32_t) : 0;
+    per_particle += h.radius ? sizeof(T) : 0;
     if (r.remaining() / per_particle < h.count || r.remaining() != h.count * per_particle)
         return false;
-    if (!particles_consistent<T>(r.rest(), h, time_after(h.steps)))
+    // Radii of their own: those of the description and the spawned ones, each with walls.
+    const auto finite_positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+    if (h.spawned.radii.size() > kMaxRadii ||
+        !std::all_of(h.spawned.radii.begin(), h.spawned.radii.end(), finite_positive))
+        return false;
+    const std::vector<double> own = own_radii(im.desc, h.spawned);
+    if (own.size() > kMaxRadii || h.radius != !own.empty())
+        return false;
+    std::vector<T> radii{T(common_radius())};
+    for (const double r : own)
+        radii.push_back(T(r));
+    if (!particles_consistent<T>(r.rest(), h, time_after(h.steps), radii))
         return false;
 
     // Room first: if that fails (it throws), the world is still as it was, only bigger.
@@ -495,7 +528,7 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     ParticleStore<T>& s = store_;
     s.count = h.count;
     Reader arrays(r.rest());
-    for_each_array(s, h.charge, h.age, h.emitter, [&](auto& v, bool present) {
+    for_each_array(s, h, [&](auto& v, bool present) {
         using V = typename std::decay_t<decltype(v)>::value_type;
         if (present && !v.empty()) {
             arrays.raw(v.data(), s.count);
@@ -515,6 +548,8 @@ bool World<T>::load_state(std::span<const std::uint8_t> bytes) {
     }
     if (!h.emitter && s.has_emitter())
         std::fill_n(s.emitter.begin(), s.count, 0u);
+    if (!h.radius && s.has_radius())
+        std::fill_n(s.radius.begin(), s.count, T(common_radius()));
     im.id_map.clear();
     for (std::size_t i = 0; i < s.count; ++i)
         im.id_map.set(s.id[i], std::uint32_t(i));

@@ -21,13 +21,16 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "engine/physics/validate_rules.h"
+#include "gust/step_plan.h"
 
 namespace gust {
 namespace detail {
@@ -380,13 +383,20 @@ void check_settings(const WorldSettings& s, std::size_t explicit_particles,
     c.number("cg_tolerance", s.cg_tolerance, kPositive);
 }
 
-void check_particle(const ParticleDesc& p, const std::string& path, std::vector<DescError>& out) {
+void check_particle(const ParticleDesc& p, bool collisions, const std::string& path,
+                    std::vector<DescError>& out) {
     Checker c(out, path);
     c.vector("position", p.position);
     c.vector("velocity", p.velocity);
     // Pinned particles too: a description's mass is a mass, whatever World does with it.
     c.number("mass", p.mass, kPositive);
     c.number("charge", p.charge);
+    c.number("radius", p.radius, kNonNegative);
+    if (p.radius > 0.0 && !collisions) {
+        c.error("radius",
+                "'radius' is the ball a particle collides as: it needs [collisions] "
+                "(without it particles are points)");
+    }
 }
 
 void check_force(const ForceDesc& force, const std::string& path, std::vector<DescError>& out) {
@@ -487,8 +497,28 @@ void check_emitter(const EmitterDesc& e, std::size_t emitter_count, const std::s
     }
 }
 
-/// [collisions], and the hollow colliders it shrinks by its radius: each must keep room for a
-/// particle's ball.
+/// A hollow collider's key and the room it holds (its radius, its smallest half extent);
+/// nothing for a solid one.
+std::optional<std::pair<const char*, double>> hollow_room(const ColliderDesc& collider) {
+    return std::visit(
+        [](const auto& d) -> std::optional<std::pair<const char*, double>> {
+            using Desc = std::decay_t<decltype(d)>;
+            if constexpr (std::is_same_v<Desc, SphereDesc> || std::is_same_v<Desc, CapsuleDesc>) {
+                if (d.inside)
+                    return std::pair{"radius", d.radius};
+            } else if constexpr (std::is_same_v<Desc, BoxDesc>) {
+                if (d.inside) {
+                    return std::pair{"half_extents", std::min({d.half_extents.x, d.half_extents.y,
+                                                               d.half_extents.z})};
+                }
+            }
+            return std::nullopt;
+        },
+        collider);
+}
+
+/// [collisions], the particles' radii of their own, and the hollow colliders they shrink by
+/// the largest radius: each must keep room for a particle's ball.
 void check_collisions(const WorldDesc& desc, std::vector<DescError>& out) {
     const CollisionsDesc& k = *desc.collisions;
     Checker c(out, "collisions");
@@ -497,29 +527,54 @@ void check_collisions(const WorldDesc& desc, std::vector<DescError>& out) {
     c.number("friction", k.friction, kNonNegative);
     if (!(k.radius > 0.0))
         return;
+    // The largest radius, and the particle that has it when it is one of its own.
+    double largest = k.radius;
+    std::optional<std::size_t> largest_at;
+    std::vector<double> seen;
+    for (std::size_t i = 0; i < desc.particles.size(); ++i) {
+        const double r = desc.particles[i].radius;
+        if (!(r > 0.0) || !std::isfinite(r) || r == k.radius)
+            continue;
+        if (r > largest)
+            largest = r, largest_at = i;
+        if (std::find(seen.begin(), seen.end(), r) != seen.end())
+            continue;
+        seen.push_back(r);
+        if (seen.size() == kMaxRadii + 1) {
+            Checker(out, "particles[" + std::to_string(i) + "]")
+                .error("radius", "a world's particles may have at most " +
+                                     std::to_string(kMaxRadii) +
+                                     " radii of their own (walls are compiled for each)");
+        }
+    }
     for (std::size_t i = 0; i < desc.colliders.size(); ++i) {
+        const auto room = hollow_room(desc.colliders[i]);
+        if (!room || room->second > largest)
+            continue;
         Checker at(out, "colliders[" + std::to_string(i) + "]");
-        const auto room = [&](const char* key, double size) {
-            if (size <= k.radius) {
-                at.error(key, "a hollow collider must be larger than the [collisions] radius (" +
-                                  format_number(k.radius) + " m) to hold a particle");
-            }
-        };
-        std::visit(
-            [&](const auto& d) {
-                using Desc = std::decay_t<decltype(d)>;
-                if constexpr (std::is_same_v<Desc, SphereDesc> ||
-                              std::is_same_v<Desc, CapsuleDesc>) {
-                    if (d.inside)
-                        room("radius", d.radius);
-                } else if constexpr (std::is_same_v<Desc, BoxDesc>) {
-                    if (d.inside) {
-                        room("half_extents",
-                             std::min({d.half_extents.x, d.half_extents.y, d.half_extents.z}));
-                    }
-                }
-            },
-            desc.colliders[i]);
+        if (!largest_at) {
+            at.error(room->first,
+                     "a hollow collider must be larger than the [collisions] radius (" +
+                         format_number(k.radius) + " m) to hold a particle");
+        } else {
+            at.error(room->first,
+                     "a hollow collider must be larger than the largest particle "
+                     "radius (" +
+                         format_number(largest) + " m, particles[" + std::to_string(*largest_at) +
+                         "]) to hold it");
+        }
+    }
+}
+
+void check_room(const WorldDesc& desc, double radius, const std::string& path,
+                std::vector<DescError>& out) {
+    for (std::size_t i = 0; i < desc.colliders.size(); ++i) {
+        const auto room = hollow_room(desc.colliders[i]);
+        if (room && room->second <= radius) {
+            Checker(out, path).error("radius", "the hollow colliders[" + std::to_string(i) +
+                                                   "] is not larger than this radius (" +
+                                                   format_number(radius) + " m) to hold it");
+        }
     }
 }
 
@@ -532,7 +587,8 @@ std::vector<DescError> validate(const WorldDesc& desc) {
     };
     detail::check_settings(desc.settings, desc.particles.size(), out);
     for (std::size_t i = 0; i < desc.particles.size(); ++i)
-        detail::check_particle(desc.particles[i], item("particles", i), out);
+        detail::check_particle(desc.particles[i], desc.collisions.has_value(), item("particles", i),
+                               out);
     for (std::size_t i = 0; i < desc.springs.size(); ++i)
         detail::check_spring(desc.springs[i], desc.particles, item("springs", i), out);
     for (std::size_t i = 0; i < desc.forces.size(); ++i)

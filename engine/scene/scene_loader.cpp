@@ -52,7 +52,8 @@ constexpr std::array kSimulationKeys = {
     "dt"sv,          "integrator"sv,       "seed"sv,          "max_particles"sv,
     "duration"sv,    "contact_distance"sv, "contact_speed"sv, "cg_max_iterations"sv,
     "cg_tolerance"sv};
-constexpr std::array kParticleKeys = {"position"sv, "velocity"sv, "mass"sv, "charge"sv, "pinned"sv};
+constexpr std::array kParticleKeys = {"position"sv, "velocity"sv, "mass"sv,
+                                      "charge"sv,   "pinned"sv,   "radius"sv};
 constexpr std::array kSpringKeys = {"a"sv, "b"sv, "stiffness"sv, "damping"sv, "rest_length"sv};
 constexpr std::array kPlaneKeys = {"point"sv, "normal"sv, "restitution"sv, "friction"sv};
 constexpr std::array kCollisionsKeys = {"radius"sv, "restitution"sv, "friction"sv};
@@ -318,6 +319,7 @@ private:
         r.number("mass", p.mass);
         r.number("charge", p.charge);
         r.boolean("pinned", p.pinned);
+        r.number("radius", p.radius);
         if (p.pinned && p.velocity != Vec3d{}) {
             sink_.warning(r.value_location("velocity"),
                           "'velocity' has no effect on a pinned particle (it never moves)");

@@ -139,6 +139,8 @@ std::string format_scene(const SceneDesc& scene) {
         w.key("mass", number(p.mass));
         w.key("charge", number(p.charge));
         w.key("pinned", p.pinned ? "true" : "false");
+        if (p.radius != 0.0)
+            w.key("radius", number(p.radius));
     }
     for (const SpringDesc& sp : world.springs) {
         w.table("[[springs]]");

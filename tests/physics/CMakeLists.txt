@@ -5,6 +5,7 @@ gust_add_test_executable(gust_physics_tests physics
   closed_form_test.cpp
   collider_test.cpp
   particle_collision_test.cpp
+  particle_radius_test.cpp
   diagnostics_test.cpp
   emitter_test.cpp
   events_test.cpp

@@ -715,7 +715,7 @@ TEST_CASE("the per-item checks report under the path they are given", "[validate
     sub.parent = EmitterId{4};
     detail::check_emitter(sub, 4, "emitters[4]", out);
     detail::check_force(DragDesc{-1.0}, "forces[2]", out);
-    detail::check_particle(ParticleDesc{{}, {}, 0.0}, "particle", out);
+    detail::check_particle(ParticleDesc{{}, {}, 0.0}, false, "particle", out);
     WorldSettings s;
     s.dt = 0.0;
     detail::check_settings(s, 0, out);

@@ -30,7 +30,7 @@ SceneDesc every_key_expected() {
     w.cg_tolerance = 1e-10;
 
     s.world.particles.push_back(
-        ParticleDesc{{0.5, 1.5, -2.5}, {1.0, -2.0, 3.0}, 2.5, -0.75, false});
+        ParticleDesc{{0.5, 1.5, -2.5}, {1.0, -2.0, 3.0}, 2.5, -0.75, false, 0.08});
     s.world.particles.push_back(ParticleDesc{{1.5, 1.5, -2.5}, {0.0, 0.0, 0.0}, 4.0, 0.0, true});
     s.world.springs.push_back(SpringDesc{0, 1, 120.0, 0.25, 0.9});
 

@@ -100,6 +100,7 @@ inline void check_same(const WorldDesc& a, const WorldDesc& b) {
         CHECK(a.particles[i].mass == b.particles[i].mass);
         CHECK(a.particles[i].charge == b.particles[i].charge);
         CHECK(a.particles[i].pinned == b.particles[i].pinned);
+        CHECK(a.particles[i].radius == b.particles[i].radius);
     }
     REQUIRE(a.springs.size() == b.springs.size());
     for (std::size_t i = 0; i < a.springs.size(); ++i) {

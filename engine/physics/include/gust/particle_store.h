@@ -8,7 +8,8 @@
 //
 // Optional arrays are empty unless something needs them: `charge` only with charged particles
 // (so that a magnetic field added at run time finds their charges), `age`/`lifetime`/`born`
-// only with finite lifetimes, `emitter` only with emitters.
+// only with finite lifetimes, `emitter` only with emitters, `radius` only with [collisions]
+// and particles of radii of their own.
 #pragma once
 
 #include <cstdint>
@@ -33,6 +34,7 @@ struct ParticleStore {
     std::vector<T> lifetime;             // s, only with finite lifetimes
     std::vector<double> born;            // s, the time it was spawned at, with finite lifetimes
     std::vector<std::uint32_t> emitter;  // emitter index + 1, 0 for explicit; only with emitters
+    std::vector<T> radius;               // m, with [collisions] and radii of their own
 
     std::size_t count = 0;
 
@@ -41,6 +43,7 @@ struct ParticleStore {
     bool has_charge() const { return !charge.empty(); }
     bool has_age() const { return !age.empty(); }
     bool has_emitter() const { return !emitter.empty(); }
+    bool has_radius() const { return !radius.empty(); }
 
     /// fn(array) for every per-particle array, hot then cold, optional ones included (empty
     /// when absent): the one list of them, for what treats them all alike (a removal moves an
@@ -48,7 +51,7 @@ struct ParticleStore {
     template <typename Fn>
     void for_each_array(Fn&& fn) {
         fn(x), fn(y), fn(z), fn(vx), fn(vy), fn(vz), fn(fx), fn(fy), fn(fz), fn(inv_mass);
-        fn(mass), fn(id), fn(charge), fn(age), fn(lifetime), fn(born), fn(emitter);
+        fn(mass), fn(id), fn(charge), fn(age), fn(lifetime), fn(born), fn(emitter), fn(radius);
     }
 
     std::span<const T> live(const std::vector<T>& a) const { return {a.data(), count}; }

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gust/integrator.h"
 #include "gust/world_desc.h"
@@ -15,6 +16,9 @@ inline constexpr std::size_t kDefaultCapacity = std::size_t(1) << 20;
 /// particles: the most WorldSettings::max_particles may ask for (134 217 728: 10.7 GB of
 /// particle arrays in double), so that no number in a description allocates without bound.
 inline constexpr std::size_t kMaxCapacity = std::size_t(1) << 27;
+/// With [collisions]: the most radii of their own the particles of a world may have between
+/// them (the walls are compiled once for each radius, and moved each step for each).
+inline constexpr std::size_t kMaxRadii = 64;
 
 struct StepPlan {
     Integrator requested = Integrator::Auto;
@@ -39,6 +43,9 @@ struct StepPlan {
     /// approach speed below which two particles meet as resting contact, without a bounce.
     int contact_iterations = 0;
     double rest_speed = 0.0;  // m/s
+    /// With collisions: the radii of their own that particles have, increasing, none the
+    /// [collisions] radius (empty: every particle has that one, and no radius array exists).
+    std::vector<double> radii;
     bool emitters = false;
 
     bool needs_charge = false;  // a charge array is allocated
@@ -84,7 +91,12 @@ struct SpawnedTraits {
     bool pinned = false;         // one is pinned
     std::optional<double> mass;  // kg, the first one's mass
     bool mixed_mass = false;     // their masses differ
+    std::vector<double> radii;   // m, with [collisions]: radii of their own, as for StepPlan
 };
+
+/// With [collisions]: the distinct radii of their own that the description's particles and
+/// the spawned ones have, increasing, leaving out the [collisions] radius (StepPlan::radii).
+std::vector<double> own_radii(const WorldDesc& desc, const SpawnedTraits& spawned = {});
 
 /// Builds the plan for a description (World does this; exposed for the loader and tests),
 /// with what run-time spawns brought in.

@@ -250,6 +250,8 @@ private:
     void compile();
     void allocate(std::size_t capacity);
     void compile_springs();
+    /// m: the [collisions] radius, 0 without [collisions].
+    double common_radius() const;
     void place_planes();
     /// Compiles the live description's colliders where they are now (engine/physics/colliders).
     void place_colliders();

@@ -30,6 +30,7 @@ struct ParticleDesc {
     double mass = 1.0;    // kg, > 0
     double charge = 0.0;  // C
     bool pinned = false;  // fixed in space: infinite mass, never moves
+    double radius = 0.0;  // m, with [collisions]: its own radius; 0: the [collisions] radius
 };
 
 /// Damped spring between two particles (Witkin-Baraff course notes, "Damped springs"):
@@ -276,7 +277,7 @@ struct WorldSettings {
 /// Particles as spheres that collide with each other, and meet the planes and colliders at
 /// their radius ([collisions]). Without it particles are points that pass through each other.
 struct CollisionsDesc {
-    double radius = 0.05;      // m, > 0: every particle's radius
+    double radius = 0.05;      // m, > 0: every particle's radius but those of their own
     double restitution = 0.5;  // in [0, 1]: of an impact faster than resting
     double friction = 0.3;     // >= 0: Coulomb coefficient between two particles
 };
