@@ -2,7 +2,8 @@
 //
 //   gust run SCENE.toml|--demo NAME [--frames N] [--fps F] [--out DIR] [--size WxH]
 //            [--backend egl|osmesa|sdl] [--realtime] [--seed S] [--precision double|float]
-//            [--stats FILE] [--quiet] [--threads N]
+//            [--stats FILE] [--quiet] [--threads N] [--first-frame K] [--contact-sheet F.png]
+//            [--video FILE.mp4]
 //
 // `--demo fireworks` is the code-driven demo (game/fireworks.h): each step goes through its
 // game, which moves the world first and reads its events after, and --stats adds its counts
@@ -16,6 +17,13 @@
 // write: No space left on device", exit 1. SIGINT and SIGTERM stop it too, after the frames
 // already rendered are written (exit 1). Exit codes: 0 done; 1 no GL context, an I/O failure or
 // a stop signal; 2 bad scene or usage (nothing written); 3 the simulation became unstable.
+//
+// --video FILE.mp4 also encodes every rendered frame, at --fps, into an H.264 video on the
+// writers' side (engine/render/video_writer.h); without --out it writes the video alone. Its
+// checks come before anything is rendered: an odd --size (yuv420p has no odd sizes), a name
+// not ending in .mp4 or --realtime (which skips frames when late) are usage errors (exit 2), a
+// libavcodec without libx264 or a file that cannot be created exit 1. The video is renamed into
+// place only when every frame went into it, so a failed run leaves none.
 #include <signal.h>
 #include <unistd.h>
 
@@ -39,6 +47,7 @@
 #include "engine/render/gl_context.h"
 #include "engine/render/png_io.h"
 #include "engine/render/renderer.h"
+#include "engine/render/video_writer.h"
 #include "game/cli_parse.h"
 #include "game/commands.h"
 #include "game/demo_scenes.h"
@@ -67,6 +76,7 @@ struct RunOptions {
     std::string precision = "double";
     std::string stats;
     std::string contact_sheet;
+    std::string video;
     bool quiet = false;
 };
 
@@ -175,6 +185,10 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         error("dt and --fps must be representable as fractions with denominators below 2^31");
         return kExitBadInput;
     }
+    if (!o.video.empty() && fps->num > std::numeric_limits<int>::max()) {
+        error("--video needs --fps as a fraction with a numerator below 2^31");
+        return kExitBadInput;
+    }
     FixedStepSettings loop_settings;
     loop_settings.step = *step;
     loop_settings.frame_period = Rational::make(fps->den, fps->num);
@@ -196,10 +210,27 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         return kExitFailure;
     }
 
-    const std::string out_dir = o.out.empty() ? "out/" + name : o.out;
+    // The video before the frame directory: a video that cannot be created leaves no directory.
+    std::unique_ptr<render::VideoWriter> video;
+    if (!o.video.empty()) {
+        render::VideoSettings video_settings;
+        video_settings.path = o.video;
+        video_settings.width = width;
+        video_settings.height = height;
+        video_settings.fps_num = int(fps->num);
+        video_settings.fps_den = int(fps->den);
+        auto opened = render::VideoWriter::open(video_settings);
+        if (!opened) {
+            error("--video " + o.video + ": " + opened.error());
+            return kExitFailure;
+        }
+        video = std::move(opened).value();
+    }
+    // A video alone needs no frame directory; otherwise the frames go to --out or out/NAME.
+    const std::string out_dir = !o.out.empty() ? o.out : o.video.empty() ? "out/" + name : "";
     render::FrameWriterSettings writer_settings;
     writer_settings.directory = out_dir;
-    auto writer_result = render::FrameWriter::create(writer_settings);
+    auto writer_result = render::FrameWriter::create(writer_settings, std::move(video));
     if (!writer_result) {
         error(writer_result.error());
         return kExitFailure;
@@ -366,18 +397,26 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
 
     const LoopTelemetry& tel = loop.telemetry();
     const double n = double(std::max<std::uint64_t>(ws.frames_written, 1));
+    const std::string into = out_dir.empty()   ? o.video
+                             : o.video.empty() ? out_dir
+                                               : out_dir + " and " + o.video;
     char line[1024];
     std::snprintf(line, sizeof line,
                   "gust run: %llu frames %dx%d into %s in %.2f s (%.1f frames/s); %lld steps "
                   "(%d-%d a frame, %.3f s dropped); ms a frame: simulate %.2f, draw %.2f, read "
                   "back %.2f, encode %.2f, write %.2f, queue wait %.2f",
-                  (unsigned long long)ws.frames_written, width, height, out_dir.c_str(), wall,
+                  (unsigned long long)ws.frames_written, width, height, into.c_str(), wall,
                   double(ws.frames_written) / std::max(wall, 1e-9), (long long)tel.steps,
                   tel.min_substeps, tel.max_substeps, tel.dropped_seconds, stage.simulate / n,
                   stage.draw / n, stage.read_back / n, ws.encode.mean_ms(), ws.write.mean_ms(),
                   ws.wait.total_ms / n);
+    std::string summary = line;
+    if (!o.video.empty()) {
+        std::snprintf(line, sizeof line, ", video %.2f", ws.video.mean_ms());
+        summary += line;
+    }
     if (!o.quiet || status != kExitOk)
-        std::fprintf(stderr, "%s\n", line);
+        std::fprintf(stderr, "%s\n", summary.c_str());
     // The --stats document, in the order a reader expects (ordered_json keeps it).
     nlohmann::ordered_json stats;
     stats["scene"] = name;
@@ -397,6 +436,11 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         {"read_back", stage.read_back / n}, {"encode", ws.encode.mean_ms()},
         {"write", ws.write.mean_ms()},      {"queue_wait", ws.wait.total_ms / n}};
     stats["bytes_written"] = ws.bytes_written;
+    if (!o.video.empty()) {
+        stats["ms_per_frame"]["video"] = ws.video.mean_ms();
+        stats["video_frames"] = ws.video_frames;
+        stats["video_bytes"] = ws.video_bytes;
+    }
     char hash[32];
     std::snprintf(hash, sizeof hash, "0x%016llx", (unsigned long long)world.state_hash());
     stats["state_hash"] = hash;
@@ -460,6 +504,27 @@ int run(const RunOptions& o) {
         frames = parse_count(o.frames);
         if (!frames) {
             error("--frames must be a whole number >= 0 (got '" + o.frames + "')");
+            return kExitBadInput;
+        }
+    }
+    if (!o.video.empty()) {
+        const std::string mp4 = ".mp4";
+        if (o.video.size() <= mp4.size() ||
+            o.video.compare(o.video.size() - mp4.size(), mp4.size(), mp4) != 0) {
+            error("--video writes MP4: FILE must end in .mp4 (got '" + o.video + "')");
+            return kExitBadInput;
+        }
+        if (size->first % 2 != 0 || size->second % 2 != 0) {
+            error(
+                "--video needs an even width and height (yuv420p halves the colour in both), "
+                "not --size " +
+                o.size);
+            return kExitBadInput;
+        }
+        if (o.realtime) {
+            error(
+                "--video holds every frame at --fps: it cannot go with --realtime, which "
+                "skips frames that come late");
             return kExitBadInput;
         }
     }
@@ -540,6 +605,13 @@ int run(const RunOptions& o) {
         }
         frame_count = whole - first;
     }
+    // Before any work: the GL context, the frame directory, a frame.
+    if (!o.video.empty()) {
+        if (const render::Status s = render::VideoWriter::check_encoder(); !s) {
+            error("--video: " + s.error());
+            return kExitFailure;
+        }
+    }
     if (o.precision == "float") {
         return run_scene<float>(o, sc, name, size->first, size->second, first, frame_count,
                                 backends.value());
@@ -561,7 +633,8 @@ void register_run(CLI::App& app, std::function<int()>& run_command) {
                     "Render frames K.. (stepped to without drawing, the same pixels as in a "
                     "whole run; files keep their numbers)");
     sub->add_option("--fps", options->fps, "Frames per second of simulated time (default 30)");
-    sub->add_option("--out", options->out, "Output directory (default out/NAME)");
+    sub->add_option("--out", options->out,
+                    "Output directory (default out/NAME; with --video, none unless given)");
     sub->add_option("--size", options->size, "Frame size WxH (default 1280x720)");
     sub->add_option("--backend", options->backend,
                     "GL backend: auto, egl, egl-surfaceless, egl-device, osmesa, sdl");
@@ -571,6 +644,8 @@ void register_run(CLI::App& app, std::function<int()>& run_command) {
     sub->add_option("--stats", options->stats, "Write the run's telemetry as JSON");
     sub->add_option("--contact-sheet", options->contact_sheet,
                     "Also write one PNG of up to 16 evenly chosen frames, numbered");
+    sub->add_option("--video", options->video,
+                    "Also (or, without --out, only) encode the frames into an H.264 MP4 at --fps");
     sub->add_flag("--quiet", options->quiet, "No progress bar or summary");
     sub->add_option("--threads", options->threads,
                     "Threads a physics step runs on (default 1; 0: one per hardware thread); "

@@ -1,8 +1,11 @@
-# gust::render: GL contexts, shaders, drawing, frame capture and PNG writing.
+# gust::render: GL contexts, shaders, drawing, frame capture, PNG writing and video encoding.
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(GUST_EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(GUST_DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+# gust run --video (video_writer.cpp). Debian: libavcodec-dev libavformat-dev libavutil-dev
+# libswscale-dev; its libavcodec has libx264.
+pkg_check_modules(GUST_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 find_path(GUST_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 find_package(SDL2 QUIET)
 
@@ -25,7 +28,8 @@ add_library(gust_render STATIC
   gl_objects.cpp
   image_compare.cpp
   png_io.cpp
-  renderer.cpp)
+  renderer.cpp
+  video_writer.cpp)
 add_library(gust::render ALIAS gust_render)
 set_target_properties(gust_render PROPERTIES EXPORT_NAME render)
 target_include_directories(gust_render
@@ -44,6 +48,7 @@ target_link_libraries(gust_render
   PRIVATE
     PkgConfig::GUST_EPOXY
     PkgConfig::GUST_DEFLATE
+    PkgConfig::GUST_LIBAV
     Threads::Threads
     ${CMAKE_DL_LIBS}
     $<BUILD_INTERFACE:gust_flags>)

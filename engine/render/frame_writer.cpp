@@ -66,40 +66,56 @@ void StageTime::add(double ms) {
     max_ms = ms > max_ms ? ms : max_ms;
 }
 
-Result<std::unique_ptr<FrameWriter>> FrameWriter::create(const FrameWriterSettings& settings) {
+Result<std::unique_ptr<FrameWriter>> FrameWriter::create(const FrameWriterSettings& settings,
+                                                         std::unique_ptr<VideoWriter> video) {
     assert(settings.threads >= 1 && "FrameWriterSettings::threads must be >= 1");
     assert(settings.queue_capacity >= 1 && "FrameWriterSettings::queue_capacity must be >= 1");
+    assert((!settings.directory.empty() || video) && "FrameWriter needs a directory or a video");
     using Made = Result<std::unique_ptr<FrameWriter>>;
-    const std::string where = "frame directory " + settings.directory.string() + ": ";
-    std::error_code ec;
-    std::filesystem::create_directories(settings.directory, ec);
-    if (ec || !std::filesystem::is_directory(settings.directory)) {
-        return Made::failure(
-            where + "cannot create: " + (ec ? ec.message() : std::string("not a directory")));
+    std::uint64_t removed = 0;
+    if (!settings.directory.empty()) {
+        const std::string where = "frame directory " + settings.directory.string() + ": ";
+        std::error_code ec;
+        std::filesystem::create_directories(settings.directory, ec);
+        if (ec || !std::filesystem::is_directory(settings.directory)) {
+            return Made::failure(
+                where + "cannot create: " + (ec ? ec.message() : std::string("not a directory")));
+        }
+        // Before any frame is rendered. Root passes any permission bits, but not a read-only
+        // file system (EROFS).
+        if (::access(settings.directory.c_str(), W_OK | X_OK) != 0) {
+            return Made::failure(where + "cannot write into it: " + std::strerror(errno));
+        }
+        Result<std::uint64_t> stale = remove_stale_temporaries(settings.directory, settings.prefix);
+        if (!stale) {
+            return Made::failure(where + stale.error());
+        }
+        removed = stale.value();
     }
-    // Before any frame is rendered. Root passes any permission bits, but not a read-only file
-    // system (EROFS).
-    if (::access(settings.directory.c_str(), W_OK | X_OK) != 0) {
-        return Made::failure(where + "cannot write into it: " + std::strerror(errno));
-    }
-    Result<std::uint64_t> removed = remove_stale_temporaries(settings.directory, settings.prefix);
-    if (!removed) {
-        return Made::failure(where + removed.error());
-    }
-    return std::unique_ptr<FrameWriter>(new FrameWriter(settings, removed.value()));
+    return std::unique_ptr<FrameWriter>(new FrameWriter(settings, removed, std::move(video)));
 }
 
 FrameWriter::FrameWriter(const FrameWriterSettings& settings,
-                         std::uint64_t stale_temporaries_removed)
-    : settings_(settings) {
+                         std::uint64_t stale_temporaries_removed,
+                         std::unique_ptr<VideoWriter> video)
+    : settings_(settings), video_(std::move(video)) {
     stats_.stale_temporaries_removed = stale_temporaries_removed;
     settings_.threads = settings_.threads < 1 ? 1 : settings_.threads;
     if (settings_.queue_capacity < 1) {
         settings_.queue_capacity = 1;
     }
-    workers_.reserve(std::size_t(settings_.threads));
-    for (int i = 0; i < settings_.threads; ++i) {
-        workers_.emplace_back([this] { run_worker(); });
+    // Each output's queue, and the frames its threads are encoding.
+    if (writes_png()) {
+        max_in_flight_ += settings_.queue_capacity + std::size_t(settings_.threads);
+        png_writers_.reserve(std::size_t(settings_.threads));
+        for (int i = 0; i < settings_.threads; ++i) {
+            png_writers_.emplace_back([this] { run_png_writer(); });
+        }
+    }
+    if (video_) {
+        video_path_ = video_->path().string();
+        max_in_flight_ += settings_.queue_capacity + 1;
+        video_thread_ = std::thread([this] { run_video_writer(); });
     }
 }
 
@@ -117,8 +133,10 @@ void FrameWriter::submit(std::uint64_t index, Image image) {
     const auto start = std::chrono::steady_clock::now();
     std::unique_lock lock(mutex_);
     assert(!stopping_ && "FrameWriter::submit after finish");
-    space_free_.wait(
-        lock, [&] { return !stats_.errors.empty() || queue_.size() < settings_.queue_capacity; });
+    space_free_.wait(lock, [&] {
+        return !stats_.errors.empty() || (png_queue_.size() < settings_.queue_capacity &&
+                                          video_queue_.size() < settings_.queue_capacity);
+    });
     stats_.wait.add(ms_since(start));
     ++stats_.frames_submitted;
     if (!stats_.errors.empty()) {
@@ -126,9 +144,25 @@ void FrameWriter::submit(std::uint64_t index, Image image) {
         recycle(std::move(image));
         return;
     }
-    queue_.push_back(Job{index, std::move(image)});
+    FramePtr frame;
+    if (spare_frames_.empty()) {
+        frame = std::make_shared<Frame>();
+    } else {
+        frame = std::move(spare_frames_.back());
+        spare_frames_.pop_back();
+    }
+    *frame = Frame{.index = index,
+                   .image = std::move(image),
+                   .users = int(writes_png()) + int(video_ != nullptr)};
+    if (writes_png()) {
+        png_queue_.push_back(frame);
+    }
+    if (video_) {
+        video_queue_.push_back(std::move(frame));
+    }
     lock.unlock();
-    work_ready_.notify_one();
+    png_ready_.notify_one();
+    video_ready_.notify_one();
 }
 
 Image FrameWriter::recycled_image() {
@@ -159,34 +193,47 @@ FrameWriterStats FrameWriter::finish() {
         }
         stopping_ = true;
     }
-    work_ready_.notify_all();
-    for (std::thread& worker : workers_) {
-        worker.join();
+    png_ready_.notify_all();
+    for (std::thread& writer : png_writers_) {
+        writer.join();
     }
-    workers_.clear();
+    png_writers_.clear();
+    // Only now, with every PNG written or failed, does the video thread know whether the run
+    // failed, and so whether to finish the video or to remove it.
+    {
+        std::lock_guard lock(mutex_);
+        video_stopping_ = true;
+    }
+    video_ready_.notify_all();
+    if (video_thread_.joinable()) {
+        video_thread_.join();
+    }
     std::lock_guard lock(mutex_);
     finished_ = true;
     free_images_.clear();
+    spare_frames_.clear();
     return stats_;
 }
 
-void FrameWriter::run_worker() {
+void FrameWriter::run_png_writer() {
     for (;;) {
-        Job job;
+        FramePtr frame;
         {
             std::unique_lock lock(mutex_);
-            work_ready_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-            if (queue_.empty()) {
+            png_ready_.wait(lock, [&] { return stopping_ || !png_queue_.empty(); });
+            if (png_queue_.empty()) {
                 return;  // stopping, and nothing left to write
             }
-            job = std::move(queue_.front());
-            queue_.pop_front();
+            frame = std::move(png_queue_.front());
+            png_queue_.pop_front();
         }
         space_free_.notify_one();
 
-        const std::filesystem::path path = frame_path(job.index);
+        // The pixels are read without the lock: nothing writes them until the last output
+        // releases the frame.
+        const std::filesystem::path path = frame_path(frame->index);
         const auto encode_start = std::chrono::steady_clock::now();
-        Result<PngBytes> png = encode_png(job.image);
+        Result<PngBytes> png = encode_png(frame->image);
         const double encode_ms = ms_since(encode_start);
         Status status;
         double write_ms = 0.0;
@@ -207,14 +254,14 @@ void FrameWriter::run_worker() {
                 stats_.write.add(write_ms);
             }
             if (status) {
-                ++stats_.frames_written;
                 stats_.bytes_written += bytes;
             } else {
-                stats_.errors.push_back("frame " + std::to_string(job.index) + " (" +
+                stats_.errors.push_back("frame " + std::to_string(frame->index) + " (" +
                                         path.string() + "): " + status.error());
-                drop_queue();
+                frame->failed = true;
+                drop_queues();
             }
-            recycle(std::move(job.image));
+            release(frame);
         }
         if (!status) {
             space_free_.notify_all();  // a submit() waiting for room goes on, to be dropped
@@ -222,17 +269,88 @@ void FrameWriter::run_worker() {
     }
 }
 
-void FrameWriter::drop_queue() {
-    stats_.frames_dropped += queue_.size();
-    for (Job& job : queue_) {
-        recycle(std::move(job.image));
+void FrameWriter::run_video_writer() {
+    for (;;) {
+        FramePtr frame;
+        {
+            std::unique_lock lock(mutex_);
+            video_ready_.wait(lock, [&] { return video_stopping_ || !video_queue_.empty(); });
+            if (video_queue_.empty()) {
+                break;  // stopping, and nothing left to encode
+            }
+            frame = std::move(video_queue_.front());
+            video_queue_.pop_front();
+        }
+        space_free_.notify_one();
+
+        const auto start = std::chrono::steady_clock::now();
+        const Status status = video_->write_frame(frame->image);
+        const double ms = ms_since(start);
+        {
+            std::lock_guard lock(mutex_);
+            stats_.video.add(ms);
+            if (status) {
+                ++stats_.video_frames;
+            } else {
+                stats_.errors.push_back("frame " + std::to_string(frame->index) + " (video " +
+                                        video_path_ + "): " + status.error());
+                frame->failed = true;
+                drop_queues();
+            }
+            release(frame);
+        }
+        if (!status) {
+            space_free_.notify_all();
+        }
     }
-    queue_.clear();
+
+    {
+        std::lock_guard lock(mutex_);
+        if (!stats_.errors.empty()) {
+            video_.reset();  // a video without every frame: its temporary goes
+            return;
+        }
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const Status status = video_->finish();
+    const double ms = ms_since(start);
+    std::lock_guard lock(mutex_);
+    stats_.video.total_ms += ms;
+    stats_.video.max_ms = std::max(stats_.video.max_ms, ms);
+    if (status) {
+        stats_.video_bytes = video_->bytes();
+    } else {
+        stats_.errors.push_back("video " + video_path_ + ": " + status.error());
+    }
+    video_.reset();
+}
+
+void FrameWriter::drop_queues() {
+    for (std::deque<FramePtr>* queue : {&png_queue_, &video_queue_}) {
+        for (const FramePtr& frame : *queue) {
+            frame->dropped = true;
+            release(frame);
+        }
+        queue->clear();
+    }
+}
+
+void FrameWriter::release(const FramePtr& frame) {
+    if (--frame->users > 0) {
+        return;
+    }
+    if (!frame->failed) {
+        ++(frame->dropped ? stats_.frames_dropped : stats_.frames_written);
+    }
+    recycle(std::move(frame->image));
+    if (spare_frames_.size() < max_in_flight_) {
+        spare_frames_.push_back(frame);
+    }
 }
 
 void FrameWriter::recycle(Image image) {
     // Keep at most as many spare buffers as frames can be in flight.
-    if (free_images_.size() < settings_.queue_capacity + std::size_t(settings_.threads)) {
+    if (free_images_.size() < max_in_flight_) {
         free_images_.push_back(std::move(image));
     }
 }

@@ -9,6 +9,7 @@ gust_packages_physics=(
 gust_packages_render=(
   libglm-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   libosmesa6 libsdl2-dev libdeflate-dev nlohmann-json3-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
 )
 gust_packages_bench=(
   libbenchmark-dev libboost-dev gnuplot-nox

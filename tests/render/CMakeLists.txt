@@ -3,12 +3,15 @@ add_executable(gust_render_tests
   frame_writer_test.cpp
   gl_context_test.cpp
   png_io_test.cpp
-  renderer_test.cpp)
-# libdeflate checks the encoded PNGs' zlib streams strictly (png_io_test.cpp).
+  renderer_test.cpp
+  video_writer_test.cpp)
+# libdeflate checks the encoded PNGs' zlib streams strictly (png_io_test.cpp); libavformat and
+# libavcodec decode the videos (tests/support/video_reader.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GUST_TEST_DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(GUST_TEST_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 target_link_libraries(gust_render_tests PRIVATE gust::render gust_catch_main
-  PkgConfig::GUST_TEST_DEFLATE $<BUILD_INTERFACE:gust_flags>)
+  PkgConfig::GUST_TEST_DEFLATE PkgConfig::GUST_TEST_LIBAV $<BUILD_INTERFACE:gust_flags>)
 if(GUST_WITH_SDL)
   target_compile_definitions(gust_render_tests PRIVATE GUST_WITH_SDL=1)
 endif()
