@@ -79,6 +79,25 @@ void upload(const GlApi& gl, std::size_t offset_items, const std::vector<T>& ite
     }
 }
 
+/// The framebuffer's premultiplied colour C and coverage A (end_frame) as straight alpha:
+/// a = max(A, C_r, C_g, C_b), rgb = C / a, rounded. Where only coverage was drawn, C <= A and a
+/// is the coverage; where additive light is brighter than the coverage under it (a spark on a
+/// transparent background), a is the least alpha whose straight colour can hold the light.
+void to_straight_alpha(Image& image) {
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+        std::uint8_t* p = &image.rgba[i];
+        const unsigned a =
+            std::max({unsigned(p[0]), unsigned(p[1]), unsigned(p[2]), unsigned(p[3])});
+        if (a == 0) {
+            continue;  // nothing drawn: (0, 0, 0, 0)
+        }
+        for (int k = 0; k < 3; ++k) {
+            p[k] = std::uint8_t((unsigned(p[k]) * 255 + a / 2) / a);
+        }
+        p[3] = std::uint8_t(a);
+    }
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -109,6 +128,9 @@ struct Renderer::Impl {
     GlObject framebuffer, colour_buffer, depth_buffer;
     int framebuffer_width = 0;
     int framebuffer_height = 0;
+    // The last frame was cleared to a colour with alpha below 1: its pixels are turned from
+    // premultiplied to straight alpha when read.
+    bool framebuffer_transparent = false;
     float max_point_size = 1.0f;  // px
     int max_renderbuffer_size = 0;
 
@@ -148,9 +170,8 @@ Status Renderer::Impl::init() {
         {&line_program, shaders::kLineVert, shaders::kLineFrag},
     };
     for (const ProgramSpec& spec : specs) {
-        Result<GlObject> program =
-            build_program(gl, {spec.vertex.path, spec.vertex.text},
-                          {spec.fragment.path, spec.fragment.text});
+        Result<GlObject> program = build_program(gl, {spec.vertex.path, spec.vertex.text},
+                                                 {spec.fragment.path, spec.fragment.text});
         if (!program) {
             return Status::failure(program.error());
         }
@@ -446,14 +467,30 @@ Status Renderer::end_frame() {
     gl.DepthFunc(GL_LESS);
     gl.DepthMask(GL_TRUE);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    // The framebuffer holds premultiplied colour C and coverage A, so that a transparent
+    // background keeps what was drawn: "over" blends colour and coverage alike,
+    //     C' = c a + C (1 - a),  A' = a + A (1 - a)        (c, a: the fragment, straight),
+    // and additive light adds to the colour and leaves the coverage, C' = C + c a, A' = A: light
+    // hides nothing behind it. read_pixels turns this into straight alpha. Composited "over" an
+    // image B, the frame gives C + B (1 - A): what the same calls draw over B, exactly wherever
+    // C <= A (everything but additive light on less coverage than its brightness, which no
+    // straight-alpha pixel can hold; there alpha is raised to the light's brightest channel).
+    // With an opaque clear colour A stays 1 everywhere and the colours are today's, bit for bit:
+    // the colour factors are those of straight "over" and additive blending.
+    // Rejected: additive light adding its alpha to the coverage, A' = A + a. A dim or dark spark
+    // would then hide what is behind it, off by B a instead of by B (max(C) - A), and a black
+    // one, which draws nothing, would cover the image.
     const Rgba8 clear = r.frame.clear_colour;
-    gl.ClearColor(float(red(clear)) / 255.0f, float(green(clear)) / 255.0f,
-                  float(blue(clear)) / 255.0f, float(alpha(clear)) / 255.0f);
+    const float clear_alpha = float(alpha(clear)) / 255.0f;
+    gl.ClearColor(float(red(clear)) / 255.0f * clear_alpha,
+                  float(green(clear)) / 255.0f * clear_alpha,
+                  float(blue(clear)) / 255.0f * clear_alpha, clear_alpha);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    r.framebuffer_transparent = alpha(clear) < 255;
 
-    // Opaque: planes, then lines (blended over what is behind them, writing depth). The
-    // destination alpha is kept as cleared in every blended pass.
+    // Opaque: planes (coverage 1), then lines (blended "over" what is behind them, writing
+    // depth).
     gl.Disable(GL_BLEND);
     if (!r.planes.empty()) {
         r.draw_planes(view_projection, light);
@@ -461,7 +498,7 @@ Status Renderer::end_frame() {
     gl.Enable(GL_BLEND);
     gl.BlendEquation(GL_FUNC_ADD);
     if (!r.lines.empty()) {
-        gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+        gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
         reserve(gl, r.line_vbo.id(), r.line_capacity, r.lines.size() * sizeof(LineVertex));
         upload(gl, 0, r.lines);
         gl.UseProgram(r.line_program.id());
@@ -494,7 +531,8 @@ Status Renderer::end_frame() {
             gl.DrawArrays(GL_POINTS, 0, GLsizei(r.additive.size()));
         }
         if (!r.sorted.empty()) {
-            gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+            gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE,
+                                 GL_ONE_MINUS_SRC_ALPHA);
             gl.DrawArrays(GL_POINTS, GLint(r.additive.size()), GLsizei(r.sorted.size()));
         }
         gl.DepthMask(GL_TRUE);
@@ -526,6 +564,9 @@ void Renderer::read_pixels(Image& out) {
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     gl.ReadPixels(0, 0, out.width, out.height, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
+    if (r.framebuffer_transparent) {
+        to_straight_alpha(out);
+    }
 }
 
 Image Renderer::read_pixels() {

@@ -15,6 +15,9 @@
 // depth), then additive particles in submission order, then alpha-blended particles of every
 // batch together, sorted back to front. Particles test depth but do not write it.
 //
+// A clear colour with alpha below 1 gives frames with straight alpha: coverage where something
+// was drawn, 0 where nothing was (premultiplied inside, turned straight on reading; end_frame).
+//
 // Pixels are a pure function of the calls: no clock, no multisampling, dithering off, and every
 // sort has a total order. The context must be current on the calling thread; the Renderer must be
 // destroyed before its GlContext.
@@ -36,6 +39,9 @@ struct FrameSettings {
     /// Frame size (unit: px), >= 1.
     int width = 1280;
     int height = 720;
+    /// The background, straight alpha. With alpha below 255 the frame is transparent there:
+    /// read_pixels gives straight alpha that shows what was drawn, so that the frame composited
+    /// "over" an image is what would have been drawn over it (end_frame says where exactly).
     Rgba8 clear_colour = rgba8(16, 18, 24);
     Camera camera;
     /// Direction towards the light that shades planes (normalised by the renderer).

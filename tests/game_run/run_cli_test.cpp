@@ -427,3 +427,27 @@ TEST_CASE("run writes its telemetry as JSON with --stats", "[run]") {
     CHECK(json.find("\"simulate\":") != std::string::npos);
     CHECK(json.find("\"encode\":") != std::string::npos);
 }
+
+TEST_CASE("run of a scene with a transparent background writes straight alpha: 0 where nothing is",
+          "[run]") {
+    const fs::path dir = fresh_dir("transparent");
+    fs::create_directories(dir);
+    const fs::path scene = dir / "dot.toml";
+    std::ofstream(scene) << "[simulation]\ndt = 0.01\n\n[[particles]]\nposition = [0.0, 1.0, "
+                            "0.0]\n\n[render]\nbackground = [0.2, 0.4, 0.6, 0.0]\nparticle_size "
+                            "= 0.5\nblend = \"alpha\"\ngradient = [[0.0, 0.8, 0.4, 0.2, 0.5]]\n";
+    const auto r = run_process({kGust, "run", scene.string(), "--frames", "1", "--size", "64x64",
+                                "--out", (dir / "frames").string(), "--quiet"});
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto image = gust::render::read_png(dir / "frames" / "frame_000000.png");
+    REQUIRE(image);
+    CHECK(image->pixel(0, 0) == gust::render::rgba8(0, 0, 0, 0));
+    // The particle, at the camera's target, in its colour at its alpha (soft at the rim).
+    const gust::render::Rgba8 centre = image->pixel(32, 32);
+    INFO(std::hex << centre);
+    CHECK(int(gust::render::alpha(centre)) == 128);
+    CHECK(int(gust::render::red(centre)) == Approx(204).margin(2));
+    CHECK(int(gust::render::green(centre)) == Approx(102).margin(2));
+    CHECK(int(gust::render::blue(centre)) == Approx(51).margin(2));
+}

@@ -451,3 +451,176 @@ TEST_CASE("the same calls give the same pixels, frame after frame and size after
     CHECK(f.renderer->stats().planes == 1);
     CHECK(all_opaque(first));
 }
+
+namespace {
+
+constexpr Rgba8 kTransparent = rgba8(0, 0, 0, 0);
+
+/// Straight-alpha `frame` composited "over" the opaque `background`, rounded:
+/// out = c a + B (1 - a), per channel.
+Image composite_over(const Image& frame, Rgba8 background) {
+    Image out = frame;
+    const std::uint8_t b[3] = {red(background), green(background), blue(background)};
+    for (std::size_t i = 0; i < out.rgba.size(); i += 4) {
+        const double a = frame.rgba[i + 3] / 255.0;
+        for (std::size_t k = 0; k < 3; ++k) {
+            out.rgba[i + k] = std::uint8_t(std::lround(frame.rgba[i + k] * a + b[k] * (1.0 - a)));
+        }
+        out.rgba[i + 3] = 255;
+    }
+    return out;
+}
+
+/// `colour` (straight alpha) composited over the opaque `background`: an opaque colour.
+Rgba8 over(Rgba8 colour, Rgba8 background) {
+    Image pixel{1, 1, {red(colour), green(colour), blue(colour), alpha(colour)}};
+    return composite_over(pixel, background).pixel(0, 0);
+}
+
+/// How far two images are apart, channel by channel.
+struct Difference {
+    int max = 0;             // the largest difference (levels of 255)
+    double above_one = 0.0;  // the fraction of channels off by more than 1
+};
+
+Difference difference(const Image& a, const Image& b) {
+    REQUIRE(a.rgba.size() == b.rgba.size());
+    Difference d;
+    std::size_t above_one = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+        const int levels = std::abs(int(a.rgba[i]) - int(b.rgba[i]));
+        d.max = std::max(d.max, levels);
+        above_one += levels > 1;
+    }
+    d.above_one = double(above_one) / double(a.rgba.size());
+    return d;
+}
+
+void check_near(Rgba8 got, Rgba8 expected, int margin) {
+    INFO("got " << test::to_string(got) << ", expected " << test::to_string(expected));
+    CHECK(std::abs(int(red(got)) - int(red(expected))) <= margin);
+    CHECK(std::abs(int(green(got)) - int(green(expected))) <= margin);
+    CHECK(std::abs(int(blue(got)) - int(blue(expected))) <= margin);
+    CHECK(std::abs(int(alpha(got)) - int(alpha(expected))) <= margin);
+}
+
+}  // namespace
+
+TEST_CASE("on a transparent background, alpha is what was drawn and the colour stays straight",
+          "[renderer][alpha]") {
+    RenderFixture f;
+    const float size = 0.8f;
+    // 160x80 at 5 m: 19.3 px a metre, so x = -2, 0, 2 m are columns 41.4, 80, 118.6.
+    const float over_position[] = {-2.0f, 0.0f, 0.0f};
+    const Rgba8 half_orange = rgba8(200, 100, 50, 128);
+    // Two half-transparent discs, red behind blue: coverage 1 - (1 - 0.5)^2.
+    const float pair_positions[] = {0.0f, 0.0f, -0.5f, 0.0f, 0.0f, 0.5f};
+    const Rgba8 pair_colours[] = {rgba8(255, 0, 0, 128), rgba8(0, 0, 255, 128)};
+    const float light_position[] = {2.0f, 0.0f, 0.0f};
+    const Rgba8 light = rgba8(40, 200, 120, 255);
+    const Image image = f.render(front_view(160, 80, kTransparent), [&](Renderer& r) {
+        r.draw_particles({.positions = over_position,
+                          .colours = {&half_orange, 1},
+                          .sizes = {&size, 1},
+                          .blend = BlendMode::Alpha,
+                          .softness = 0.0f});
+        r.draw_particles({.positions = pair_positions,
+                          .colours = pair_colours,
+                          .sizes = {&size, 1},
+                          .blend = BlendMode::Alpha,
+                          .softness = 0.0f});
+        r.draw_particles({.positions = light_position,
+                          .colours = {&light, 1},
+                          .sizes = {&size, 1},
+                          .blend = BlendMode::Additive,
+                          .softness = 0.0f});
+    });
+    // Nothing drawn: nothing there.
+    for (const auto& [x, y] : {std::pair{0, 0}, {159, 79}, {60, 40}, {100, 40}, {80, 5}}) {
+        CHECK(image.pixel(x, y) == kTransparent);
+    }
+    // "Over": the particle's colour at its alpha.
+    check_near(image.pixel(41, 40), half_orange, 1);
+    // Blue at 0.5 over red at 0.5: premultiplied (64, 0, 128) at coverage 0.75 (191).
+    check_near(image.pixel(80, 40), rgba8(85, 0, 170, 191), 1);
+    // Additive light hides nothing behind it: its alpha is its brightest channel, 200, and its
+    // straight colour the light over that.
+    check_near(image.pixel(118, 40), rgba8(51, 255, 153, 200), 1);
+}
+
+TEST_CASE("a frame on a transparent background composited over a colour is the frame drawn on it",
+          "[renderer][alpha]") {
+    RenderFixture f;
+    // Soft "over" particles overlapping each other, a half-transparent line across them, an
+    // opaque wall at the top left with additive light in front of it.
+    std::vector<float> positions;
+    std::vector<Rgba8> colours;
+    std::vector<float> sizes;
+    for (std::uint64_t i = 0; i < 60; ++i) {
+        positions.push_back(float(unit_double(counter_hash(7, 0, i, 0)) * 5.0 - 2.5));
+        positions.push_back(float(unit_double(counter_hash(7, 0, i, 1)) * 2.4 - 1.2));
+        positions.push_back(float(unit_double(counter_hash(7, 0, i, 2)) * 2.0 - 1.0));
+        colours.push_back(Rgba8(counter_hash(7, 1, i, 0)) | 0x20u);
+        sizes.push_back(float(0.2 + 0.6 * unit_double(counter_hash(7, 2, i, 0))));
+    }
+    const float line[] = {-3.0f, -1.0f, 0.5f, 3.0f, 1.0f, 0.5f};
+    const Rgba8 line_colour = rgba8(250, 240, 200, 160);
+    const Plane wall{.point = {-2.5f, 1.0f, -1.5f},
+                     .normal = {0.0f, 0.0f, 1.0f},
+                     .half_size = 0.6f,
+                     .colour = rgba8(90, 110, 130),
+                     .grid_spacing = 0.25f};
+    const float lights[] = {-2.6f, 1.0f, -1.0f, -2.3f, 1.1f, -1.0f};
+    const Rgba8 light = rgba8(120, 60, 200, 180);
+    const float light_size = 0.4f;
+    auto draw_covering = [&](Renderer& r) {
+        r.draw_plane(wall);
+        r.draw_lines({.endpoints = line, .colours = {&line_colour, 1}});
+        r.draw_particles({.positions = positions,
+                          .colours = colours,
+                          .sizes = sizes,
+                          .blend = BlendMode::Alpha,
+                          .softness = 0.8f});
+        r.draw_particles({.positions = lights,
+                          .colours = {&light, 1},
+                          .sizes = {&light_size, 1},
+                          .blend = BlendMode::Additive});
+    };
+    // Additive light on transparent pixels too: exact over black only (renderer.cpp).
+    const std::vector<float> free_lights = {0.5f, -0.5f, 0.8f, 0.8f, -0.4f, 0.9f, 2.0f, 1.0f, 0.0f};
+    auto draw_with_free_light = [&](Renderer& r) {
+        draw_covering(r);
+        r.draw_particles({.positions = free_lights,
+                          .colours = {&light, 1},
+                          .sizes = {&light_size, 1},
+                          .blend = BlendMode::Additive,
+                          .softness = 0.5f});
+    };
+
+    // Each render rounds every blend to 8 bits, half a level, and a pixel under several soft
+    // layers (alpha down to 1/8 here) keeps up to a few such halves. Measured: at most 3 levels
+    // apart, in single channels; 0.04 % to 0.31 % of the channels off by 2 or 3.
+    auto check_composite = [](const Image& composited, const Image& drawn_on_it) {
+        const Difference d = difference(composited, drawn_on_it);
+        INFO("at most " << d.max << " levels apart; " << 100.0 * d.above_one
+                        << " % of channels by more than 1");
+        CHECK(d.max <= 3);
+        CHECK(d.above_one < 0.005);
+    };
+    const Rgba8 black = rgba8(0, 0, 0), clay = rgba8(200, 150, 100), white = rgba8(255, 255, 255);
+    for (const Rgba8 background : {kTransparent, rgba8(30, 60, 90, 100)}) {
+        for (const Rgba8 under : {black, clay, white}) {
+            INFO("background " << test::to_string(background) << " over "
+                               << test::to_string(under));
+            const Image transparent = f.render(front_view(160, 90, background), draw_covering);
+            const Image opaque =
+                f.render(front_view(160, 90, over(background, under)), draw_covering);
+            check_composite(composite_over(transparent, under), opaque);
+        }
+        INFO("background " << test::to_string(background) << " with light on it, over black");
+        const Image transparent = f.render(front_view(160, 90, background), draw_with_free_light);
+        const Image opaque =
+            f.render(front_view(160, 90, over(background, black)), draw_with_free_light);
+        check_composite(composite_over(transparent, black), opaque);
+    }
+}
