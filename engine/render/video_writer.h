@@ -7,9 +7,10 @@
 // removes its temporary. The same temporary name is reused, so a killed run's is overwritten
 // by the next run to the same file.
 //
-// The same frames give the same bytes on any machine: a fixed preset, CRF and thread count
-// (x264's output depends on its thread count but not on the CPU it runs on), swscale in its
-// bit-exact mode, and no creation time in the file.
+// The same frames give the same bytes: a fixed preset, CRF and thread count (x264's output
+// depends on its thread count, not on the machine's core count), swscale in its bit-exact mode
+// (its SIMD paths round differently from CPU to CPU otherwise), and no creation time in the
+// file.
 //
 // Colour: BT.709 matrix, limited ("TV") range, tagged so that players decode it as it was
 // encoded. yuv420p halves the chroma in both directions, so width and height must be even. The
