@@ -98,7 +98,7 @@ Result<std::unique_ptr<FrameWriter>> FrameWriter::create(const FrameWriterSettin
 FrameWriter::FrameWriter(const FrameWriterSettings& settings,
                          std::uint64_t stale_temporaries_removed,
                          std::unique_ptr<VideoWriter> video)
-    : settings_(settings), video_(std::move(video)) {
+    : settings_(settings), writes_video_(video != nullptr), video_(std::move(video)) {
     stats_.stale_temporaries_removed = stale_temporaries_removed;
     settings_.threads = settings_.threads < 1 ? 1 : settings_.threads;
     if (settings_.queue_capacity < 1) {
@@ -112,7 +112,7 @@ FrameWriter::FrameWriter(const FrameWriterSettings& settings,
             png_writers_.emplace_back([this] { run_png_writer(); });
         }
     }
-    if (video_) {
+    if (writes_video()) {
         video_path_ = video_->path().string();
         max_in_flight_ += settings_.queue_capacity + 1;
         video_thread_ = std::thread([this] { run_video_writer(); });
@@ -153,11 +153,11 @@ void FrameWriter::submit(std::uint64_t index, Image image) {
     }
     *frame = Frame{.index = index,
                    .image = std::move(image),
-                   .users = int(writes_png()) + int(video_ != nullptr)};
+                   .users = int(writes_png()) + int(writes_video())};
     if (writes_png()) {
         png_queue_.push_back(frame);
     }
-    if (video_) {
+    if (writes_video()) {
         video_queue_.push_back(std::move(frame));
     }
     lock.unlock();

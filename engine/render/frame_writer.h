@@ -143,6 +143,7 @@ private:
     FrameWriter(const FrameWriterSettings& settings, std::uint64_t stale_temporaries_removed,
                 std::unique_ptr<VideoWriter> video);
     bool writes_png() const { return !settings_.directory.empty(); }
+    bool writes_video() const { return writes_video_; }
     void run_png_writer();
     void run_video_writer();
     // With mutex_ held: drop_queues() drops the queued frames after a failure; release() is an
@@ -152,6 +153,9 @@ private:
     void recycle(Image image);
 
     FrameWriterSettings settings_;
+    // Set once at construction, so that submit() never reads video_, which the video thread
+    // resets when it is done with it.
+    bool writes_video_ = false;
     std::unique_ptr<VideoWriter> video_;  // used by the video thread alone
     std::string video_path_;
     // Frames (and buffers) that can be in flight at once: those kept for reuse.
