@@ -106,7 +106,7 @@ TEST_CASE("an odd frame size, or a frame of another size, is an error", "[video]
     CHECK(wrong.error() == "a frame of 32x32 for a video of 64x32");
 }
 
-TEST_CASE("a video is a temporary until finish renames it; destroyed before, it leaves nothing",
+TEST_CASE("a video is a temporary until finish renames it, and destroyed before leaves nothing",
           "[video]") {
     REQUIRE_H264_ENCODER();
     TempDir dir("video_temporary");
