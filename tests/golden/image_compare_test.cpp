@@ -76,7 +76,7 @@ TEST_CASE("a difference of 5/255 in every pixel is within tolerance and one of 6
     CHECK(r.max_error == 6);
 }
 
-TEST_CASE("an edge moved by one pixel passes; by two it fails", "[compare]") {
+TEST_CASE("an edge moved by one pixel passes, by two it fails", "[compare]") {
     // A vertical white bar 8 px wide on black, then the same bar 1 and 2 px to the right.
     auto bar = [](int left) {
         Image im = filled(100, 100, 0, 0, 0);

@@ -163,7 +163,7 @@ TEST_CASE("a pile of two sizes settles without overlapping or sinking", "[collis
     }
 }
 
-TEST_CASE("a radius spawned at run time gets walls of its own; snapshots carry the radii",
+TEST_CASE("a radius spawned at run time gets walls of its own, and snapshots carry the radii",
           "[collisions][radius][snapshot]") {
     // Small balls resting in the corners of the pile's box, one of a radius of its own.
     WorldDesc d = mixed_pile(0, 9);
