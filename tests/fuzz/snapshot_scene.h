@@ -1,6 +1,7 @@
 // The scene fuzz_snapshot loads its inputs into, and make_snapshot_corpus takes its seeds from:
 // small, with something in every part of a snapshot (explicit and emitted particles, springs,
-// forces, planes, colliders, a continuous emitter with bursts and a path, a death sub-emitter).
+// forces, planes, colliders, colliding particles, one of a radius of its own, a continuous
+// emitter with bursts and a path, a death sub-emitter).
 #pragma once
 
 #include <cstdlib>
@@ -28,6 +29,7 @@ charge = 0.5
 
 [[particles]]
 position = [1.0, 1.0, 0.0]
+radius = 0.08
 
 [[springs]]
 a = 0
