@@ -107,6 +107,7 @@ struct ForceKind<TornadoDesc> {
         f.lift = T(t.lift);
         f.inv_lift_radius2 = T(1.0 / (t.lift_radius * t.lift_radius));
         f.inflow = T(t.inflow);
+        f.spread = T(t.spread);
         add_field(f, fs);
     }
 };

@@ -31,6 +31,7 @@ struct Field {
     T lift = 0;      // m/s
     T inv_lift_radius2 = 0;
     T inflow = 0;  // m/s
+    T spread = 0;  // m/m: how much the core widens a metre up the axis (0: a straight column)
 };
 
 template <typename T>
@@ -75,12 +76,36 @@ struct Terms {
     bool fields = false;  // fields or attractors
 };
 
+/// Air velocity of a funnel (a tornado with spread): the field below with its core widened to
+/// core + spread h at the height h above the centre (none below it), the updraft as wide in
+/// proportion, the inflow weakened in proportion (it is the ground's), and an outflow that
+/// carries the air out with the updraft along the funnel's wall: u_r = u_up R spread / core(h),
+/// so that a tracer keeps its R / core(h) as it rises and the column opens upwards.
+template <typename T>
+Vec3<T> funnel_velocity(const Field<T>& f, T h, const Vec3<T>& r, T r2) {
+    const T core = f.core + f.spread * std::max(h, T(0));
+    const T core2 = core * core;
+    const T widen = core / f.core;
+    const T w = f.half_tightness == T(0) ? f.magnitude
+                                         : f.magnitude / std::pow(r2 + core2, f.half_tightness);
+    Vec3<T> u = w * cross(f.axis, r);
+    const T up = f.lift / (T(1) + r2 * f.inv_lift_radius2 / (widen * widen));
+    u += up * f.axis;
+    u += (up * f.spread / core) * r;
+    if (f.inflow != T(0))
+        u -= (f.inflow / (widen * std::sqrt(std::max(r2, core2)))) * r;
+    return u;
+}
+
 /// Air velocity of a field at x.
 template <typename T>
 Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
     const Vec3<T> d = x - f.center;
-    const Vec3<T> r = d - dot(d, f.axis) * f.axis;  // offset from the axis
+    const T h = dot(d, f.axis);        // the height above the centre
+    const Vec3<T> r = d - h * f.axis;  // offset from the axis
     const T r2 = dot(r, r);
+    if (f.spread != T(0))
+        return funnel_velocity(f, h, r, r2);
     // pow(s, 0) is exactly 1: a rigid swirl (tightness 0) skips the pow, with the same bits.
     const T w = f.half_tightness == T(0) ? f.magnitude
                                          : f.magnitude / std::pow(r2 + f.core2, f.half_tightness);

@@ -478,7 +478,8 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
                         const bool impact = dist >= T(0) && -approach(v) >= set_.rest_speed;
                         if (dist < near && w[i] > T(0) && !impact) {
                             const T bias = approach(Vec3<T>{}) + std::max(dist, T(0)) * inv_h;
-                            contacts.push_back({std::uint32_t(i), normal, bias, friction});
+                            contacts.push_back(
+                                {std::uint32_t(i), normal, bias, friction, T(0), {}});
                         }
                     });
                 if (near_one)

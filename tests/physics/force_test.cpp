@@ -116,6 +116,48 @@ TEST_CASE("a tornado adds lift along its axis and inflow towards it", "[forces]"
     CHECK(near(acceleration(w2, 0), Vec3d{0, 1.2 * t.lift, 0}, 1e-15));
 }
 
+TEST_CASE("a funnel widens its core with height, and its air keeps R / core(h) as it rises",
+          "[forces]") {
+    const FpTrapGuard traps;
+    TornadoDesc t;
+    t.vortex = {{0, 0, 0}, {0, 1, 0}, 1.0, 1.0, 0.5, 1.2};
+    t.lift = 3.0;
+    t.lift_radius = 2.0;
+    t.inflow = 0.5;
+    t.spread = 0.25;
+    // The law, at a height of 4 m: core c = 0.5 + 0.25 * 4 = 1.5, three times the base's.
+    const Vec3d x{1.5, 4.0, -2.0}, v{0.3, 0.0, 0.1};
+    WorldDesc d = single(x, v, 1.0, 0.0);
+    d.forces.push_back(t);
+    World<double> world = World<double>::create(d).value();
+    const Vec3d r{1.5, 0.0, -2.0};
+    const double radius = length(r), core = 1.5, widen = 3.0;
+    const double w = 1.0 / std::sqrt(radius * radius + core * core);
+    const double up =
+        t.lift / (1.0 + (radius / (widen * t.lift_radius)) * (radius / (widen * t.lift_radius)));
+    const Vec3d u = w * cross(Vec3d{0, 1, 0}, r) + up * Vec3d{0, 1, 0} +
+                    (up * t.spread / core) * r - (t.inflow / (widen * radius)) * r;
+    CHECK(near(acceleration(world, 0), 1.2 * (u - v), 1e-14));
+    // A tracer that follows the air closely (coupling 200/s; no swirl and no inflow: the
+    // updraft and its outflow alone) rises from R = 0.5 at the base to 8 m up with its
+    // R / core(h) kept, to 2%: the column opens as a funnel. Without the outflow R would stay
+    // 0.5.
+    t.inflow = 0.0;
+    t.vortex.magnitude = 0.0;
+    t.vortex.coupling = 200.0;
+    WorldDesc tracer = single({0.5, 0.0, 0.0}, {}, 1.0, 0.0);
+    tracer.settings.dt = 1e-3;
+    tracer.forces.push_back(t);
+    World<double> air = World<double>::create(tracer).value();
+    for (int k = 0; k < 20000 && air.particles().y[0] < 8.0; ++k)
+        run_ok(air, 1);
+    REQUIRE(air.particles().y[0] >= 8.0);
+    const Vec3d p = position_of(air, 0);
+    const double kept = std::hypot(p.x, p.z) / (0.5 + 0.25 * p.y);
+    INFO("R = " << std::hypot(p.x, p.z) << " m at h = " << p.y << " m");
+    CHECK(std::abs(kept - 1.0) < 0.02);
+}
+
 TEST_CASE("the damped spring follows the course notes' force law", "[forces]") {
     const FpTrapGuard traps;
     WorldDesc d;

@@ -1,5 +1,6 @@
 gust_add_test_executable(gust_scene_tests scene
   closest_match_test.cpp
+  demo_look_test.cpp
   bad_scene_test.cpp
   good_scene_test.cpp
   round_trip_test.cpp

@@ -75,12 +75,16 @@ struct VortexDesc {
 
 /// A vortex whose air also rises along the axis, fastest at the centre:
 ///   u(x) = w(R) (axis x r) + lift / (1 + (R / lift_radius)^2) axis - inflow r / max(R, core)
-/// and f = m coupling (u(x) - v) as for the vortex.
+/// and f = m coupling (u(x) - v) as for the vortex. With spread, a funnel: at the height h
+/// above the centre the core is c(h) = core_radius + spread max(h, 0), the updraft's radius
+/// and the swirl's core widen with it, the inflow weakens as core_radius / c(h), and the air
+/// also flows out along the funnel, u_r = u_up R spread / c(h) (docs/physics.md, "Tornado").
 struct TornadoDesc {
     VortexDesc vortex;
     double lift = 2.0;         // m/s, axial air speed on the axis
     double lift_radius = 1.0;  // m, radius at which the axial speed has halved
     double inflow = 0.0;       // m/s, radial air speed towards the axis
+    double spread = 0.0;       // m/m, >= 0: the core's widening a metre up (0: a column)
 };
 
 /// A softened point attractor: f = m strength (c - x) / (|c - x|^2 + softening^2)^(3/2).
@@ -144,7 +148,8 @@ struct ForceSchema<TornadoDesc> {
         nested_fields(&TornadoDesc::vortex, ForceSchema<VortexDesc>::fields),
         std::tuple{field("lift", &TornadoDesc::lift),
                    field("lift_radius", &TornadoDesc::lift_radius, FieldRule::Positive),
-                   field("inflow", &TornadoDesc::inflow)});
+                   field("inflow", &TornadoDesc::inflow),
+                   field("spread", &TornadoDesc::spread, FieldRule::NonNegative)});
 };
 
 template <>
