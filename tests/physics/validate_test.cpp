@@ -656,7 +656,7 @@ TEST_CASE("every rule of every force schema, broken alone, is reported at its fi
             ++broken;
         });
     });
-    CHECK(broken == 21);  // every field of the six kinds: 1 + 1 + 1 + 6 + 9 + 3
+    CHECK(broken == 22);  // every field of the six kinds: 1 + 1 + 1 + 6 + 10 + 3
 }
 
 TEST_CASE("a tornado's fields reach its vortex under the vortex's keys", "[validate][forces]") {
@@ -669,11 +669,12 @@ TEST_CASE("a tornado's fields reach its vortex under the vortex's keys", "[valid
     });
     CHECK(keys == std::vector<std::string>{"center", "axis", "magnitude", "tightness",
                                            "core_radius", "coupling", "lift", "lift_radius",
-                                           "inflow"});
+                                           "inflow", "spread"});
     CHECK(t.vortex.magnitude == 3.0);
     CHECK(t.vortex.coupling == 6.0);
     CHECK(t.lift == 7.0);
     CHECK(t.inflow == 9.0);
+    CHECK(t.spread == 10.0);
 }
 
 TEST_CASE("the documented infinities pass: an endless emitter, an endless lifetime", "[validate]") {
