@@ -319,12 +319,23 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         if (steps == 0)
             view.remember(world);
         stage.simulate += ms_since(t0);
-        if (frame < first)
+        if (frame < first) {
+            // A trail is the positions of the frames before: a split render rebuilds them as
+            // the whole run saw them, drawing nothing.
+            if (view.has_trails()) {
+                view.build(world, loop.alpha(), draw);
+                view.record_trails(world, draw, loop.simulated_seconds(), o.fps);
+            }
             continue;
+        }
 
         // Draw.
         t0 = std::chrono::steady_clock::now();
         view.build(world, loop.alpha(), draw);
+        if (view.has_trails()) {
+            view.record_trails(world, draw, loop.simulated_seconds(), o.fps);
+            view.build_trails(draw);
+        }
         if (game)
             add_fireworks_sprites(*game, world, draw);
         render::FrameSettings fs;
@@ -362,6 +373,12 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
                 }
             }
             renderer.draw_lines({.endpoints = spring_ends, .colours = {&spring_colour, 1}});
+        }
+        if (!draw.trail_counts.empty()) {
+            renderer.draw_strips({.positions = draw.trail_positions,
+                                  .colours = draw.trail_colors,
+                                  .counts = draw.trail_counts,
+                                  .blend = blend});
         }
         if (!draw.sizes.empty()) {
             renderer.draw_particles({.positions = draw.positions,

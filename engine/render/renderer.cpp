@@ -142,6 +142,9 @@ struct Renderer::Impl {
     std::vector<ParticleVertex> sorted;
     std::vector<std::pair<float, std::uint32_t>> sort_keys;
     std::vector<LineVertex> lines;
+    // Strips as segments (two vertices each), so that one GL_LINES draw takes every strip.
+    std::vector<LineVertex> additive_strips;
+    std::vector<LineVertex> blended_strips;
     std::string errors;
     RenderStats stats;
 
@@ -346,6 +349,8 @@ void Renderer::begin_frame(const FrameSettings& settings) {
     r.additive.clear();
     r.blended.clear();
     r.lines.clear();
+    r.additive_strips.clear();
+    r.blended_strips.clear();
     r.errors.clear();
     r.stats = {};
     const Camera& c = settings.camera;
@@ -402,6 +407,36 @@ void Renderer::draw_lines(const LineBatch& batch) {
         const Rgba8 colour = per_item(batch.colours, i);
         r.lines.push_back({e[6 * i], e[6 * i + 1], e[6 * i + 2], colour});
         r.lines.push_back({e[6 * i + 3], e[6 * i + 4], e[6 * i + 5], colour});
+    }
+}
+
+void Renderer::draw_strips(const StripBatch& batch) {
+    Impl& r = *impl_;
+    if (batch.positions.size() % 3 != 0) {
+        r.add_error("draw_strips: " + std::to_string(batch.positions.size()) +
+                    " position floats, not a multiple of 3");
+        return;
+    }
+    const std::size_t n = batch.positions.size() / 3;
+    std::uint64_t total = 0;
+    for (const std::uint32_t c : batch.counts)
+        total += c;
+    if (total != n || batch.colours.size() != n) {
+        r.add_error("draw_strips: " + std::to_string(n) + " vertices, " +
+                    std::to_string(batch.colours.size()) + " colours and strips of " +
+                    std::to_string(total) + " vertices in all (give one colour a vertex)");
+        return;
+    }
+    std::vector<LineVertex>& out =
+        batch.blend == BlendMode::Additive ? r.additive_strips : r.blended_strips;
+    const float* p = batch.positions.data();
+    std::size_t first = 0;
+    for (const std::uint32_t count : batch.counts) {
+        for (std::size_t v = first + 1; v < first + count; ++v) {
+            out.push_back({p[3 * v - 3], p[3 * v - 2], p[3 * v - 1], batch.colours[v - 1]});
+            out.push_back({p[3 * v], p[3 * v + 1], p[3 * v + 2], batch.colours[v]});
+        }
+        first += count;
     }
 }
 
@@ -499,13 +534,41 @@ Status Renderer::end_frame() {
     gl.BlendEquation(GL_FUNC_ADD);
     if (!r.lines.empty()) {
         gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-        reserve(gl, r.line_vbo.id(), r.line_capacity, r.lines.size() * sizeof(LineVertex));
+        // Room for the strips too (below), so that one buffer holds the frame's line vertices.
+        const std::size_t all = r.lines.size() + r.additive_strips.size() + r.blended_strips.size();
+        reserve(gl, r.line_vbo.id(), r.line_capacity, all * sizeof(LineVertex));
         upload(gl, 0, r.lines);
         gl.UseProgram(r.line_program.id());
         gl.UniformMatrix4fv(r.line_uniforms.view_projection, 1, GL_FALSE, view_projection.m.data());
         gl.BindVertexArray(r.line_vao.id());
         gl.DrawArrays(GL_LINES, 0, GLsizei(r.lines.size()));
         r.stats.segments = r.lines.size() / 2;
+    }
+
+    // Strips: light or haze over the opaque scene, writing no depth, so that a trail does not
+    // hide the particles behind it.
+    if (!r.additive_strips.empty() || !r.blended_strips.empty()) {
+        const std::size_t total = r.additive_strips.size() + r.blended_strips.size();
+        reserve(gl, r.line_vbo.id(), r.line_capacity,
+                (r.lines.size() + total) * sizeof(LineVertex));
+        upload(gl, r.lines.size(), r.additive_strips);
+        upload(gl, r.lines.size() + r.additive_strips.size(), r.blended_strips);
+        gl.UseProgram(r.line_program.id());
+        gl.UniformMatrix4fv(r.line_uniforms.view_projection, 1, GL_FALSE, view_projection.m.data());
+        gl.BindVertexArray(r.line_vao.id());
+        gl.DepthMask(GL_FALSE);
+        if (!r.additive_strips.empty()) {
+            gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE);
+            gl.DrawArrays(GL_LINES, GLint(r.lines.size()), GLsizei(r.additive_strips.size()));
+        }
+        if (!r.blended_strips.empty()) {
+            gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE,
+                                 GL_ONE_MINUS_SRC_ALPHA);
+            gl.DrawArrays(GL_LINES, GLint(r.lines.size() + r.additive_strips.size()),
+                          GLsizei(r.blended_strips.size()));
+        }
+        gl.DepthMask(GL_TRUE);
+        r.stats.strip_segments = total / 2;
     }
 
     // Particles: depth-tested against the opaque scene, writing no depth.

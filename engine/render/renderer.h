@@ -12,8 +12,9 @@
 //
 // draw_* copy what they are given (the spans need to live only for the call); end_frame draws it
 // all in a fixed order, whatever the order of the calls: planes and lines first (opaque, writing
-// depth), then additive particles in submission order, then alpha-blended particles of every
-// batch together, sorted back to front. Particles test depth but do not write it.
+// depth), then strips (additive ones, then "over" ones, each in submission order), then additive
+// particles in submission order, then alpha-blended particles of every batch together, sorted
+// back to front. Strips and particles test depth but do not write it.
 //
 // A clear colour with alpha below 1 gives frames with straight alpha: coverage where something
 // was drawn, 0 where nothing was (premultiplied inside, turned straight on reading; end_frame).
@@ -95,12 +96,27 @@ struct LineBatch {
     std::span<const Rgba8> colours;
 };
 
+/// Line strips with a colour per vertex, linear between vertices (trails behind particles):
+/// strip k is the next counts[k] vertices. One pixel wide; blended like particles (additive or
+/// "over", in submission order), depth-tested, writing no depth.
+struct StripBatch {
+    /// x, y, z per vertex, interleaved (unit: m); size() / 3 vertices.
+    std::span<const float> positions;
+    /// One colour per vertex, straight alpha.
+    std::span<const Rgba8> colours;
+    /// Vertices of each strip, in order; their sum is the vertex count. A strip of fewer than
+    /// two vertices draws nothing.
+    std::span<const std::uint32_t> counts;
+    BlendMode blend = BlendMode::Additive;
+};
+
 /// Counts of what the last end_frame drew.
 struct RenderStats {
     std::uint64_t additive_particles = 0;
     std::uint64_t alpha_particles = 0;
     std::uint64_t planes = 0;
     std::uint64_t segments = 0;
+    std::uint64_t strip_segments = 0;
 };
 
 class Renderer {
@@ -119,6 +135,7 @@ public:
     void draw_plane(const Plane& plane);
     void draw_lines(const LineBatch& lines);
     void draw_particles(const ParticleBatch& particles);
+    void draw_strips(const StripBatch& strips);
 
     /// Draws the frame into the renderer's framebuffer. Fails on spans of mismatched lengths
     /// given to draw_* (those batches are skipped), or on a GL error.

@@ -65,9 +65,9 @@ constexpr std::array kEmitterKeys = {
 constexpr std::array kBurstKeys = {"time"sv, "count"sv};
 constexpr std::array kCameraKeys = {"position"sv, "target"sv, "up"sv, "fov"sv,
                                     "orbit"sv,    "near"sv,   "far"sv};
-constexpr std::array kRenderKeys = {"background"sv, "blend"sv,        "particle_size"sv,
-                                    "color_by"sv,   "gradient"sv,     "plane_color"sv,
-                                    "plane_size"sv, "grid_spacing"sv, "spring_color"sv};
+constexpr std::array kRenderKeys = {
+    "background"sv,  "blend"sv,      "particle_size"sv, "color_by"sv,     "gradient"sv,
+    "plane_color"sv, "plane_size"sv, "grid_spacing"sv,  "spring_color"sv, "trail"sv};
 
 // Force and collider types, in the order of their variant: each kind's schema names its type
 // and its keys (gust/world_desc.h, gust/colliders.h), so a new kind needs nothing here.
@@ -657,6 +657,7 @@ private:
         r.number("plane_size", look.plane_size, kNonNegative);
         r.number("grid_spacing", look.grid_spacing, kNonNegative);
         r.color("spring_color", look.spring_color);
+        r.number("trail", look.trail, Bound{0.0, kMaxTrailSeconds, false, false});
     }
 
     // --- Checks across tables ---------------------------------------------------------------

@@ -248,6 +248,8 @@ std::string format_scene(const SceneDesc& scene) {
     w.key("plane_size", number(r.plane_size));
     w.key("grid_spacing", number(r.grid_spacing));
     w.key("spring_color", color(r.spring_color));
+    if (r.trail > 0.0)  // absent means none: scenes without a trail write what they always did
+        w.key("trail", number(r.trail));
     return w.take();
 }
 

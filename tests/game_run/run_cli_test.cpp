@@ -221,6 +221,56 @@ TEST_CASE("a render split with --first-frame has the pixels of the whole run", "
     }
 }
 
+TEST_CASE("a render with a trail split with --first-frame has the pixels of the whole run",
+          "[run][trail]") {
+    // The trail of frame K is the path of frames before K, which a split render steps without
+    // drawing: it must rebuild it. Frames 0-11 whole, then as chunks 0-4, 5-8, 9-11, at 20
+    // frames/s, so that the 0.25 s trail spans 5 frames and every chunk starts with one.
+    const std::string scene = GUST_SOURCE_DIR "/assets/looks/sparks.toml";
+    const fs::path dir = fresh_dir("split_trail");
+    const auto render = [&](const std::string& out, const char* first, const char* frames,
+                            const std::string& file) {
+        std::vector<std::string> argv = {kGust, "run",   file, "--size",  "96x64",    "--fps",
+                                         "20",  "--out", out,  "--quiet", "--frames", frames};
+        if (first != nullptr)
+            argv.insert(argv.end(), {"--first-frame", first});
+        const auto r = run_process(argv);
+        INFO(r.output);
+        REQUIRE(r.exit_code == 0);
+    };
+    render((dir / "whole").string(), nullptr, "12", scene);
+    render((dir / "chunks").string(), "0", "5", scene);
+    render((dir / "chunks").string(), "5", "4", scene);
+    render((dir / "chunks").string(), "9", "3", scene);
+    // The same scene without its trail, to show that the frames compared do draw one.
+    std::string text;
+    {
+        std::ifstream in(scene);
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::size_t at = text.find("trail = 0.25");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 12, "trail = 0.0");
+    const fs::path plain = dir / "plain.toml";
+    std::ofstream(plain) << text;
+    render((dir / "plain").string(), nullptr, "12", plain.string());
+    int with_trail = 0;
+    for (int frame = 0; frame < 12; ++frame) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06d.png", frame);
+        INFO(name);
+        const auto whole = gust::render::read_png(dir / "whole" / name);
+        const auto chunk = gust::render::read_png(dir / "chunks" / name);
+        const auto without = gust::render::read_png(dir / "plain" / name);
+        REQUIRE(whole);
+        REQUIRE(chunk);
+        REQUIRE(without);
+        CHECK(whole.value() == chunk.value());
+        with_trail += whole.value() != without.value();
+    }
+    CHECK(with_trail >= 10);  // frame 0 has no particle, frame 1 no path yet
+}
+
 TEST_CASE("gust run --first-frame past the end, or with --realtime, exits 2 and writes nothing",
           "[run]") {
     const fs::path dir = fresh_dir("first_frame_bad");

@@ -122,3 +122,11 @@ TEST_CASE("every demo's frame at 2 s matches its golden frame", "[golden]") {
         }
     }
 }
+
+TEST_CASE("every look scene's frame at 2 s matches its golden frame", "[golden]") {
+    for (const auto& [scene, path] : kGoldenLooks) {
+        DYNAMIC_SECTION(scene) {
+            check_golden(scene);
+        }
+    }
+}

@@ -38,6 +38,12 @@ inline const std::vector<std::string> kGoldenScenes = [] {
         names.emplace_back(name);
     return names;
 }();
+/// Scene files with golden frames that are no demo: assets/looks/, the looks the demos do not
+/// use ([render] trail, texture), rendered from the file as `gust run FILE` with the same
+/// settings as the demos.
+inline const std::map<std::string, std::string> kGoldenLooks = {
+    {"sparks", GUST_SOURCE_DIR "/assets/looks/sparks.toml"},
+};
 inline const fs::path kGoldenDir = GUST_GOLDEN_DIR;
 inline const std::string kDigestFile = GUST_GOLDEN_DIR "/approved_digests.toml";
 
@@ -63,20 +69,24 @@ inline const RendererInfo& renderer_info() {
     return info;
 }
 
-/// Renders frames 0 .. frames-1 of the demo with the golden settings into a fresh directory of
-/// the build tree and returns it; the test stops if `gust run` fails.
+/// Renders frames 0 .. frames-1 of the demo (or kGoldenLooks scene) with the golden settings into a
+/// fresh directory of the build tree and returns it; the test stops if `gust run` fails.
 inline fs::path render_demo(const std::string& scene, int frames, const std::string& tag) {
     const fs::path dir = fs::path(GUST_GOLDEN_OUT_DIR) / "renders" / (scene + "_" + tag);
     fs::remove_all(dir);
     const std::string size = std::to_string(kGoldenSize) + "x" + std::to_string(kGoldenSize);
-    const std::vector<std::string> argv = {kGust,       "run",
-                                           "--demo",    scene,
-                                           "--size",    size,
-                                           "--fps",     std::to_string(kGoldenFps),
-                                           "--frames",  std::to_string(frames),
-                                           "--backend", "egl",
-                                           "--out",     dir.string(),
-                                           "--quiet"};
+    std::vector<std::string> argv = {kGust,       "run",
+                                     "--demo",    scene,
+                                     "--size",    size,
+                                     "--fps",     std::to_string(kGoldenFps),
+                                     "--frames",  std::to_string(frames),
+                                     "--backend", "egl",
+                                     "--out",     dir.string(),
+                                     "--quiet"};
+    if (const auto look = kGoldenLooks.find(scene); look != kGoldenLooks.end()) {
+        argv.erase(argv.begin() + 2, argv.begin() + 4);
+        argv.insert(argv.begin() + 2, look->second);
+    }
     const ProcessResult r = run_process(argv);
     INFO(r.output);
     REQUIRE(r.exit_code == 0);

@@ -381,6 +381,64 @@ TEST_CASE("line segments are drawn one pixel wide in their colour", "[renderer]"
     CHECK(f.renderer->stats().segments == 1);
 }
 
+TEST_CASE("a line strip blends its vertices' colours along it, one pixel wide",
+          "[renderer][strip]") {
+    RenderFixture f;
+    // Two strips: three vertices from x = -1 (transparent) to x = 1 (opaque red), additive;
+    // then one of a single vertex, which draws nothing.
+    const float positions[] = {-1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f,
+                               1.0f,  0.0f, 0.0f, 0.0f, 1.0f, 0.0f};
+    const Rgba8 colours[] = {rgba8(255, 0, 0, 0), rgba8(255, 0, 0, 128), rgba8(255, 0, 0, 255),
+                             rgba8(0, 255, 0, 255)};
+    const std::uint32_t counts[] = {3, 1};
+    const Image image = f.render(front_view(100, 100), [&](Renderer& r) {
+        r.draw_strips({.positions = positions, .colours = colours, .counts = counts});
+    });
+    CHECK(f.renderer->stats().strip_segments == 2);
+    // 2 m at 5 m: 48.3 px long, on rows 49 or 50, red only.
+    const double covered = double(covered_count(image, kBlack));
+    CHECK(covered == Approx(48.3).margin(4.0));
+    int brightest_left = 0, darkest_right = 255, left_x = 100, right_x = 0;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const Rgba8 c = image.pixel(x, y);
+            if (c == kBlack)
+                continue;
+            REQUIRE((y == 49 || y == 50));
+            REQUIRE(green(c) == 0);
+            REQUIRE(blue(c) == 0);
+            left_x = std::min(left_x, x);
+            right_x = std::max(right_x, x);
+        }
+    }
+    // The fade: dim at the transparent end, full red at the opaque one, half way at the middle.
+    for (int y = 49; y <= 50; ++y) {
+        for (int x = left_x; x < left_x + 5; ++x)
+            brightest_left = std::max<int>(brightest_left, red(image.pixel(x, y)));
+        for (int x = right_x - 2; x <= right_x; ++x)
+            darkest_right = std::min<int>(
+                darkest_right, std::max(red(image.pixel(x, 49)), red(image.pixel(x, 50))));
+    }
+    CHECK(brightest_left < 40);
+    CHECK(darkest_right > 230);
+    const int middle = std::max(red(image.pixel(50, 49)), red(image.pixel(50, 50)));
+    CHECK(middle == Approx(128).margin(16));
+}
+
+TEST_CASE("strips of mismatched lengths are reported and skipped", "[renderer][strip]") {
+    RenderFixture f;
+    const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const Rgba8 colours[] = {rgba8(255, 0, 0), rgba8(0, 255, 0), rgba8(0, 0, 255)};
+    const std::uint32_t counts[] = {2, 2};
+    f.renderer->begin_frame(front_view(50, 50));
+    f.renderer->draw_strips({.positions = positions, .colours = colours, .counts = counts});
+    const Status status = f.renderer->end_frame();
+    REQUIRE_FALSE(status);
+    CHECK_THAT(status.error(), Catch::Contains("draw_strips: 3 vertices, 3 colours and strips of "
+                                               "4 vertices in all"));
+    CHECK(f.renderer->stats().strip_segments == 0);
+}
+
 TEST_CASE("spans of mismatched lengths are reported and their batch skipped", "[renderer]") {
     RenderFixture f;
     const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};

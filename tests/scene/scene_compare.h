@@ -197,6 +197,7 @@ inline void check_same(const SceneDesc& a, const SceneDesc& b) {
     CHECK(r.plane_size == s.plane_size);
     CHECK(r.grid_spacing == s.grid_spacing);
     CHECK(r.spring_color == s.spring_color);
+    CHECK(r.trail == s.trail);
 }
 
 }  // namespace gust::scene::testing

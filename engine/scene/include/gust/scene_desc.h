@@ -70,7 +70,14 @@ struct RenderDesc {
     double plane_size = 10.0;   // m, >= 0: half-width of the square drawn for each plane; 0 hides
     double grid_spacing = 1.0;  // m, >= 0: grid lines on the planes; 0: no grid
     Rgba spring_color{0.85, 0.85, 0.85, 1.0};
+    /// s, in [0, kMaxTrailSeconds]: how far back each particle's path is drawn behind it, a
+    /// line fading to transparent at this age; 0: no trail.
+    double trail = 0.0;
 };
+
+/// The longest [render] trail (s). The view keeps at most 64 samples a particle, so a longer
+/// trail would only be coarser, not longer, at any usual frame rate.
+inline constexpr double kMaxTrailSeconds = 10.0;
 
 /// Where one table of the file and each of its keys are.
 struct TableSource {
