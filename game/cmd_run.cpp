@@ -209,6 +209,22 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         error(renderer_result.error());
         return kExitFailure;
     }
+    // The sprite texture. The loader checked that the file is a PNG; a damaged one is reported
+    // where the scene names it, as the loader would (exit 2), before any output is made.
+    std::uint32_t texture = 0;
+    if (!sc.look.texture.empty()) {
+        const auto image = render::read_png(sc.look.texture);
+        const auto made = image ? renderer_result.value().create_texture(image.value())
+                                : render::Result<std::uint32_t>::failure(image.error());
+        if (!made) {
+            const scene::Diagnostic d{
+                scene::Severity::Error, sc.source.path, sc.source.render.value("texture"),
+                "cannot read texture '" + sc.look.texture + "': " + made.error()};
+            std::fprintf(stderr, "%s\n", d.to_string().c_str());
+            return kExitBadInput;
+        }
+        texture = made.value();
+    }
 
     // The video before the frame directory: a video that cannot be created leaves no directory.
     std::unique_ptr<render::VideoWriter> video;
@@ -384,7 +400,11 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
             renderer.draw_particles({.positions = draw.positions,
                                      .colours = draw.colors,
                                      .sizes = draw.sizes,
-                                     .blend = blend});
+                                     .blend = blend,
+                                     .texture = texture,
+                                     .flipbook_columns = int(sc.look.flipbook_columns),
+                                     .flipbook_rows = int(sc.look.flipbook_rows),
+                                     .frames = draw.frames});
         }
         if (render::Status s = renderer.end_frame(); !s) {
             error(s.error());

@@ -57,6 +57,9 @@ void ParticleView<T>::build(const World<T>& world, double alpha, ParticleDraw& o
     out.positions.resize(3 * n);
     out.colors.resize(n);
     out.sizes.resize(n);
+    const bool textured = !look_.texture.empty();
+    const std::uint32_t frame_count = look_.flipbook_columns * look_.flipbook_rows;
+    out.frames.resize(textured ? n : 0);
     // Where each particle is now; then the remembered ones that are still alive are moved back
     // towards where they were, at their current slots.
     for (std::size_t i = 0; i < n; ++i) {
@@ -97,6 +100,11 @@ void ParticleView<T>::build(const World<T>& world, double alpha, ParticleDraw& o
         }
         out.colors[i] = to_rgba8(colour);
         out.sizes[i] = float(size);
+        if (textured) {
+            // floor(life * frames), life in [0, 1]; the end of life shows the last frame.
+            const auto frame = std::uint32_t(life * double(frame_count));
+            out.frames[i] = std::min(frame, frame_count - 1);
+        }
     }
 }
 

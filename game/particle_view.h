@@ -20,6 +20,8 @@ struct ParticleDraw {
     std::vector<float> positions;
     std::vector<render::Rgba8> colors;
     std::vector<float> sizes;
+    /// The flipbook frame of each particle, when the look has a texture (else empty).
+    std::vector<std::uint32_t> frames;
     /// The trails (ParticleView::build_trails), as render::StripBatch takes them: vertices xyz
     /// interleaved, oldest first, a colour each, and the vertex count of each strip.
     std::vector<float> trail_positions;

@@ -5,6 +5,7 @@ layout(location = 0) in vec3 a_position;  // world (m)
 layout(location = 1) in float a_size;     // world diameter (m)
 layout(location = 2) in uint a_colour;    // 0xRRGGBBAA
 layout(location = 3) in float a_softness; // rim fade, fraction of the radius
+layout(location = 4) in uint a_frame;     // flipbook frame (textured sprites)
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
@@ -15,6 +16,7 @@ uniform float u_near;            // m
 
 out vec4 v_colour;
 out float v_softness;
+flat out uint v_frame;
 
 vec4 unpack_rgba8(uint c) {
     return vec4(float((c >> 24u) & 255u), float((c >> 16u) & 255u), float((c >> 8u) & 255u),
@@ -39,4 +41,5 @@ void main() {
     v_colour.a *= clamp(diameter_px * diameter_px, 0.0, 1.0);
     gl_PointSize = clamp(diameter_px, 1.0, u_max_point_size);
     v_softness = a_softness;
+    v_frame = a_frame;
 }

@@ -25,6 +25,7 @@ namespace gust::render {
     X(PFNGLBINDBUFFERPROC, BindBuffer)                           \
     X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                 \
     X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)               \
+    X(PFNGLBINDTEXTUREPROC, BindTexture)                         \
     X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                 \
     X(PFNGLBLENDEQUATIONPROC, BlendEquation)                     \
     X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)             \
@@ -44,6 +45,7 @@ namespace gust::render {
     X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                     \
     X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)         \
     X(PFNGLDELETESHADERPROC, DeleteShader)                       \
+    X(PFNGLDELETETEXTURESPROC, DeleteTextures)                   \
     X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)           \
     X(PFNGLDEPTHFUNCPROC, DepthFunc)                             \
     X(PFNGLDEPTHMASKPROC, DepthMask)                             \
@@ -57,6 +59,7 @@ namespace gust::render {
     X(PFNGLGENBUFFERSPROC, GenBuffers)                           \
     X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                 \
     X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)               \
+    X(PFNGLGENTEXTURESPROC, GenTextures)                         \
     X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                 \
     X(PFNGLGETERRORPROC, GetError)                               \
     X(PFNGLGETFLOATVPROC, GetFloatv)                             \
@@ -73,7 +76,12 @@ namespace gust::render {
     X(PFNGLREADPIXELSPROC, ReadPixels)                           \
     X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)         \
     X(PFNGLSHADERSOURCEPROC, ShaderSource)                       \
+    X(PFNGLTEXIMAGE2DPROC, TexImage2D)                           \
+    X(PFNGLTEXPARAMETERIPROC, TexParameteri)                     \
     X(PFNGLUNIFORM1FPROC, Uniform1f)                             \
+    X(PFNGLUNIFORM1IPROC, Uniform1i)                             \
+    X(PFNGLUNIFORM2FPROC, Uniform2f)                             \
+    X(PFNGLUNIFORM2IPROC, Uniform2i)                             \
     X(PFNGLUNIFORM3FPROC, Uniform3f)                             \
     X(PFNGLUNIFORM4FPROC, Uniform4f)                             \
     X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)               \

@@ -57,6 +57,11 @@ GlObject make_vertex_array(const GlApi& gl) {
                       [](const GlApi& g, GLuint id) { g.DeleteVertexArrays(1, &id); });
 }
 
+GlObject make_texture(const GlApi& gl) {
+    return make_named(gl, gl.GenTextures,
+                      [](const GlApi& g, GLuint id) { g.DeleteTextures(1, &id); });
+}
+
 GlObject make_framebuffer(const GlApi& gl) {
     return make_named(gl, gl.GenFramebuffers,
                       [](const GlApi& g, GLuint id) { g.DeleteFramebuffers(1, &id); });

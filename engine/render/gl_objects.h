@@ -54,6 +54,7 @@ GlObject make_buffer(const GlApi& gl);
 GlObject make_vertex_array(const GlApi& gl);
 GlObject make_framebuffer(const GlApi& gl);
 GlObject make_renderbuffer(const GlApi& gl);
+GlObject make_texture(const GlApi& gl);
 
 /// A GLSL source and the file it came from (for messages).
 struct ShaderSource {

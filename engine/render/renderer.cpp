@@ -15,14 +15,24 @@ namespace gust::render {
 
 namespace {
 
-/// One particle as the vertex shader reads it (24 bytes).
+/// One particle as the vertex shader reads it (32 bytes).
 struct ParticleVertex {
     float x, y, z;
     float size;  // m
     std::uint32_t colour;
     float softness;
+    std::uint32_t frame;  // flipbook frame, < columns * rows of its look
+    std::uint32_t look;   // index into Impl::looks; read on the CPU only
 };
-static_assert(sizeof(ParticleVertex) == 24);
+static_assert(sizeof(ParticleVertex) == 32);
+
+/// How a sprite is drawn beyond its vertex: the texture and its flipbook.
+struct SpriteLook {
+    std::uint32_t texture = 0;  // 0: the soft round sprite
+    int columns = 1;
+    int rows = 1;
+    bool operator==(const SpriteLook&) const = default;
+};
 
 /// One line endpoint (16 bytes).
 struct LineVertex {
@@ -109,7 +119,8 @@ struct Renderer::Impl {
     GlObject plane_program;
     GlObject line_program;
     struct {
-        GLint view, projection, pixels_per_metre, max_point_size, near_m;
+        GLint view, projection, pixels_per_metre, max_point_size, near_m, textured, texture,
+            flipbook, texture_size;
     } particle_uniforms{};
     struct {
         GLint view_projection, point, axis_u, axis_v, half_size, normal, light_direction, camera,
@@ -142,6 +153,14 @@ struct Renderer::Impl {
     std::vector<ParticleVertex> sorted;
     std::vector<std::pair<float, std::uint32_t>> sort_keys;
     std::vector<LineVertex> lines;
+    // This frame's sprite looks; looks[0] is the untextured one.
+    std::vector<SpriteLook> looks;
+    struct Texture {
+        GlObject object;
+        int width = 0, height = 0;  // px
+    };
+    std::vector<Texture> textures;  // texture number k is textures[k - 1]
+    int max_texture_size = 0;
     // Strips as segments (two vertices each), so that one GL_LINES draw takes every strip.
     std::vector<LineVertex> additive_strips;
     std::vector<LineVertex> blended_strips;
@@ -158,6 +177,9 @@ struct Renderer::Impl {
     Status init();
     Status ensure_framebuffer(int width, int height);
     void sort_blended(const Vec3f& eye, const Vec3f& forward);
+    /// Draws vertices [first, first + count) of the particle buffer, one draw call per run of
+    /// equal look.
+    void draw_sprites(const std::vector<ParticleVertex>& vertices, std::size_t first);
     void draw_planes(const Mat4& view_projection, const Vec3f& light);
 };
 
@@ -183,10 +205,15 @@ Status Renderer::Impl::init() {
     auto loc = [&](const GlObject& program, const char* name) {
         return gl.GetUniformLocation(program.id(), name);
     };
-    particle_uniforms = {loc(particle_program, "u_view"), loc(particle_program, "u_projection"),
+    particle_uniforms = {loc(particle_program, "u_view"),
+                         loc(particle_program, "u_projection"),
                          loc(particle_program, "u_pixels_per_metre"),
                          loc(particle_program, "u_max_point_size"),
-                         loc(particle_program, "u_near")};
+                         loc(particle_program, "u_near"),
+                         loc(particle_program, "u_textured"),
+                         loc(particle_program, "u_texture"),
+                         loc(particle_program, "u_flipbook"),
+                         loc(particle_program, "u_texture_size")};
     plane_uniforms = {loc(plane_program, "u_view_projection"), loc(plane_program, "u_point"),
                       loc(plane_program, "u_axis_u"),          loc(plane_program, "u_axis_v"),
                       loc(plane_program, "u_half_size"),       loc(plane_program, "u_normal"),
@@ -214,6 +241,9 @@ Status Renderer::Impl::init() {
     gl.EnableVertexAttribArray(3);
     gl.VertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, kParticleStride,
                            reinterpret_cast<const void*>(offsetof(ParticleVertex, softness)));
+    gl.EnableVertexAttribArray(4);
+    gl.VertexAttribIPointer(4, 1, GL_UNSIGNED_INT, kParticleStride,
+                            reinterpret_cast<const void*>(offsetof(ParticleVertex, frame)));
 
     line_vao = make_vertex_array(gl);
     line_vbo = make_buffer(gl);
@@ -242,6 +272,7 @@ Status Renderer::Impl::init() {
     gl.GetFloatv(GL_POINT_SIZE_RANGE, point_range);
     max_point_size = std::max(point_range[1], 1.0f);
     gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer_size);
+    gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
 
     if (const GLenum e = gl.GetError(); e != GL_NO_ERROR) {
         return Status::failure("renderer setup: " + gl_error_name(e));
@@ -302,6 +333,31 @@ void Renderer::Impl::sort_blended(const Vec3f& eye, const Vec3f& forward) {
     }
 }
 
+void Renderer::Impl::draw_sprites(const std::vector<ParticleVertex>& vertices, std::size_t first) {
+    const auto& u = particle_uniforms;
+    std::size_t begin = 0;
+    while (begin < vertices.size()) {
+        const std::uint32_t look_index = vertices[begin].look;
+        std::size_t end = begin + 1;
+        while (end < vertices.size() && vertices[end].look == look_index)
+            ++end;
+        const SpriteLook& look = looks[look_index];
+        if (look.texture == 0) {
+            gl.Uniform1i(u.textured, 0);
+        } else {
+            const Texture& t = textures[look.texture - 1];
+            gl.Uniform1i(u.textured, 1);
+            gl.ActiveTexture(GL_TEXTURE0);
+            gl.BindTexture(GL_TEXTURE_2D, t.object.id());
+            gl.Uniform1i(u.texture, 0);
+            gl.Uniform2i(u.flipbook, look.columns, look.rows);
+            gl.Uniform2f(u.texture_size, float(t.width), float(t.height));
+        }
+        gl.DrawArrays(GL_POINTS, GLint(first + begin), GLsizei(end - begin));
+        begin = end;
+    }
+}
+
 void Renderer::Impl::draw_planes(const Mat4& view_projection, const Vec3f& light) {
     const auto& u = plane_uniforms;
     gl.UseProgram(plane_program.id());
@@ -337,6 +393,34 @@ Result<Renderer> Renderer::create(GlContext& context) {
     return Renderer(std::move(impl));
 }
 
+Result<std::uint32_t> Renderer::create_texture(const Image& image) {
+    Impl& r = *impl_;
+    const GlApi& gl = r.gl;
+    if (image.width < 1 || image.height < 1 || image.width > r.max_texture_size ||
+        image.height > r.max_texture_size || image.rgba.size() != image.byte_size()) {
+        return Result<std::uint32_t>::failure(
+            "create_texture: image " + std::to_string(image.width) + "x" +
+            std::to_string(image.height) + " outside 1.." + std::to_string(r.max_texture_size));
+    }
+    Impl::Texture t{make_texture(gl), image.width, image.height};
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, t.object.id());
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Row 0 (the image's top) at t = 0: the sprite shader reads it so (particle.frag).
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
+                  GL_UNSIGNED_BYTE, image.rgba.data());
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+    if (const GLenum e = gl.GetError(); e != GL_NO_ERROR) {
+        return Result<std::uint32_t>::failure("create_texture: " + gl_error_name(e));
+    }
+    r.textures.push_back(std::move(t));
+    return std::uint32_t(r.textures.size());
+}
+
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
@@ -351,6 +435,7 @@ void Renderer::begin_frame(const FrameSettings& settings) {
     r.lines.clear();
     r.additive_strips.clear();
     r.blended_strips.clear();
+    r.looks.assign(1, SpriteLook{});
     r.errors.clear();
     r.stats = {};
     const Camera& c = settings.camera;
@@ -461,12 +546,34 @@ void Renderer::draw_particles(const ParticleBatch& batch) {
                     std::to_string(n) + " particles (give 1 or one each)");
         return;
     }
+    if (!batch.frames.empty() && batch.frames.size() != 1 && batch.frames.size() != n) {
+        r.add_error("draw_particles: " + std::to_string(batch.frames.size()) + " frames for " +
+                    std::to_string(n) + " particles (give none, 1 or one each)");
+        return;
+    }
+    if (batch.texture > r.textures.size() || batch.flipbook_columns < 1 ||
+        batch.flipbook_rows < 1) {
+        r.add_error("draw_particles: texture " + std::to_string(batch.texture) + " of " +
+                    std::to_string(r.textures.size()) + " with a flipbook of " +
+                    std::to_string(batch.flipbook_columns) + "x" +
+                    std::to_string(batch.flipbook_rows) + " (needs a texture made and >= 1x1)");
+        return;
+    }
+    SpriteLook look;
+    if (batch.texture != 0)
+        look = {batch.texture, batch.flipbook_columns, batch.flipbook_rows};
+    const auto found = std::find(r.looks.begin(), r.looks.end(), look);
+    const auto look_index = std::uint32_t(found - r.looks.begin());
+    if (found == r.looks.end())
+        r.looks.push_back(look);
+    const std::uint32_t frame_count = std::uint32_t(look.columns) * std::uint32_t(look.rows);
     const float softness = std::clamp(batch.softness, 0.0f, 1.0f);
     std::vector<ParticleVertex>& out = batch.blend == BlendMode::Additive ? r.additive : r.blended;
     const float* p = batch.positions.data();
     for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t frame = batch.frames.empty() ? 0 : per_item(batch.frames, i);
         out.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2], per_item(batch.sizes, i),
-                       per_item(batch.colours, i), softness});
+                       per_item(batch.colours, i), softness, frame % frame_count, look_index});
     }
 }
 
@@ -589,15 +696,18 @@ Status Renderer::end_frame() {
         gl.Enable(GL_PROGRAM_POINT_SIZE);
         gl.DepthMask(GL_FALSE);
         gl.BindVertexArray(r.particle_vao.id());
+        // One draw call per run of particles of the same look: a single one for a frame of
+        // one look, as before textures.
         if (!r.additive.empty()) {
             gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE);
-            gl.DrawArrays(GL_POINTS, 0, GLsizei(r.additive.size()));
+            r.draw_sprites(r.additive, 0);
         }
         if (!r.sorted.empty()) {
             gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE,
                                  GL_ONE_MINUS_SRC_ALPHA);
-            gl.DrawArrays(GL_POINTS, GLint(r.additive.size()), GLsizei(r.sorted.size()));
+            r.draw_sprites(r.sorted, r.additive.size());
         }
+        gl.BindTexture(GL_TEXTURE_2D, 0);
         gl.DepthMask(GL_TRUE);
         r.stats.additive_particles = r.additive.size();
         r.stats.alpha_particles = r.sorted.size();

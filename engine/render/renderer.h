@@ -67,8 +67,18 @@ struct ParticleBatch {
     std::span<const float> sizes;
     BlendMode blend = BlendMode::Additive;
     /// Fraction of the radius over which a sprite fades to transparent at its rim, in [0, 1]:
-    /// 0 is a hard disc, 1 fades from the centre.
+    /// 0 is a hard disc, 1 fades from the centre. Not used by textured sprites.
     float softness = 0.6f;
+    /// A texture of Renderer::create_texture, or 0 for the soft round sprite. A textured sprite
+    /// is the texture (its square) times the particle's colour, channel by channel, alpha too.
+    std::uint32_t texture = 0;
+    /// The texture as a flipbook of columns x rows frames of equal size, numbered row by row
+    /// from the top left (>= 1 each; 1 x 1: the whole texture).
+    int flipbook_columns = 1;
+    int flipbook_rows = 1;
+    /// One frame number per particle, or one for all, or none (frame 0); taken modulo the
+    /// flipbook's frame count.
+    std::span<const std::uint32_t> frames{};
 };
 
 struct Plane {
@@ -124,6 +134,12 @@ public:
     /// Compiles the shaders and sets up buffers on `context`, which must be current. Fails with
     /// the shader's file name and the driver's log.
     static Result<Renderer> create(GlContext& context);
+
+    /// Keeps `image` (straight alpha, rows top first) as a sprite texture for ParticleBatch and
+    /// returns its number (>= 1), valid as long as the renderer. Sampled bilinearly, without
+    /// mipmaps (the same pixels on any driver that filters exactly), clamped at each flipbook
+    /// frame's edge. Fails on an empty image or one larger than the GL allows.
+    Result<std::uint32_t> create_texture(const Image& image);
 
     Renderer(Renderer&&) noexcept;
     Renderer& operator=(Renderer&&) noexcept;

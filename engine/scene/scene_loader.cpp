@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <numbers>
 #include <set>
 #include <span>
@@ -65,9 +66,10 @@ constexpr std::array kEmitterKeys = {
 constexpr std::array kBurstKeys = {"time"sv, "count"sv};
 constexpr std::array kCameraKeys = {"position"sv, "target"sv, "up"sv, "fov"sv,
                                     "orbit"sv,    "near"sv,   "far"sv};
-constexpr std::array kRenderKeys = {
-    "background"sv,  "blend"sv,      "particle_size"sv, "color_by"sv,     "gradient"sv,
-    "plane_color"sv, "plane_size"sv, "grid_spacing"sv,  "spring_color"sv, "trail"sv};
+constexpr std::array kRenderKeys = {"background"sv, "blend"sv,        "particle_size"sv,
+                                    "color_by"sv,   "gradient"sv,     "plane_color"sv,
+                                    "plane_size"sv, "grid_spacing"sv, "spring_color"sv,
+                                    "trail"sv,      "texture"sv,      "flipbook"sv};
 
 // Force and collider types, in the order of their variant: each kind's schema names its type
 // and its keys (gust/world_desc.h, gust/colliders.h), so a new kind needs nothing here.
@@ -658,6 +660,55 @@ private:
         r.number("grid_spacing", look.grid_spacing, kNonNegative);
         r.color("spring_color", look.spring_color);
         r.number("trail", look.trail, Bound{0.0, kMaxTrailSeconds, false, false});
+        if (r.string("texture", look.texture))
+            check_texture(r, look.texture);
+        std::array<double, 2> flipbook{1.0, 1.0};
+        const Bound side{1.0, double(kMaxFlipbookSide), false, false};
+        if (r.number_array("flipbook", flipbook, side)) {
+            const toml::array& elements = *r.get("flipbook")->as_array();
+            bool whole = true;
+            for (std::size_t i = 0; i < 2 && whole; ++i) {
+                if (flipbook[i] != std::floor(flipbook[i])) {
+                    sink_.error(location_of(elements.get(i)->source()),
+                                "'flipbook[" + std::to_string(i) +
+                                    "]' must be a whole number of frames, got " +
+                                    format_number(flipbook[i]));
+                    whole = false;
+                }
+            }
+            if (whole && !r.has("texture")) {
+                sink_.error(r.key_location("flipbook"),
+                            "'flipbook' needs a 'texture' to cut into frames");
+            } else if (whole) {
+                look.flipbook_columns = std::uint32_t(flipbook[0]);
+                look.flipbook_rows = std::uint32_t(flipbook[1]);
+            }
+        }
+    }
+
+    /// Resolves a relative texture path from the scene file's directory and checks that the
+    /// file opens and starts with the PNG signature; decoding it is the renderer's (gust run),
+    /// which reports a damaged PNG at the same place.
+    void check_texture(TableReader& r, std::string& path) {
+        const std::filesystem::path written(path);
+        if (written.is_relative())
+            path = (std::filesystem::path(scene_.source.path).parent_path() / written).string();
+        std::FILE* file = std::fopen(path.c_str(), "rb");
+        if (file == nullptr) {
+            sink_.error(r.value_location("texture"),
+                        "cannot open texture '" + path + "': " + std::strerror(errno));
+            return;
+        }
+        constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+        unsigned char head[8] = {};
+        const std::size_t got = std::fread(head, 1, sizeof head, file);
+        std::fclose(file);
+        if (got != sizeof head || std::memcmp(head, kSignature, sizeof head) != 0) {
+            sink_.error(r.value_location("texture"),
+                        "texture '" + path +
+                            "' is not a PNG file (it does not start with the "
+                            "PNG signature)");
+        }
     }
 
     // --- Checks across tables ---------------------------------------------------------------

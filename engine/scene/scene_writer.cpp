@@ -1,6 +1,7 @@
 #include "gust/scene_writer.h"
 
 #include <array>
+#include <filesystem>
 #include <initializer_list>
 #include <numbers>
 #include <string_view>
@@ -250,6 +251,13 @@ std::string format_scene(const SceneDesc& scene) {
     w.key("spring_color", color(r.spring_color));
     if (r.trail > 0.0)  // absent means none: scenes without a trail write what they always did
         w.key("trail", number(r.trail));
+    if (!r.texture.empty()) {
+        // Absolute: the written file may be read from another directory.
+        const std::string path = std::filesystem::absolute(r.texture).string();
+        w.key("texture", quoted(std::string_view(path)));  // not ADL's std::quoted
+        w.key("flipbook",
+              list({number(double(r.flipbook_columns)), number(double(r.flipbook_rows))}));
+    }
     return w.take();
 }
 

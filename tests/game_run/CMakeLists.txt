@@ -1,6 +1,7 @@
 # `gust run` as real processes on a real EGL context: the executable from $<TARGET_FILE:gust>;
 # and the fireworks game in process (game/fireworks.h, through gust_game).
 gust_add_test_executable(gust_run_tests game run_cli_test.cpp run_video_test.cpp
+  particle_view_test.cpp
   fireworks_test.cpp)
 find_package(nlohmann_json 3.10 REQUIRED)  # reads what --stats writes
 # Decodes what --video writes (tests/support/video_reader.h).

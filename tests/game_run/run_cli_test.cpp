@@ -271,6 +271,24 @@ TEST_CASE("a render with a trail split with --first-frame has the pixels of the 
     CHECK(with_trail >= 10);  // frame 0 has no particle, frame 1 no path yet
 }
 
+TEST_CASE(
+    "gust run with a damaged texture PNG exits 2 at the scene's texture key, rendering nothing",
+    "[run][texture]") {
+    const fs::path dir = fresh_dir("bad_texture");
+    fs::create_directories(dir);
+    // The PNG signature, so that the loader lets it through, and no image after it.
+    std::ofstream(dir / "broken.png", std::ios::binary) << "\x89PNG\r\n\x1a\nnot an image";
+    std::ofstream(dir / "scene.toml") << "[render]\nblend = \"alpha\"\ntexture = \"broken.png\"\n";
+    const auto r = run_process({kGust, "run", (dir / "scene.toml").string(), "--frames", "2",
+                                "--size", "32x32", "--out", (dir / "frames").string(), "--quiet"});
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Catch::Contains((dir / "scene.toml").string() +
+                                         ":3:11: error: cannot read texture '" +
+                                         (dir / "broken.png").string() + "'"));
+    CHECK(files_in(dir / "frames").empty());
+}
+
 TEST_CASE("gust run --first-frame past the end, or with --realtime, exits 2 and writes nothing",
           "[run]") {
     const fs::path dir = fresh_dir("first_frame_bad");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <span>
 #include <vector>
 
 #include "engine/core/hash.h"
@@ -681,4 +682,108 @@ TEST_CASE("a frame on a transparent background composited over a colour is the f
             f.render(front_view(160, 90, over(background, black)), draw_with_free_light);
         check_composite(composite_over(transparent, black), opaque);
     }
+}
+
+namespace {
+
+/// A texture of `columns` x `rows` cells of `cell` px, cell k (row by row from the top left)
+/// filled with colours[k]; with `split`, each cell's top half is colours[k] and its bottom half
+/// colours[k + 1].
+Image cell_texture(int columns, int rows, int cell, std::span<const Rgba8> colours) {
+    Image image;
+    image.width = columns * cell;
+    image.height = rows * cell;
+    image.rgba.resize(image.byte_size());
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const Rgba8 c = colours[std::size_t((y / cell) * columns + x / cell)];
+            std::uint8_t* p = &image.rgba[(std::size_t(y) * std::size_t(image.width) + x) * 4];
+            p[0] = red(c);
+            p[1] = green(c);
+            p[2] = blue(c);
+            p[3] = alpha(c);
+        }
+    }
+    return image;
+}
+
+}  // namespace
+
+TEST_CASE("a textured sprite shows its texture upright, times the particle's colour",
+          "[renderer][texture]") {
+    RenderFixture f;
+    // Top half red, bottom half green: one column, two rows of 8 px, as one 1 x 1 flipbook.
+    const Rgba8 halves[] = {rgba8(255, 0, 0), rgba8(0, 255, 0)};
+    const auto texture = f.renderer->create_texture(cell_texture(1, 2, 8, halves));
+    INFO(texture.error());
+    REQUIRE(texture);
+    const float position[] = {0.0f, 0.0f, 0.0f};
+    const float size = 2.0f;  // 48 px at 5 m in a 100 px frame
+    const Rgba8 tint[] = {rgba8(255, 255, 255), rgba8(255, 128, 255)};
+    for (const Rgba8 colour : tint) {
+        const Image image = f.render(front_view(100, 100), [&](Renderer& r) {
+            r.draw_particles({.positions = position,
+                              .colours = {&colour, 1},
+                              .sizes = {&size, 1},
+                              .blend = BlendMode::Alpha,
+                              .texture = texture.value()});
+        });
+        INFO("colour " << test::to_string(colour));
+        // A square, not a disc: the corners are drawn.
+        CHECK(image.pixel(30, 30) == rgba8(255, 0, 0));
+        CHECK(image.pixel(50, 35) == rgba8(255, 0, 0));
+        CHECK(image.pixel(50, 65) == rgba8(0, green(colour), 0));
+        CHECK(image.pixel(69, 69) == rgba8(0, green(colour), 0));
+        CHECK(image.pixel(50, 10) == kBlack);
+    }
+}
+
+TEST_CASE("a flipbook sprite shows the frame it is given, row by row from the top left",
+          "[renderer][texture]") {
+    RenderFixture f;
+    const Rgba8 cells[] = {rgba8(255, 0, 0),     rgba8(0, 255, 0),   rgba8(0, 0, 255),
+                           rgba8(255, 255, 255), rgba8(255, 255, 0), rgba8(0, 255, 255)};
+    const auto texture = f.renderer->create_texture(cell_texture(3, 2, 8, cells));
+    REQUIRE(texture);
+    // Seven particles in a row, frames 0..5 and 7 (7 mod 6 = 1).
+    std::vector<float> positions;
+    for (int i = 0; i < 7; ++i)
+        positions.insert(positions.end(), {-1.5f + 0.5f * float(i), 0.0f, 0.0f});
+    const std::uint32_t frames[] = {0, 1, 2, 3, 4, 5, 7};
+    const Rgba8 white = rgba8(255, 255, 255);
+    const float size = 0.3f;
+    const Image image = f.render(front_view(280, 100), [&](Renderer& r) {
+        r.draw_particles({.positions = positions,
+                          .colours = {&white, 1},
+                          .sizes = {&size, 1},
+                          .blend = BlendMode::Additive,
+                          .texture = texture.value(),
+                          .flipbook_columns = 3,
+                          .flipbook_rows = 2,
+                          .frames = frames});
+    });
+    const Rgba8 expected[] = {cells[0], cells[1], cells[2], cells[3], cells[4], cells[5], cells[1]};
+    // Particle i at x = -1.5 + 0.5 i m, 5 m away: 50 px * focal / 5 m = 24.1 px a metre from the
+    // centre column, 7 px wide.
+    const double px_per_m = 50.0 / std::tan(22.5 * 3.14159265358979 / 180.0) / 5.0;
+    for (int i = 0; i < 7; ++i) {
+        const int x = int(std::lround(140.0 + (-1.5 + 0.5 * i) * px_per_m));
+        INFO("particle " << i << " at x = " << x);
+        CHECK(image.pixel(x, 50) == expected[i]);
+    }
+}
+
+TEST_CASE("a texture of no pixels, or a batch naming a texture not made, is refused",
+          "[renderer][texture]") {
+    RenderFixture f;
+    CHECK_FALSE(f.renderer->create_texture(Image{}));
+    const float position[] = {0.0f, 0.0f, 0.0f};
+    const Rgba8 white = rgba8(255, 255, 255);
+    const float size = 1.0f;
+    f.renderer->begin_frame(front_view(50, 50));
+    f.renderer->draw_particles(
+        {.positions = position, .colours = {&white, 1}, .sizes = {&size, 1}, .texture = 3});
+    const Status status = f.renderer->end_frame();
+    REQUIRE_FALSE(status);
+    CHECK_THAT(status.error(), Catch::Contains("draw_particles: texture 3 of 0"));
 }

@@ -198,6 +198,9 @@ inline void check_same(const SceneDesc& a, const SceneDesc& b) {
     CHECK(r.grid_spacing == s.grid_spacing);
     CHECK(r.spring_color == s.spring_color);
     CHECK(r.trail == s.trail);
+    CHECK(r.texture == s.texture);
+    CHECK(r.flipbook_columns == s.flipbook_columns);
+    CHECK(r.flipbook_rows == s.flipbook_rows);
 }
 
 }  // namespace gust::scene::testing

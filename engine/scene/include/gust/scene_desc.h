@@ -73,7 +73,19 @@ struct RenderDesc {
     /// s, in [0, kMaxTrailSeconds]: how far back each particle's path is drawn behind it, a
     /// line fading to transparent at this age; 0: no trail.
     double trail = 0.0;
+    /// A PNG drawn as each particle's sprite, times its colour; empty: the soft round sprite.
+    /// The path as the loader resolved it: relative ones from the scene file's directory. The
+    /// loader checks that it is a PNG file; `gust run` decodes it (RGBA).
+    std::string texture;
+    /// The texture as a flipbook of columns x rows frames (each in [1, kMaxFlipbookSide]),
+    /// numbered row by row from the top left, played once over each particle's life: frame =
+    /// floor(age / lifetime * columns * rows); particles that never die show frame 0.
+    std::uint32_t flipbook_columns = 1;
+    std::uint32_t flipbook_rows = 1;
 };
+
+/// The most columns or rows of a [render] flipbook.
+inline constexpr std::uint32_t kMaxFlipbookSide = 64;
 
 /// The longest [render] trail (s). The view keeps at most 64 samples a particle, so a longer
 /// trail would only be coarser, not longer, at any usual frame rate.
