@@ -53,3 +53,61 @@ flipbook = [4, 3]
     }
     CHECK(highest == 11);  // the oldest, 0.94 s of 1 s, show the last frame
 }
+
+TEST_CASE("a trail follows one particle by id through deaths and swap-removals", "[view][trail]") {
+    // Particles fly straight out at 1-3 m/s (no forces) and die after 0.2-0.6 s, so slots are
+    // swap-removed every frame. A path kept by slot would jump between particles, metres apart;
+    // kept by id, no segment of a trail is longer than a frame's flight, 3 m/s / 30 frames/s.
+    const auto loaded = scene::parse_scene(R"([simulation]
+dt = 0.004166666666666667
+seed = 4
+[[emitters]]
+shape = "sphere"
+position = [0.0, 0.0, 0.0]
+radius = 0.01
+rate = 600.0
+speed = [1.0, 3.0]
+lifetime = [0.2, 0.6]
+[render]
+trail = 0.2
+)",
+                                           "inline.toml");
+    std::string errors;
+    for (const auto& e : loaded.errors)
+        errors += e.to_string() + "\n";
+    INFO(errors);
+    REQUIRE(loaded);
+    World<double> world = World<double>::create(loaded.scene->world).value();
+    game::ParticleView<double> view(loaded.scene->look);
+    game::ParticleDraw draw;
+    constexpr double kFps = 30.0;
+    constexpr int kStepsPerFrame = 8;  // 240 steps/s
+    std::size_t strips = 0, longest_strip = 0;
+    double longest = 0.0;
+    for (int frame = 0; frame < 45; ++frame) {
+        for (int k = 0; k < kStepsPerFrame; ++k) {
+            if (k == kStepsPerFrame - 1)
+                view.remember(world);
+            world.step();
+        }
+        view.build(world, 1.0, draw);
+        view.record_trails(world, draw, (frame + 1) / kFps, kFps);
+        view.build_trails(draw);
+        std::size_t first = 0;
+        for (const std::uint32_t count : draw.trail_counts) {
+            for (std::size_t v = first + 1; v < first + count; ++v) {
+                const float* a = &draw.trail_positions[3 * (v - 1)];
+                const float* b = &draw.trail_positions[3 * v];
+                longest = std::max(longest, std::hypot(double(b[0] - a[0]), double(b[1] - a[1]),
+                                                       double(b[2] - a[2])));
+            }
+            longest_strip = std::max<std::size_t>(longest_strip, count);
+            first += count;
+        }
+        strips += draw.trail_counts.size();
+        CHECK(first == draw.trail_colors.size());
+    }
+    CHECK(strips > 5000);
+    CHECK(longest_strip == 8);  // 0.2 s at 30 frames/s: 7 samples and the one cut at 0.2 s
+    CHECK(longest <= 3.0 / kFps * 1.001);
+}
