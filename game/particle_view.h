@@ -30,9 +30,9 @@ struct ParticleDraw {
 };
 
 /// The most samples of its path the view keeps for one particle, and the most trail vertices a
-/// frame draws in all (the particles after that many go without). 64 samples hold a
-/// 2 s trail at 30 frames/s; 2^18 vertices (4 MiB of line vertices) hold a 0.3 s trail at
-/// 30 frames/s for the fountain's ~15 000 particles.
+/// frame draws in all (the particles after that many go without). 64 samples hold a 2 s trail
+/// at 30 frames/s; 2^18 vertices (8 MiB of the renderer's line vertices, two a segment) hold a
+/// 0.3 s trail at 30 frames/s for the fountain's ~15 000 particles.
 inline constexpr std::size_t kMaxTrailSamples = 64;
 inline constexpr std::size_t kMaxTrailVertices = std::size_t(1) << 18;
 
