@@ -209,6 +209,22 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         error(renderer_result.error());
         return kExitFailure;
     }
+    // The sprite texture. The loader checked that the file is a PNG; a damaged one is reported
+    // where the scene names it, as the loader would (exit 2), before any output is made.
+    std::uint32_t texture = 0;
+    if (!sc.look.texture.empty()) {
+        const auto image = render::read_png(sc.look.texture);
+        const auto made = image ? renderer_result.value().create_texture(image.value())
+                                : render::Result<std::uint32_t>::failure(image.error());
+        if (!made) {
+            const scene::Diagnostic d{
+                scene::Severity::Error, sc.source.path, sc.source.render.value("texture"),
+                "cannot read texture '" + sc.look.texture + "': " + made.error()};
+            std::fprintf(stderr, "%s\n", d.to_string().c_str());
+            return kExitBadInput;
+        }
+        texture = made.value();
+    }
 
     // The video before the frame directory: a video that cannot be created leaves no directory.
     std::unique_ptr<render::VideoWriter> video;
@@ -319,12 +335,23 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         if (steps == 0)
             view.remember(world);
         stage.simulate += ms_since(t0);
-        if (frame < first)
+        if (frame < first) {
+            // A trail is the positions of the frames before: a split render rebuilds them as
+            // the whole run saw them, drawing nothing.
+            if (view.has_trails()) {
+                view.build(world, loop.alpha(), draw);
+                view.record_trails(world, draw, loop.simulated_seconds(), o.fps);
+            }
             continue;
+        }
 
         // Draw.
         t0 = std::chrono::steady_clock::now();
         view.build(world, loop.alpha(), draw);
+        if (view.has_trails()) {
+            view.record_trails(world, draw, loop.simulated_seconds(), o.fps);
+            view.build_trails(draw);
+        }
         if (game)
             add_fireworks_sprites(*game, world, draw);
         render::FrameSettings fs;
@@ -363,11 +390,21 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
             }
             renderer.draw_lines({.endpoints = spring_ends, .colours = {&spring_colour, 1}});
         }
+        if (!draw.trail_counts.empty()) {
+            renderer.draw_strips({.positions = draw.trail_positions,
+                                  .colours = draw.trail_colors,
+                                  .counts = draw.trail_counts,
+                                  .blend = blend});
+        }
         if (!draw.sizes.empty()) {
             renderer.draw_particles({.positions = draw.positions,
                                      .colours = draw.colors,
                                      .sizes = draw.sizes,
-                                     .blend = blend});
+                                     .blend = blend,
+                                     .texture = texture,
+                                     .flipbook_columns = int(sc.look.flipbook_columns),
+                                     .flipbook_rows = int(sc.look.flipbook_rows),
+                                     .frames = draw.frames});
         }
         if (render::Status s = renderer.end_frame(); !s) {
             error(s.error());

@@ -12,8 +12,9 @@
 //
 // draw_* copy what they are given (the spans need to live only for the call); end_frame draws it
 // all in a fixed order, whatever the order of the calls: planes and lines first (opaque, writing
-// depth), then additive particles in submission order, then alpha-blended particles of every
-// batch together, sorted back to front. Particles test depth but do not write it.
+// depth), then strips (additive ones, then "over" ones, each in submission order), then additive
+// particles in submission order, then alpha-blended particles of every batch together, sorted
+// back to front. Strips and particles test depth but do not write it.
 //
 // A clear colour with alpha below 1 gives frames with straight alpha: coverage where something
 // was drawn, 0 where nothing was (premultiplied inside, turned straight on reading; end_frame).
@@ -66,8 +67,18 @@ struct ParticleBatch {
     std::span<const float> sizes;
     BlendMode blend = BlendMode::Additive;
     /// Fraction of the radius over which a sprite fades to transparent at its rim, in [0, 1]:
-    /// 0 is a hard disc, 1 fades from the centre.
+    /// 0 is a hard disc, 1 fades from the centre. Not used by textured sprites.
     float softness = 0.6f;
+    /// A texture of Renderer::create_texture, or 0 for the soft round sprite. A textured sprite
+    /// is the texture (its square) times the particle's colour, channel by channel, alpha too.
+    std::uint32_t texture = 0;
+    /// The texture as a flipbook of columns x rows frames of equal size, numbered row by row
+    /// from the top left (>= 1 each; 1 x 1: the whole texture).
+    int flipbook_columns = 1;
+    int flipbook_rows = 1;
+    /// One frame number per particle, or one for all, or none (frame 0); taken modulo the
+    /// flipbook's frame count.
+    std::span<const std::uint32_t> frames{};
 };
 
 struct Plane {
@@ -95,12 +106,27 @@ struct LineBatch {
     std::span<const Rgba8> colours;
 };
 
+/// Line strips with a colour per vertex, linear between vertices (trails behind particles):
+/// strip k is the next counts[k] vertices. One pixel wide; blended like particles (additive or
+/// "over", in submission order), depth-tested, writing no depth.
+struct StripBatch {
+    /// x, y, z per vertex, interleaved (unit: m); size() / 3 vertices.
+    std::span<const float> positions;
+    /// One colour per vertex, straight alpha.
+    std::span<const Rgba8> colours;
+    /// Vertices of each strip, in order; their sum is the vertex count. A strip of fewer than
+    /// two vertices draws nothing.
+    std::span<const std::uint32_t> counts;
+    BlendMode blend = BlendMode::Additive;
+};
+
 /// Counts of what the last end_frame drew.
 struct RenderStats {
     std::uint64_t additive_particles = 0;
     std::uint64_t alpha_particles = 0;
     std::uint64_t planes = 0;
     std::uint64_t segments = 0;
+    std::uint64_t strip_segments = 0;
 };
 
 class Renderer {
@@ -108,6 +134,12 @@ public:
     /// Compiles the shaders and sets up buffers on `context`, which must be current. Fails with
     /// the shader's file name and the driver's log.
     static Result<Renderer> create(GlContext& context);
+
+    /// Keeps `image` (straight alpha, rows top first) as a sprite texture for ParticleBatch and
+    /// returns its number (>= 1), valid as long as the renderer. Sampled bilinearly, without
+    /// mipmaps (the same pixels on any driver that filters exactly), clamped at each flipbook
+    /// frame's edge. Fails on an empty image or one larger than the GL allows.
+    Result<std::uint32_t> create_texture(const Image& image);
 
     Renderer(Renderer&&) noexcept;
     Renderer& operator=(Renderer&&) noexcept;
@@ -119,6 +151,7 @@ public:
     void draw_plane(const Plane& plane);
     void draw_lines(const LineBatch& lines);
     void draw_particles(const ParticleBatch& particles);
+    void draw_strips(const StripBatch& strips);
 
     /// Draws the frame into the renderer's framebuffer. Fails on spans of mismatched lengths
     /// given to draw_* (those batches are skipped), or on a GL error.

@@ -197,6 +197,10 @@ inline void check_same(const SceneDesc& a, const SceneDesc& b) {
     CHECK(r.plane_size == s.plane_size);
     CHECK(r.grid_spacing == s.grid_spacing);
     CHECK(r.spring_color == s.spring_color);
+    CHECK(r.trail == s.trail);
+    CHECK(r.texture == s.texture);
+    CHECK(r.flipbook_columns == s.flipbook_columns);
+    CHECK(r.flipbook_rows == s.flipbook_rows);
 }
 
 }  // namespace gust::scene::testing

@@ -70,7 +70,26 @@ struct RenderDesc {
     double plane_size = 10.0;   // m, >= 0: half-width of the square drawn for each plane; 0 hides
     double grid_spacing = 1.0;  // m, >= 0: grid lines on the planes; 0: no grid
     Rgba spring_color{0.85, 0.85, 0.85, 1.0};
+    /// s, in [0, kMaxTrailSeconds]: how far back each particle's path is drawn behind it, a
+    /// line fading to transparent at this age; 0: no trail.
+    double trail = 0.0;
+    /// A PNG drawn as each particle's sprite, times its colour; empty: the soft round sprite.
+    /// The path as the loader resolved it: relative ones from the scene file's directory. The
+    /// loader checks that it is a PNG file; `gust run` decodes it (RGBA).
+    std::string texture;
+    /// The texture as a flipbook of columns x rows frames (each in [1, kMaxFlipbookSide]),
+    /// numbered row by row from the top left, played once over each particle's life: frame =
+    /// floor(age / lifetime * columns * rows); particles that never die show frame 0.
+    std::uint32_t flipbook_columns = 1;
+    std::uint32_t flipbook_rows = 1;
 };
+
+/// The most columns or rows of a [render] flipbook.
+inline constexpr std::uint32_t kMaxFlipbookSide = 64;
+
+/// The longest [render] trail (s). The view keeps at most 64 samples a particle, so a longer
+/// trail would only be coarser, not longer, at any usual frame rate.
+inline constexpr double kMaxTrailSeconds = 10.0;
 
 /// Where one table of the file and each of its keys are.
 struct TableSource {
