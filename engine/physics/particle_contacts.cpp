@@ -67,6 +67,13 @@ Vec3<T> direction(const Vec3<T>& d, T length) {
     return {d.x / length, d.y / length, d.z / length};
 }
 
+/// A friction impulse f brought back onto the Coulomb disc of radius `bound` if it is outside it.
+template <typename T>
+Vec3<T> within_disc(const Vec3<T>& f, T bound) {
+    const T size = length(f);
+    return size > bound ? (bound / size) * f : f;
+}
+
 // The speculative margin, as a fraction of the contact distance: pairs this close are
 // found, and may approach at most as fast as closes their gap in a step.
 constexpr double kMargin = 0.05;
@@ -519,11 +526,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             k.lambda = lambda;
             // Friction: stop the slip, within the disc.
             const Vec3<T> slip = rel - normal * k.normal;
-            Vec3<T> friction = k.friction - slip;
-            const T bound = set_.friction * lambda;
-            const T size = length(friction);
-            if (size > bound)
-                friction = (bound / size) * friction;
+            const Vec3<T> friction = within_disc(k.friction - slip, set_.friction * lambda);
             change += friction - k.friction;
             k.friction = friction;
             apply(l, c, change);
@@ -588,11 +591,7 @@ void ParticleContacts<T>::stop_at_wall(ContactState<T>& s, WallContact& c) {
     v += (lambda - c.lambda) * c.normal;
     c.lambda = lambda;
     const Vec3<T> slip = v - dot(v, c.normal) * c.normal;
-    Vec3<T> friction = c.tangent - slip;
-    const T bound = c.friction * lambda;
-    const T size = length(friction);
-    if (size > bound)
-        friction = (bound / size) * friction;
+    const Vec3<T> friction = within_disc(c.tangent - slip, c.friction * lambda);
     v += friction - c.tangent;
     c.tangent = friction;
     set_velocity(s, c.i, v);

@@ -14,14 +14,6 @@
 namespace gust::test {
 namespace {
 
-CollisionsDesc collisions(double radius, double restitution, double friction) {
-    CollisionsDesc c;
-    c.radius = radius;
-    c.restitution = restitution;
-    c.friction = friction;
-    return c;
-}
-
 /// Two balls of radius 0.5 on the x axis, 4 m apart, closing at 4 m/s: they touch at
 /// t = 0.75 s, inside the step (0.7, 0.8] at dt = 0.1.
 WorldDesc head_on(double m1, double m2, double restitution, const Vec3d& gravity = {}) {

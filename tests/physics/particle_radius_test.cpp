@@ -13,14 +13,6 @@
 namespace gust::test {
 namespace {
 
-CollisionsDesc collisions(double radius, double restitution, double friction) {
-    CollisionsDesc c;
-    c.radius = radius;
-    c.restitution = restitution;
-    c.friction = friction;
-    return c;
-}
-
 ParticleDesc ball(const Vec3d& x, double radius, const Vec3d& v = {}, double mass = 1.0) {
     ParticleDesc p = particle_at(x, v, mass);
     p.radius = radius;

@@ -28,6 +28,15 @@ inline std::string name_of(Integrator integrator) {
     return std::string(integrator_name(integrator));
 }
 
+/// [collisions] with these settings.
+inline CollisionsDesc collisions(double radius, double restitution, double friction) {
+    CollisionsDesc c;
+    c.radius = radius;
+    c.restitution = restitution;
+    c.friction = friction;
+    return c;
+}
+
 /// A free particle at x with velocity v.
 inline ParticleDesc particle_at(const Vec3d& x, const Vec3d& v = {}, double mass = 1.0) {
     ParticleDesc p;
