@@ -496,8 +496,9 @@ TEST_CASE("run writes its telemetry as JSON with --stats", "[run]") {
     CHECK(json.find("\"encode\":") != std::string::npos);
 }
 
-TEST_CASE("run of a scene with a transparent background writes straight alpha: 0 where nothing is",
-          "[run]") {
+TEST_CASE(
+    "run of a scene with a transparent background writes straight alpha, 0 where nothing is drawn",
+    "[run]") {
     const fs::path dir = fresh_dir("transparent");
     fs::create_directories(dir);
     const fs::path scene = dir / "dot.toml";
