@@ -113,7 +113,6 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     for (std::vector<T>* a :
          {&local_.x, &local_.y, &local_.z, &local_.vx, &local_.vy, &local_.vz, &local_.inv_mass})
         a->resize(capacity);
-    local_.radius.resize(settings.sized ? capacity : 0);
     local_.id.resize(capacity);
     local_.row.resize(capacity);
     row_.reserve(capacity + 1);
@@ -218,7 +217,7 @@ void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool
         for (std::size_t i = begin; i < end; ++i) {
             const std::uint32_t at = next[bucket_[i]]++;
             order_[at] = std::uint32_t(i);
-            sorted_[at] = {key_[i], s.x[i], s.y[i], s.z[i], sized_ ? s.radius[i] : T(0)};
+            sorted_[at] = {key_[i], s.x[i], s.y[i], s.z[i], set_.sized ? s.radius[i] : T(0)};
         }
     });
 
@@ -271,8 +270,8 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
                             if (++looked > kMaxCandidates || found == kMaxPairsPerParticle)
                                 break;
                             const Vec3<T> d = Vec3<T>{c.x, c.y, c.z} - xi;
-                            const T within = sized_ ? (ri + c.radius) * grow : reach;
-                            if (dot(d, d) < (sized_ ? within * within : reach2)) {
+                            const T within = set_.sized ? (ri + c.radius) * grow : reach;
+                            if (dot(d, d) < (set_.sized ? within * within : reach2)) {
                                 const std::uint32_t slab = std::min(slab_i, slab_of(c.x));
                                 const std::uint32_t place = std::uint32_t(at);
                                 if (i < j)
@@ -320,7 +319,7 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
             Link& link = links_[q];
             link.a = f.a, link.b = f.b;
             link.reach =
-                sized_ ? sorted_[f.a].radius + sorted_[f.b].radius : set_.radius + set_.radius;
+                set_.sized ? sorted_[f.a].radius + sorted_[f.b].radius : set_.radius + set_.radius;
         }
     });
 }
@@ -352,7 +351,6 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         memory_.clear();
         return;
     }
-    sized_ = set_.sized;  // with it the store has radii
     parts_ = pool ? unsigned(std::clamp<std::size_t>(n_ / kParticlesPerPart, 1, max_parts_)) : 1;
     build_grid(s, pool);
     find_pairs(pool);
@@ -373,16 +371,16 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             l.inv_mass[k] = s.inv_mass[i];
             l.id[k] = s.id[i];
             l.row[k] = i < memory_.row.size() ? memory_.row[i] : Memory::kNoRow;
-            if (sized_)
-                l.radius[k] = s.radius[i];
         }
     });
 
     const std::vector<T>& w = l.inv_mass;
     // A particle's radius, and the walls it meets.
-    const auto radius_of = [&](std::size_t k) { return sized_ ? l.radius[k] : set_.radius; };
+    const auto radius_of = [&](std::size_t k) {
+        return set_.sized ? sorted_[k].radius : set_.radius;
+    };
     const auto walls_of = [&](std::size_t k) -> const Walls<T>& {
-        return sized_ ? walls.at_radius(l.radius[k]) : walls;
+        return set_.sized ? walls.at_radius(sorted_[k].radius) : walls;
     };
 
     // Impacts at their time inside the step.
@@ -479,11 +477,13 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
                     [&](T dist, const Vec3<T>& normal, const Vec3<T>&, const auto& approach,
                         T friction) {
                         near_one |= dist < close;
+                        if (!(dist < near && w[i] > T(0)))
+                            return;
                         // Apart and approaching faster than resting, the particle is left to the
-                        // next step's wall stage, which bounces it at its time.
-                        const Vec3<T> v = velocity(s, order_[i]);  // before any impulse
-                        const bool impact = dist >= T(0) && -approach(v) >= set_.rest_speed;
-                        if (dist < near && w[i] > T(0) && !impact) {
+                        // next step's wall stage, which bounces it at its time. (Its velocity
+                        // before any impulse is the store's, read only for the few this close.)
+                        const Vec3<T> v = velocity(s, order_[i]);
+                        if (!(dist >= T(0) && -approach(v) >= set_.rest_speed)) {
                             const T bias = approach(Vec3<T>{}) + std::max(dist, T(0)) * inv_h;
                             contacts.push_back(
                                 {std::uint32_t(i), normal, bias, friction, T(0), {}});

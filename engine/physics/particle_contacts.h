@@ -62,7 +62,6 @@ struct ContactSettings {
 template <typename T>
 struct ContactState {
     std::vector<T> x, y, z, vx, vy, vz, inv_mass;
-    std::vector<T> radius;           // with radii of their own
     std::vector<std::uint32_t> id;   // the particle's
     std::vector<std::uint32_t> row;  // its row in the last step's Memory, or Memory::kNoRow
 };
@@ -163,7 +162,7 @@ private:
     struct Candidate {
         std::uint64_t key;  // its cell
         T x, y, z;          // its position
-        T radius;           // its own, with radii of their own (else unset)
+        T radius;  // its own, with radii of their own (else unset); the sweeps read it here
     };
     std::vector<Candidate> sorted_;      // per place in order_: the slot's cell and position
     ContactState<T> local_;              // the particles in order_'s order, for the sweeps
@@ -186,10 +185,9 @@ private:
     std::vector<std::vector<Found>> part_pairs_;          // per part: the pairs its particles found
     std::vector<std::vector<std::uint32_t>> part_walls_;  // per part: its places near a wall
     std::vector<std::vector<WallContact>> part_wall_contacts_;  // per part: within the margin
-    bool sized_ = false;                     // of this resolve(): particles have radii of their own
-    std::vector<Link> links_;                // the pairs by slab, then as found
-    std::vector<Contact> contacts_;          // of each pair
-    std::vector<std::uint32_t> slab_start_;  // slabs + 1
+    std::vector<Link> links_;                                   // the pairs by slab, then as found
+    std::vector<Contact> contacts_;                             // of each pair
+    std::vector<std::uint32_t> slab_start_;                     // slabs + 1
     std::vector<std::uint32_t> slab_counts_;  // parts x slabs: where each part's pairs go
     Memory memory_;                           // the last step's impulses
 };
