@@ -667,9 +667,7 @@ bool ParticleContacts<T>::Memory::consistent(std::size_t capacity) const {
         if (start[i] > start[i + 1])
             return false;
     }
-    const auto finite = [](T x) { return std::isfinite(x); };
-    return std::all_of(lambda.begin(), lambda.end(), finite) &&
-           std::all_of(friction.begin(), friction.end(), finite);
+    return true;
 }
 
 template class ParticleContacts<float>;

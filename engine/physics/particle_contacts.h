@@ -95,6 +95,8 @@ public:
         /// Whether the rows index what they hold (a snapshot's may be anything), for a world
         /// of `capacity` slots. There may be more rows than live particles: a step's deaths
         /// come after its contacts, and a row whose owner id no longer matches is never read.
+        /// The impulses may be anything a step can make, non-finite ones included (a mass so
+        /// small that its inverse overflows): like positions, they are state, not input.
         bool consistent(std::size_t capacity) const;
         void clear() {
             owner.clear(), start.clear(), other.clear(), row.clear(), lambda.clear();

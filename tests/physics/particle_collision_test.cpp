@@ -245,6 +245,18 @@ TEST_CASE("a snapshot taken after deaths among touching balls loads and replays 
     CHECK(steps_with_deaths > 10);
 }
 
+TEST_CASE("a snapshot whose remembered impulses are not finite loads", "[collisions][snapshot]") {
+    // A valid mass whose inverse overflows (1e-310 kg) makes the touching pair's impulses NaN:
+    // save_state wrote them and load_state refused them (fuzz_snapshot found it).
+    WorldDesc d = head_on(1e-310, 1e-310, 0.5);
+    d.particles[0].position.x = -0.45;
+    d.particles[1].position.x = 0.45;
+    World<double> world = World<double>::create(d).value();
+    (void)world.step();
+    World<double> again = World<double>::create(d).value();
+    CHECK(again.load_state(world.save_state()));
+}
+
 TEST_CASE("a settled pile steps without allocating", "[collisions][allocation]") {
     // The grid, the pairs and the rows of warm-start impulses are sized once warm.
     World<double> world = World<double>::create(pour(500, 0.05, 0.8, 0.5)).value();
