@@ -7,8 +7,13 @@
 //     the depth of the tree toml++ builds, whenever toml++ accepts the text.
 // A valid scene may ask for up to 2^27 particles (kMaxCapacity), and its emitters may fill what
 // it asks for: bounded work, but minutes in this build (ASan, -O1), which libFuzzer would report
-// as a timeout. The world is therefore built with at most kFuzzCapacity particles (or the scene's
-// explicit ones, if more): every path still runs, on fewer particles.
+// as a timeout. The work of a step is also in proportion to the walls: a fast particle in a
+// hollow collider bounces up to 64 times a step, and each bounce tests every plane and collider
+// (40 boxes in a hollow sphere and 512 particles at 1000 m/s took 4.5 s for ten steps here). The
+// world is therefore built with at most kFuzzWork / (1 + walls) particles, and no more than
+// kFuzzCapacity (or the scene's explicit ones, if more): every path still runs, on fewer
+// particles, and libFuzzer's one-second limit catches what is unbounded, not what is merely
+// heavy.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +27,7 @@
 namespace {
 
 constexpr std::size_t kFuzzCapacity = 512;
+constexpr std::size_t kFuzzWork = 1024;  // particles times walls (planes and colliders, plus one)
 
 /// Depth as toml_nesting counts it: the root's values at 1, an array's elements one deeper.
 std::size_t depth_of(const toml::node& node, std::size_t depth) {
@@ -62,8 +68,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return 0;
     }
     gust::WorldDesc desc = loaded.scene->world;
-    if (gust::make_step_plan(desc).capacity > kFuzzCapacity)
-        desc.settings.max_particles = std::uint32_t(std::max(kFuzzCapacity, desc.particles.size()));
+    const std::size_t walls = 1 + desc.planes.size() + desc.colliders.size();
+    const std::size_t most = std::max<std::size_t>(std::min(kFuzzCapacity, kFuzzWork / walls),
+                                                   std::max<std::size_t>(desc.particles.size(), 8));
+    if (gust::make_step_plan(desc).capacity > most)
+        desc.settings.max_particles = std::uint32_t(most);
     auto made = gust::World<double>::create(desc);
     if (!made.ok())
         __builtin_trap();  // the loader accepted a description validate() rejects
