@@ -18,7 +18,7 @@ target_link_libraries(gust PRIVATE gust::bench)
 target_link_libraries(gust PRIVATE gust_game gust::scene gust::physics CLI11::CLI11
   $<BUILD_INTERFACE:gust_flags>)
 if(GUST_BUILD_RENDER)
-  target_sources(gust_game PRIVATE particle_view.cpp fireworks_view.cpp)
+  target_sources(gust_game PRIVATE particle_view.cpp fireworks_view.cpp scene_frame.cpp)
   target_link_libraries(gust_game PUBLIC gust::render)
   target_sources(gust PRIVATE cmd_run.cpp)
   find_package(nlohmann_json 3.10 REQUIRED)  # the --stats document

@@ -54,6 +54,7 @@
 #include "game/fireworks.h"
 #include "game/fireworks_view.h"
 #include "game/particle_view.h"
+#include "game/scene_frame.h"
 #include "gust/fixed_step_loop.h"
 #include "gust/physics.h"
 #include "gust/scene_loader.h"
@@ -94,10 +95,6 @@ std::optional<std::pair<int, int>> parse_size(const std::string& text) {
     if (!w || !h || *w == 0 || *h == 0 || *w > kMax || *h > kMax)
         return std::nullopt;
     return std::pair{int(*w), int(*h)};
-}
-
-Vec3f to_f(const Vec3d& v) {
-    return Vec3f(v);
 }
 
 /// Milliseconds spent in each stage of the loop, summed over frames.
@@ -211,20 +208,15 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     }
     // The sprite texture. The loader checked that the file is a PNG; a damaged one is reported
     // where the scene names it, as the loader would (exit 2), before any output is made.
-    std::uint32_t texture = 0;
-    if (!sc.look.texture.empty()) {
-        const auto image = render::read_png(sc.look.texture);
-        const auto made = image ? renderer_result.value().create_texture(image.value())
-                                : render::Result<std::uint32_t>::failure(image.error());
-        if (!made) {
-            const scene::Diagnostic d{
-                scene::Severity::Error, sc.source.path, sc.source.render.value("texture"),
-                "cannot read texture '" + sc.look.texture + "': " + made.error()};
-            std::fprintf(stderr, "%s\n", d.to_string().c_str());
-            return kExitBadInput;
-        }
-        texture = made.value();
+    const auto made_texture = create_look_texture(renderer_result.value(), sc.look);
+    if (!made_texture) {
+        const scene::Diagnostic d{
+            scene::Severity::Error, sc.source.path, sc.source.render.value("texture"),
+            "cannot read texture '" + sc.look.texture + "': " + made_texture.error()};
+        std::fprintf(stderr, "%s\n", d.to_string().c_str());
+        return kExitBadInput;
     }
+    const std::uint32_t texture = made_texture.value();
 
     // The video before the frame directory: a video that cannot be created leaves no directory.
     std::unique_ptr<render::VideoWriter> video;
@@ -271,15 +263,7 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         view.set_emitter_styles(fireworks_styles());
     }
     ParticleDraw draw;
-    std::vector<float> spring_ends(6 * sc.world.springs.size());
-    const render::Rgba8 spring_colour = to_rgba8(sc.look.spring_color);
-    const render::Rgba8 plane_colour = to_rgba8(sc.look.plane_color);
-    const render::Rgba8 grid_colour =
-        to_rgba8({sc.look.plane_color.r * 0.6, sc.look.plane_color.g * 0.6,
-                  sc.look.plane_color.b * 0.6, 1.0});
-    const render::BlendMode blend = sc.look.blend == scene::BlendMode::Alpha
-                                        ? render::BlendMode::Alpha
-                                        : render::BlendMode::Additive;
+    std::vector<float> spring_ends;
 
     SteadyClock wall_clock;
     StageClock stage;
@@ -354,59 +338,9 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
         }
         if (game)
             add_fireworks_sprites(*game, world, draw);
-        render::FrameSettings fs;
-        fs.width = width;
-        fs.height = height;
-        fs.clear_colour = to_rgba8(sc.look.background);
-        fs.camera.position = to_f(camera_eye(sc.camera, loop.simulated_seconds()));
-        fs.camera.target = to_f(sc.camera.target);
-        fs.camera.up = to_f(sc.camera.up);
-        fs.camera.fov_y_deg = float(sc.camera.fov);
-        fs.camera.near_m = float(sc.camera.near);
-        fs.camera.far_m = float(sc.camera.far);
-        renderer.begin_frame(fs);
-        if (sc.look.plane_size > 0) {
-            for (const PlaneDesc& p : sc.world.planes) {
-                render::Plane plane;
-                plane.point = to_f(p.point);
-                plane.normal = to_f(normalized(p.normal));
-                plane.half_size = float(sc.look.plane_size);
-                plane.colour = plane_colour;
-                plane.grid_spacing = float(sc.look.grid_spacing);
-                plane.grid_colour = grid_colour;
-                renderer.draw_plane(plane);
-            }
-        }
-        if (!sc.world.springs.empty()) {
-            const ParticleStore<T>& ps = world.particles();
-            for (std::size_t k = 0; k < sc.world.springs.size(); ++k) {
-                const std::uint32_t ends[2] = {sc.world.springs[k].a, sc.world.springs[k].b};
-                for (int e = 0; e < 2; ++e) {
-                    // Explicit particles never change slot, so a spring's ends are its slots.
-                    spring_ends[6 * k + 3 * e] = float(ps.x[ends[e]]);
-                    spring_ends[6 * k + 3 * e + 1] = float(ps.y[ends[e]]);
-                    spring_ends[6 * k + 3 * e + 2] = float(ps.z[ends[e]]);
-                }
-            }
-            renderer.draw_lines({.endpoints = spring_ends, .colours = {&spring_colour, 1}});
-        }
-        if (!draw.trail_counts.empty()) {
-            renderer.draw_strips({.positions = draw.trail_positions,
-                                  .colours = draw.trail_colors,
-                                  .counts = draw.trail_counts,
-                                  .blend = blend});
-        }
-        if (!draw.sizes.empty()) {
-            renderer.draw_particles({.positions = draw.positions,
-                                     .colours = draw.colors,
-                                     .sizes = draw.sizes,
-                                     .blend = blend,
-                                     .texture = texture,
-                                     .flipbook_columns = int(sc.look.flipbook_columns),
-                                     .flipbook_rows = int(sc.look.flipbook_rows),
-                                     .frames = draw.frames});
-        }
-        if (render::Status s = renderer.end_frame(); !s) {
+        if (render::Status s = draw_scene_frame(renderer, sc, world, draw, loop.simulated_seconds(),
+                                                width, height, texture, spring_ends);
+            !s) {
             error(s.error());
             status = kExitFailure;
             break;
