@@ -5,6 +5,7 @@
 gust_packages_physics=(
   cmake ninja-build g++ pkg-config ccache
   libtomlplusplus-dev libcli11-dev catch2
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 gust_packages_render=(
   libglm-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
