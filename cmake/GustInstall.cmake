@@ -18,3 +18,11 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/gustConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/gustConfig.cmake ${PROJECT_BINARY_DIR}/gustConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gust)
+
+# pkg-config: gust-physics.pc in LIBDIR/pkgconfig, beside LIBDIR/cmake/gust. Its prefix is found
+# from the file's own directory (${pcfiledir}), so that no absolute path is baked in.
+set(gust_pc_dir ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+file(RELATIVE_PATH gust_pc_up /gust_prefix/${gust_pc_dir} /gust_prefix)
+string(REGEX REPLACE "/$" "" gust_pc_up "${gust_pc_up}")
+configure_file(cmake/gust-physics.pc.in ${PROJECT_BINARY_DIR}/gust-physics.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/gust-physics.pc DESTINATION ${gust_pc_dir})

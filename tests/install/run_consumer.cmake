@@ -1,12 +1,29 @@
+# Installs gust into a prefix with a space in its name, moves the installed tree to another
+# prefix (also with a space), checks that no installed text file names the first one (the
+# package is relocatable), then configures, builds and runs tests/consumer against the moved
+# tree with find_package.
 file(REMOVE_RECURSE ${WORK_DIR})
-set(prefix ${WORK_DIR}/prefix)
+set(installed "${WORK_DIR}/install prefix")
+set(prefix "${WORK_DIR}/moved prefix")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "failed (${rc}): ${ARGN}")
   endif()
 endfunction()
-run(${CMAKE_COMMAND} --install ${GUST_BUILD_DIR} --prefix ${prefix})
+run(${CMAKE_COMMAND} --install ${GUST_BUILD_DIR} --prefix ${installed})
+file(RENAME ${installed} ${prefix})
+# No absolute path baked in: no installed text file names the prefix it was installed to.
+file(GLOB_RECURSE installed_files LIST_DIRECTORIES false "${prefix}/*")
+foreach(f IN LISTS installed_files)
+  if(f MATCHES "\\.(cmake|pc|h)$")
+    file(READ ${f} text)
+    string(FIND "${text}" "${installed}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "${f} names the install prefix '${installed}': not relocatable")
+    endif()
+  endif()
+endforeach()
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
     "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
