@@ -1,4 +1,5 @@
-# The sanitizer tree that scripts/test-sanitize and scripts/fuzz share: Clang, ASan and UBSan
+# The sanitizer tree that scripts/test-sanitize and scripts/fuzz share (CMakePresets.json,
+# sanitize): Clang, ASan and UBSan
 # (GUST_SANITIZE), the libFuzzer targets (GUST_FUZZ), -O1 with assertions on (a Debug build with
 # its flags replaced; -O0 would make the long determinism runs several times slower, and the
 # committed state hashes must hold at -O1 under Clang too). Sourced; needs scripts/lib/deps.sh.
@@ -10,14 +11,12 @@ gust_packages_physics+=(clang libclang-rt-dev libstb-dev libdeflate-dev)
 gust_configure_sanitized() {
   local build=$1
   shift
-  # CC and CXX count only at a tree's first configure: a tree configured with another compiler
+  # The compiler counts only at a tree's first configure: a tree configured with another compiler
   # (scripts/test-sanitize built with GCC before) is configured afresh.
   if [ -f "$build/CMakeCache.txt" ] &&
     ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++$' "$build/CMakeCache.txt"; then
     echo "scripts: $build was configured with another compiler; configuring it afresh with Clang" >&2
     rm -rf "$build/CMakeCache.txt" "$build/CMakeFiles"
   fi
-  CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_C_FLAGS_DEBUG="-O1 -g1" -DGUST_SANITIZE=ON \
-    -DGUST_FUZZ=ON -DGUST_VALIDATE=ON -DGUST_TEST_TIMEOUT=1500 $(gust_compiler_launcher) "$@"
+  cmake --preset sanitize -B "$build" $(gust_compiler_launcher) "$@"
 }
