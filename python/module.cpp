@@ -123,6 +123,8 @@ ForceDesc make_force(const std::string& type, const py::kwargs& fields) {
                 value = to_number(fields[key.c_str()], what);
             else if constexpr (std::is_same_v<Value, Vec3d>)
                 value = to_vec3(fields[key.c_str()], what);
+            else if constexpr (std::is_same_v<Value, std::uint32_t>)
+                value = std::uint32_t(to_count(fields[key.c_str()], what.c_str(), 0xffffffffu));
             else
                 static_assert(sizeof(Value) == 0, "a force field of a type the module lacks");
         });
