@@ -37,6 +37,7 @@ add_library(gust_physics STATIC
   world_implicit.cpp
   emitter.cpp
   world_emit.cpp
+  curl_noise.cpp
   world_snapshot.cpp
   world_colliders.cpp
   events.cpp

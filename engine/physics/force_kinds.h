@@ -8,6 +8,8 @@
 // its law in force_set.h.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <variant>
 
 #include "engine/physics/force_set.h"
@@ -35,7 +37,8 @@ struct ForceKind<GravityDesc> {
     static void add(const GravityDesc& f, ForceTotals& t) { t.gravity += f.acceleration; }
     static bool acts(const StepPlan& plan) { return plan.gravity; }
     template <typename T>
-    static void compile(const GravityDesc&, ForceSet<T>&) {}  // ForceSet::gravity is the total
+    static void compile(const GravityDesc&, ForceKey, ForceSet<T>&) {
+    }  // ForceSet::gravity is the total
 };
 
 template <>
@@ -44,7 +47,7 @@ struct ForceKind<DragDesc> {
     static void add(const DragDesc& f, ForceTotals& t) { t.drag += f.coefficient; }
     static bool acts(const StepPlan& plan) { return plan.drag; }
     template <typename T>
-    static void compile(const DragDesc&, ForceSet<T>&) {}  // ForceSet::drag is the total
+    static void compile(const DragDesc&, ForceKey, ForceSet<T>&) {}  // ForceSet::drag is the total
 };
 
 template <>
@@ -53,7 +56,8 @@ struct ForceKind<MagneticDesc> {
     static void add(const MagneticDesc& f, ForceTotals& t) { t.magnetic += f.field; }
     static bool acts(const StepPlan& plan) { return plan.magnetic; }
     template <typename T>
-    static void compile(const MagneticDesc&, ForceSet<T>&) {}  // ForceSet::magnetic is the total
+    static void compile(const MagneticDesc&, ForceKey, ForceSet<T>&) {
+    }  // ForceSet::magnetic is the total
 };
 
 /// The air of a vortex (or a tornado's swirl), as the kernels evaluate it.
@@ -84,7 +88,7 @@ struct ForceKind<VortexDesc> {
     static void add(const VortexDesc& v, ForceTotals& t) { t.fields |= moves(v); }
     static bool acts(const StepPlan& plan) { return plan.fields; }
     template <typename T>
-    static void compile(const VortexDesc& v, ForceSet<T>& fs) {
+    static void compile(const VortexDesc& v, ForceKey, ForceSet<T>& fs) {
         if (moves(v))
             add_field(field_of<T>(v), fs);
     }
@@ -100,7 +104,7 @@ struct ForceKind<TornadoDesc> {
     static void add(const TornadoDesc& f, ForceTotals& t) { t.fields |= moves(f); }
     static bool acts(const StepPlan& plan) { return plan.fields; }
     template <typename T>
-    static void compile(const TornadoDesc& t, ForceSet<T>& fs) {
+    static void compile(const TornadoDesc& t, ForceKey, ForceSet<T>& fs) {
         if (!moves(t))
             return;
         Field<T> f = field_of<T>(t.vortex);
@@ -119,10 +123,36 @@ struct ForceKind<AttractorDesc> {
     static void add(const AttractorDesc& a, ForceTotals& t) { t.attractors |= moves(a); }
     static bool acts(const StepPlan& plan) { return plan.attractors; }
     template <typename T>
-    static void compile(const AttractorDesc& a, ForceSet<T>& fs) {
+    static void compile(const AttractorDesc& a, ForceKey, ForceSet<T>& fs) {
         if (moves(a))
             fs.attractors.push_back(
                 {Vec3<T>(a.center), T(a.strength), T(a.softening * a.softening)});
+    }
+};
+
+template <>
+struct ForceKind<TurbulenceDesc> {
+    static constexpr ForceReads reads{true, true, false, false};
+    static bool moves(const TurbulenceDesc& t) { return t.amplitude != 0.0 && t.coupling != 0.0; }
+    static void add(const TurbulenceDesc& f, ForceTotals& t) { t.fields |= moves(f); }
+    static bool acts(const StepPlan& plan) { return plan.fields; }
+    template <typename T>
+    static void compile(const TurbulenceDesc& t, ForceKey key, ForceSet<T>& fs) {
+        if (!moves(t))
+            return;
+        // Independent octaves add in quadrature: sum_k (2^-k)^2 of one octave's mean square.
+        double mean_square = 0.0;
+        for (std::uint32_t k = 0; k < t.octaves; ++k)
+            mean_square += std::ldexp(1.0, -2 * int(k));
+        Turbulence<T> tb;
+        tb.speed = T(t.amplitude / (kCurlNoiseRms * std::sqrt(mean_square)));
+        tb.inv_scale = T(1.0 / t.scale);
+        tb.coupling = T(t.coupling);
+        tb.frequency = T(t.frequency);
+        tb.seed = turbulence_seed(key.seed, key.id);
+        tb.octaves = t.octaves;
+        fs.turbulence.push_back(tb);
+        fs.coupling_sum += tb.coupling;
     }
 };
 

@@ -4,7 +4,8 @@
 // Every per-particle force is split into a part that depends on the position (and time) and a
 // part linear in the velocity:
 //   f(x, v) = f_pos(x) + f_lin(v),
-//   f_pos(x) = m g + sum_fields m c u(x) + sum_attractors m s (c - x) / (|c - x|^2 + e^2)^(3/2)
+//   f_pos(x) = m g + sum_fields m c u(x) + sum_turbulence m c u(x, t_mid)
+//              + sum_attractors m s (c - x) / (|c - x|^2 + e^2)^(3/2)
 //   f_lin(v) = -(k + m sum_fields c) v + q v x B.
 // The split lets Verlet and Boris solve their second half-kick implicitly in the linear part
 // (docs/physics.md, "Velocity-dependent forces"), which keeps them second order with drag.
@@ -14,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/physics/curl_noise.h"
 #include "gust/vec3.h"
 #include "gust/world_desc.h"
 
@@ -51,7 +53,15 @@ struct ForceView {
     Vec3<T> magnetic;
     T coupling_sum = 0;
     std::span<const Field<T>> fields;
+    std::span<const Turbulence<T>> turbulence;
     std::span<const Attractor<T>> attractors;
+};
+
+/// What a force kind's compile() may need besides its description: the world's seed and the
+/// force's id (a turbulence's noise is keyed on both).
+struct ForceKey {
+    std::uint64_t seed = 0;
+    std::uint32_t id = 0;
 };
 
 template <typename T>
@@ -59,21 +69,51 @@ struct ForceSet {
     Vec3<T> gravity;     // m/s^2
     T drag = 0;          // kg/s
     Vec3<T> magnetic;    // T
-    T coupling_sum = 0;  // 1/s, sum of the fields' couplings
+    T coupling_sum = 0;  // 1/s, sum of the fields' and turbulences' couplings
     std::vector<Field<T>> fields;
+    std::vector<Turbulence<T>> turbulence;
     std::vector<Attractor<T>> attractors;
 
     ForceView<T> view() const {
-        return {gravity, drag, magnetic, coupling_sum, fields, attractors};
+        return {gravity, drag, magnetic, coupling_sum, fields, turbulence, attractors};
+    }
+    /// The turbulences' air at time t: sampled once a step (the kernels see no time), at the
+    /// time force_sample_time gives (docs/physics.md, "Turbulence").
+    void set_time(double t) {
+        for (Turbulence<T>& tb : turbulence)
+            tb.drift = T(double(tb.frequency) * t);
     }
 };
+
+/// When in a step of h seconds from t a scheme's kernel evaluates the position forces: the time
+/// at which a force that changes in time is sampled for the whole step. Verlet evaluates them
+/// at the step's end only (and caches them for the next step's first half-kick), Boris at its
+/// middle, symplectic and explicit Euler and implicit Euler at its start; midpoint and RK4
+/// have stages at several times and get the middle one. Each scheme keeps its order but RK4,
+/// which is second order in air that changes in time.
+inline double force_sample_time(Integrator scheme, double t, double h) {
+    switch (scheme) {
+        case Integrator::Verlet:
+            return t + h;
+        case Integrator::Boris:
+        case Integrator::Midpoint:
+        case Integrator::Rk4:
+            return t + 0.5 * h;
+        case Integrator::Auto:
+        case Integrator::Euler:
+        case Integrator::SymplecticEuler:
+        case Integrator::ImplicitEuler:
+            break;
+    }
+    return t;
+}
 
 /// Which terms a kernel evaluates: template flags, so an absent force costs nothing.
 struct Terms {
     bool gravity = false;
     bool drag = false;
     bool magnetic = false;
-    bool fields = false;  // fields or attractors
+    bool fields = false;  // fields, turbulences or attractors
 };
 
 /// Air velocity of a funnel (a tornado with spread): the field below with its core widened to
@@ -128,6 +168,8 @@ inline Vec3<T> position_force(const FS& fs, const Vec3<T>& x, T m) {
     if constexpr (Fields) {
         for (const Field<T>& field : fs.fields)
             f += (m * field.coupling) * field_velocity(field, x);
+        for (const Turbulence<T>& t : fs.turbulence)
+            f += (m * t.coupling) * turbulence_velocity(t, x);
         for (const Attractor<T>& a : fs.attractors) {
             const Vec3<T> d = a.center - x;
             const T s = dot(d, d) + a.softening2;

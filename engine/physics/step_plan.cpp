@@ -416,7 +416,7 @@ std::string StepPlan::describe() const {
     flag("gravity:", gravity);
     flag("drag:", drag);
     flag("magnetic:", magnetic);
-    flag("vortex/tornado fields:", fields);
+    flag("fields/turbulence:", fields);
     flag("attractors:", attractors);
     flag("springs:", springs);
     flag("planes:", planes);

@@ -156,9 +156,11 @@ void World<T>::compile() {
     // Forces: the uniform ones as the plan merged them, the fields and attractors one by one.
     detail::ForceSet<T>& fs = im.forces;
     fs = {};
-    for (const ForceDesc& force : desc.forces) {
-        detail::for_force_kind(force,
-                               [&](auto kind, const auto& f) { kind.template compile<T>(f, fs); });
+    for (std::size_t k = 0; k < desc.forces.size(); ++k) {
+        const detail::ForceKey key{desc.settings.seed, im.force_ids[k]};
+        detail::for_force_kind(desc.forces[k], [&](auto kind, const auto& f) {
+            kind.template compile<T>(f, key, fs);
+        });
     }
     fs.gravity = cast<T>(plan_.gravity_acceleration);
     fs.drag = T(plan_.drag_coefficient);
@@ -372,6 +374,7 @@ StepStatus World<T>::step() {
         place_colliders();
     }
     kill_pending();
+    im.forces.set_time(detail::force_sample_time(plan_.integrator, time(), settings_.dt));
     bool checked = integrate();
     if (plan_.collisions) {
         im.contacts.resolve(store_, im.walls, T(settings_.dt), im.pool.get());
@@ -892,7 +895,9 @@ void World<T>::derivative(std::span<T> dydt) {
     std::fill_n(s.fx.data(), n, T(0));
     std::fill_n(s.fy.data(), n, T(0));
     std::fill_n(s.fz.data(), n, T(0));
-    // 2. Every force adds into them: springs, then the per-particle forces.
+    // 2. Every force adds into them: springs, then the per-particle forces (a turbulence's air
+    // at the stage time).
+    im.forces.set_time(stage_time_);
     im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
                           s.fx.data(), s.fy.data(), s.fz.data());
     detail::dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {

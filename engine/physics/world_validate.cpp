@@ -213,13 +213,15 @@ constexpr Bound bound_of(FieldRule rule) {
         case FieldRule::Any:
         case FieldRule::Grid:
         case FieldRule::Direction:
+        case FieldRule::Octaves:
             break;
     }
     return kAnyNumber;
 }
 
 /// Whether check_field can keep `rule` on a value of type V: the rules of one number on double,
-/// the component-wise ones on vectors (and Direction on a Vec3d), Grid on grids, none on bool. A
+/// the component-wise ones on vectors (and Direction on a Vec3d), Grid on grids, Octaves on whole
+/// numbers, none on bool. A
 /// schema that gives a field a rule its type cannot keep (or a value type not handled below) does
 /// not compile, rather than having the rule ignored.
 template <typename V>
@@ -236,6 +238,8 @@ constexpr bool rule_fits(FieldRule rule) {
         return rule == FieldRule::Any || rule == FieldRule::Grid;
     } else if constexpr (std::is_same_v<V, bool>) {
         return rule == FieldRule::Any;
+    } else if constexpr (std::is_same_v<V, std::uint32_t>) {
+        return rule == FieldRule::Any || rule == FieldRule::Octaves;
     } else {
         return false;
     }
@@ -265,6 +269,12 @@ void check_field(Checker& c, const std::string& key, FieldRule rule, double valu
     c.number(key, value, bound_of(rule));
 }
 void check_field(Checker&, const std::string&, FieldRule, bool) {}
+void check_field(Checker& c, const std::string& key, FieldRule rule, std::uint32_t value) {
+    if (rule == FieldRule::Octaves && (value < 1 || value > kMaxOctaves)) {
+        c.error(key, "'" + key + "' must be a whole number from 1 to " +
+                         std::to_string(kMaxOctaves) + ", got " + std::to_string(value));
+    }
+}
 void check_field(Checker& c, const std::string& key, FieldRule rule, const Vec3d& value) {
     if (rule == FieldRule::Direction)
         c.direction(key, value);

@@ -493,6 +493,11 @@ private:
         r.number(key, out);
     }
     static void read_field(TableReader& r, std::string_view key, bool& out) { r.boolean(key, out); }
+    static void read_field(TableReader& r, std::string_view key, std::uint32_t& out) {
+        std::uint64_t value = 0;
+        if (r.integer(key, value, 0, kMaxU32))
+            out = std::uint32_t(value);
+    }
     static void read_field(TableReader& r, std::string_view key, Vec3d& out) { r.vec3(key, out); }
     static void read_field(TableReader& r, std::string_view key, std::array<double, 2>& out) {
         r.number_array(key, out);

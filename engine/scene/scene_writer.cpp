@@ -56,6 +56,9 @@ std::string value(double v) {
 std::string value(bool v) {
     return v ? "true" : "false";
 }
+std::string value(std::uint32_t v) {
+    return std::to_string(v);
+}
 std::string value(const Vec3d& v) {
     return vec(v);
 }

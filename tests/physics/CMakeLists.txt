@@ -16,6 +16,7 @@ gust_add_test_executable(gust_physics_tests physics
   runtime_test.cpp
   solver_loop_test.cpp
   stability_test.cpp
+  turbulence_test.cpp
   step_plan_test.cpp
   validate_test.cpp
   wall_test.cpp

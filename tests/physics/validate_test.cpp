@@ -582,6 +582,10 @@ std::optional<std::pair<V, std::string>> breaking(FieldRule rule) {
         return rule == FieldRule::AllPositive
                    ? std::pair{std::array<double, 2>{-1.0, 1.0}, std::string("[0]")}
                    : std::pair{std::array<double, 2>{1.0, kNaN}, std::string("[1]")};
+    } else if constexpr (std::is_same_v<V, std::uint32_t>) {
+        if (rule == FieldRule::Octaves)
+            return std::pair{kMaxOctaves + 1, std::string()};
+        return std::nullopt;
     } else if constexpr (std::is_same_v<V, std::vector<std::vector<double>>>) {
         return rule == FieldRule::Grid
                    ? std::pair{V{{1.0, 2.0}}, std::string()}
@@ -656,7 +660,7 @@ TEST_CASE("every rule of every force schema, broken alone, is reported at its fi
             ++broken;
         });
     });
-    CHECK(broken == 22);  // every field of the six kinds: 1 + 1 + 1 + 6 + 10 + 3
+    CHECK(broken == 27);  // every field of the seven kinds: 1 + 1 + 1 + 6 + 10 + 3 + 5
 }
 
 TEST_CASE("a tornado's fields reach its vortex under the vortex's keys", "[validate][forces]") {

@@ -41,6 +41,7 @@ SceneDesc every_key_expected() {
     s.world.forces.push_back(TornadoDesc{
         VortexDesc{{-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 5.0, 0.5, 0.3, 2.0}, 6.0, 1.25, 0.75});
     s.world.forces.push_back(AttractorDesc{{0.0, 4.0, 0.0}, -2.0, 0.5});
+    s.world.forces.push_back(TurbulenceDesc{1.5, 0.75, 3.0, 0.25, 3});
     s.world.planes.push_back(PlaneDesc{{0.0, -1.0, 0.0}, {0.0, 2.0, 0.0}, 0.8, 0.3});
     s.world.collisions = CollisionsDesc{0.04, 0.25, 0.4};
     s.world.colliders.push_back(SphereDesc{{0.0, 1.0, -0.5}, 0.75, true, 0.9, 0.15});

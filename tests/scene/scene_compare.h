@@ -31,37 +31,20 @@ inline void check_same(const Range& a, const Range& b) {
     CHECK(a.max == b.max);
 }
 
-inline void check_same(const VortexDesc& a, const VortexDesc& b) {
-    check_same(a.center, b.center);
-    check_same(a.axis, b.axis);
-    CHECK(a.magnitude == b.magnitude);
-    CHECK(a.tightness == b.tightness);
-    CHECK(a.core_radius == b.core_radius);
-    CHECK(a.coupling == b.coupling);
-}
-
+/// Field by field through the kind's schema (gust/world_desc.h), each CHECK naming its key.
 inline void check_same(const ForceDesc& a, const ForceDesc& b) {
     REQUIRE(a.index() == b.index());
-    if (const auto* g = std::get_if<GravityDesc>(&a)) {
-        check_same(g->acceleration, std::get<GravityDesc>(b).acceleration);
-    } else if (const auto* d = std::get_if<DragDesc>(&a)) {
-        CHECK(d->coefficient == std::get<DragDesc>(b).coefficient);
-    } else if (const auto* m = std::get_if<MagneticDesc>(&a)) {
-        check_same(m->field, std::get<MagneticDesc>(b).field);
-    } else if (const auto* v = std::get_if<VortexDesc>(&a)) {
-        check_same(*v, std::get<VortexDesc>(b));
-    } else if (const auto* t = std::get_if<TornadoDesc>(&a)) {
-        const auto& u = std::get<TornadoDesc>(b);
-        check_same(t->vortex, u.vortex);
-        CHECK(t->lift == u.lift);
-        CHECK(t->lift_radius == u.lift_radius);
-        CHECK(t->inflow == u.inflow);
-    } else if (const auto* p = std::get_if<AttractorDesc>(&a)) {
-        const auto& q = std::get<AttractorDesc>(b);
-        check_same(p->center, q.center);
-        CHECK(p->strength == q.strength);
-        CHECK(p->softening == q.softening);
-    }
+    std::visit(
+        [&b](const auto& f) {
+            using Desc = std::decay_t<decltype(f)>;
+            const Desc& g = std::get<Desc>(b);
+            INFO(ForceSchema<Desc>::type);
+            for_each_field(f, [&](const auto& spec, const auto& value) {
+                INFO(spec.key);
+                CHECK(value == spec.get(g));
+            });
+        },
+        a);
 }
 
 /// Field by field through the kind's schema (gust/colliders.h), each CHECK naming its key.

@@ -33,6 +33,7 @@ enum class FieldRule : std::uint8_t {
     AllPositive,   // every component > 0
     Grid,          // rows of equal length, at least 2 x 2, every height finite
     Direction,     // finite, non-zero and normalisable (World normalises it when built)
+    Octaves,       // a whole number from 1 to kMaxOctaves (a turbulence's)
 };
 
 /// One field of a description: its key in a scene file (and in error paths), the member, its

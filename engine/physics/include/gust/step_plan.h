@@ -33,7 +33,7 @@ struct StepPlan {
     Vec3d gravity_acceleration;     // m/s^2, the sum of every gravity force
     double drag_coefficient = 0.0;  // kg/s, the sum of every drag force
     Vec3d magnetic_field;     // T, the sum of every magnetic field (zero when nothing is charged)
-    bool fields = false;      // vortex and tornado fields of non-zero magnitude, lift or inflow
+    bool fields = false;      // vortex, tornado and turbulence fields whose air moves particles
     bool attractors = false;  // attractors of non-zero strength
     bool springs = false;
     bool planes = false;
@@ -72,8 +72,10 @@ struct StepPlan {
 /// What a force reads besides the particle's mass, so that the plan knows which stages and
 /// arrays the force needs: a force that reads the velocity makes the step velocity-dependent
 /// (Verlet and Boris solve its linear part implicitly), one that reads the charge needs the
-/// charge array. No force reads the time yet; the generic integrators pass their stage times
-/// through World::set_stage_time for those that will.
+/// charge array. No force reads the time at each stage: a turbulence's air changes in time but
+/// is sampled once a step, when the scheme's kernel evaluates its forces (force_sample_time in
+/// engine/physics/force_set.h; docs/physics.md, "Turbulence"), except through derivative(),
+/// which samples it at the stage time that World::set_stage_time gives.
 struct ForceReads {
     bool position = false;
     bool velocity = false;

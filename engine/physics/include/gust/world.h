@@ -225,7 +225,8 @@ public:
     /// dy/dt at the current state: clears the force accumulators, lets every force add into
     /// them, then gathers (v, f/m) into dydt.
     void derivative(std::span<T> dydt);
-    /// Sets the simulated time used by time-dependent forces (the generic integrators' stages).
+    /// Sets the simulated time at which derivative() evaluates time-dependent forces (a
+    /// turbulence's air); step() samples them once a step, when its scheme evaluates them.
     void set_stage_time(double t) { stage_time_ = t; }
 
     /// Snapshot and restore of the whole dynamic state: particles, emitters as they are now

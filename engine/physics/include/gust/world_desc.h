@@ -94,8 +94,25 @@ struct AttractorDesc {
     double softening = 0.1;       // m, > 0
 };
 
-using ForceDesc =
-    std::variant<GravityDesc, DragDesc, MagneticDesc, VortexDesc, TornadoDesc, AttractorDesc>;
+/// A turbulence's octaves at most: the eighth eddy is 1/128 of the scale.
+inline constexpr std::uint32_t kMaxOctaves = 8;
+
+/// Turbulence: the air of curl noise, u = curl psi for a smooth seeded potential psi (so the air
+/// is divergence-free), pulling particles as a vortex does, f = m coupling (u - v). Its RMS speed
+/// over space is `amplitude`; its eddies are `scale` across, with `octaves` ever smaller ones
+/// (each half the size and half the speed of the last); it changes in time at `frequency`
+/// (its pattern moves a feature a second per 1/s; 0 freezes it). Seeded by the world's seed and
+/// the force's id (docs/physics.md, "Turbulence").
+struct TurbulenceDesc {
+    double amplitude = 1.0;     // m/s
+    double scale = 1.0;         // m, > 0
+    double coupling = 1.0;      // 1/s, >= 0
+    double frequency = 0.0;     // 1/s, >= 0
+    std::uint32_t octaves = 1;  // 1 to kMaxOctaves
+};
+
+using ForceDesc = std::variant<GravityDesc, DragDesc, MagneticDesc, VortexDesc, TornadoDesc,
+                               AttractorDesc, TurbulenceDesc>;
 
 // --- Force schemas (the mechanism: gust/schema.h) ---------------------------------------------
 //
@@ -159,6 +176,17 @@ struct ForceSchema<AttractorDesc> {
         std::tuple{field("center", &AttractorDesc::center),
                    field("strength", &AttractorDesc::strength, FieldRule::Any, true),
                    field("softening", &AttractorDesc::softening, FieldRule::Positive)};
+};
+
+template <>
+struct ForceSchema<TurbulenceDesc> {
+    static constexpr std::string_view type = "turbulence";
+    static constexpr auto fields =
+        std::tuple{field("amplitude", &TurbulenceDesc::amplitude, FieldRule::Any, true),
+                   field("scale", &TurbulenceDesc::scale, FieldRule::Positive),
+                   field("coupling", &TurbulenceDesc::coupling, FieldRule::NonNegative),
+                   field("frequency", &TurbulenceDesc::frequency, FieldRule::NonNegative),
+                   field("octaves", &TurbulenceDesc::octaves, FieldRule::Octaves)};
 };
 
 /// A force kind's schema is its ForceSchema (for for_each_field, gust/schema.h).
