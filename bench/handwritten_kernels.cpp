@@ -129,25 +129,29 @@ void fountain_step(SoaState& s, float h, Vec3<float> g, float c, float restituti
           });
 }
 
-void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                          std::vector<float>& az, Vec3<float> g, const TornadoField& field) {
+namespace {
+
+/// a = g + c (u(x) - v) at the state, for a field's first step.
+template <typename Air>
+void air_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                      std::vector<float>& az, Vec3<float> g, float c, const Air& air) {
     const std::size_t n = s.size();
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec3<float> u = air(field, s.x[i], s.y[i], s.z[i]);
-        ax[i] = g.x + field.coupling * (u.x - s.vx[i]);
-        ay[i] = g.y + field.coupling * (u.y - s.vy[i]);
-        az[i] = g.z + field.coupling * (u.z - s.vz[i]);
+        const Vec3<float> u = air(s.x[i], s.y[i], s.z[i]);
+        ax[i] = g.x + c * (u.x - s.vx[i]);
+        ay[i] = g.y + c * (u.y - s.vy[i]);
+        az[i] = g.z + c * (u.z - s.vz[i]);
     }
 }
 
-namespace {
-
-void tornado_loop(std::size_t n, float* __restrict x, float* __restrict y, float* __restrict z,
-                  float* __restrict vx, float* __restrict vy, float* __restrict vz,
-                  float* __restrict ax, float* __restrict ay, float* __restrict az, float h,
-                  Vec3<float> g, const TornadoField& field, float restitution, float friction) {
+/// Velocity Verlet in the air of `air` (x, y, z -> u), coupling c, with the cached
+/// acceleration and the floor: the tornado's and the turbulence's step.
+template <typename Air>
+void air_loop(std::size_t n, float* __restrict x, float* __restrict y, float* __restrict z,
+              float* __restrict vx, float* __restrict vy, float* __restrict vz,
+              float* __restrict ax, float* __restrict ay, float* __restrict az, float h,
+              Vec3<float> g, float c, const Air& air, float restitution, float friction) {
     const float half = 0.5f * h;
-    const float c = field.coupling;
     const float damp = 1.0f / (1.0f + half * c);
     for (std::size_t i = 0; i < n; ++i) {
         const float hx = vx[i] + half * ax[i];
@@ -156,7 +160,7 @@ void tornado_loop(std::size_t n, float* __restrict x, float* __restrict y, float
         const float px = x[i] + h * hx;
         float py = y[i] + h * hy;
         const float pz = z[i] + h * hz;
-        const Vec3<float> u = air(field, px, py, pz);
+        const Vec3<float> u = air(px, py, pz);
         const float fx = g.x + c * u.x;  // the position-dependent part, per unit mass
         const float fy = g.y + c * u.y;
         const float fz = g.z + c * u.z;
@@ -172,16 +176,52 @@ void tornado_loop(std::size_t n, float* __restrict x, float* __restrict y, float
     }
 }
 
+template <typename Air>
+void air_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
+              float h, Vec3<float> g, float c, const Air& air, float restitution, float friction,
+              ThreadPool* pool) {
+    parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
+        air_loop(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
+                 s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b, az.data() + b, h,
+                 g, c, air, restitution, friction);
+    });
+}
+
+auto tornado_air(const TornadoField& field) {
+    return [&field](float x, float y, float z) { return air(field, x, y, z); };
+}
+
+auto turbulence_air(const detail::Turbulence<float>& noise) {
+    return [&noise](float x, float y, float z) {
+        return detail::turbulence_velocity(noise, Vec3<float>{x, y, z});
+    };
+}
+
 }  // namespace
+
+void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                          std::vector<float>& az, Vec3<float> g, const TornadoField& field) {
+    air_acceleration(s, ax, ay, az, g, field.coupling, tornado_air(field));
+}
 
 void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                   std::vector<float>& az, float h, Vec3<float> g, const TornadoField& field,
                   float restitution, float friction, ThreadPool* pool) {
-    parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
-        tornado_loop(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
-                     s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b, az.data() + b,
-                     h, g, field, restitution, friction);
-    });
+    air_step(s, ax, ay, az, h, g, field.coupling, tornado_air(field), restitution, friction, pool);
+}
+
+void turbulence_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                             std::vector<float>& az, Vec3<float> g,
+                             const detail::Turbulence<float>& noise) {
+    air_acceleration(s, ax, ay, az, g, noise.coupling, turbulence_air(noise));
+}
+
+void turbulence_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                     std::vector<float>& az, float h, Vec3<float> g,
+                     const detail::Turbulence<float>& noise, float restitution, float friction,
+                     ThreadPool* pool) {
+    air_step(s, ax, ay, az, h, g, noise.coupling, turbulence_air(noise), restitution, friction,
+             pool);
 }
 
 namespace {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/core/thread_pool.h"
+#include "engine/physics/curl_noise.h"
 #include "gust/vec3.h"
 
 namespace gust::bench {
@@ -56,6 +57,17 @@ void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                   float restitution, float friction, ThreadPool* pool);
 void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
                           std::vector<float>& az, Vec3<float> g, const TornadoField& field);
+
+/// turbulence: as tornado_step, in the air of a turbulence, evaluated by the function gust's
+/// kernels inline (engine/physics/curl_noise.h), so that the ratio is what World adds around
+/// the same noise.
+void turbulence_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                     std::vector<float>& az, float h, Vec3<float> g,
+                     const detail::Turbulence<float>& noise, float restitution, float friction,
+                     ThreadPool* pool);
+void turbulence_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
+                             std::vector<float>& az, Vec3<float> g,
+                             const detail::Turbulence<float>& noise);
 
 /// A side x side cloth of structural springs (right and down neighbours, stiffness k, rest
 /// length rest), uniform mass m, drag c = k_drag/m, gravity, the two corners of the first row

@@ -18,6 +18,7 @@
 #include "bench/stopwatch.h"
 #include "engine/core/fp_env.h"
 #include "engine/core/thread_pool.h"
+#include "engine/physics/force_kinds.h"
 #include "gust/world.h"
 
 namespace gust::bench {
@@ -99,6 +100,7 @@ WorldDesc gravity_scene(std::size_t n, bool zero_forces) {
         d.forces.push_back(vortex);
         d.forces.push_back(tornado);
         d.forces.push_back(attractor);
+        d.forces.push_back(TurbulenceDesc{0.0, 1.0, 1.0, 0.0, 1});
     }
     return d;
 }
@@ -116,6 +118,26 @@ WorldDesc tornado_scene(std::size_t n) {
     d.forces = {GravityDesc{kGravity}, tornado_desc()};
     d.planes = {PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, kTornadoRestitution, kTornadoFriction}};
     return d;
+}
+
+// Turbulence constants: eddies of 1.5 m in three octaves, changing at 0.5/s.
+TurbulenceDesc turbulence_desc() {
+    return TurbulenceDesc{2.0, 1.5, 3.0, 0.5, 3};
+}
+
+/// The tornado's dust in turbulence instead of the tornado.
+WorldDesc turbulence_scene(std::size_t n) {
+    WorldDesc d = tornado_scene(n);
+    d.forces = {GravityDesc{kGravity}, turbulence_desc()};
+    return d;
+}
+
+/// The turbulence as World compiles it (force 1 of turbulence_scene), for the hand-written loop.
+detail::Turbulence<float> compiled_turbulence(const WorldDesc& d) {
+    detail::ForceSet<float> fs;
+    detail::ForceKind<TurbulenceDesc>::compile<float>(turbulence_desc(), {d.settings.seed, 1}, fs);
+    fs.set_time(0.5 * kDt);
+    return fs.turbulence.front();
 }
 
 std::size_t cloth_side(std::size_t n) {
@@ -317,7 +339,7 @@ Kernel gust_kernel(Subject& s) {
 }  // namespace
 
 std::vector<std::string> throughput_scenes() {
-    return {"gravity_only", "fountain", "tornado", "cloth", "collisions"};
+    return {"gravity_only", "fountain", "tornado", "turbulence", "cloth", "collisions"};
 }
 
 int run_throughput(const BenchOptions& o) {
@@ -378,6 +400,8 @@ int run_throughput(const BenchOptions& o) {
                     subjects.push_back({"fountain_events", world(recorded), {}});
                 } else if (name == "tornado") {
                     subjects.push_back({name, world(tornado_scene(n)), {}});
+                } else if (name == "turbulence") {
+                    subjects.push_back({name, world(turbulence_scene(n)), {}});
                 } else if (name == "cloth") {
                     subjects.push_back({name, world(cloth_scene(n)), {}});
                 } else {
@@ -407,6 +431,7 @@ int run_throughput(const BenchOptions& o) {
                 std::vector<float> ax(count), ay(count), az(count);
                 std::vector<float> ax0, ay0, az0;
                 TornadoField field;
+                detail::Turbulence<float> noise;
                 ClothGrid cloth;
                 BallBox balls;
                 if (name == "tornado") {
@@ -420,6 +445,9 @@ int run_throughput(const BenchOptions& o) {
                              float(1.0 / (t.lift_radius * t.lift_radius)),
                              float(t.inflow)};
                     tornado_acceleration(start, ax, ay, az, g, field);
+                } else if (name == "turbulence") {
+                    noise = compiled_turbulence(turbulence_scene(n));
+                    turbulence_acceleration(start, ax, ay, az, g, noise);
                 } else if (name == "cloth") {
                     cloth.side = cloth_side(n);
                     cloth.stiffness = float(kClothStiffness);
@@ -463,6 +491,10 @@ int run_throughput(const BenchOptions& o) {
                         else if (name == "tornado")
                             tornado_step(hand, ax, ay, az, h, g, field, float(kTornadoRestitution),
                                          float(kTornadoFriction), pool.get());
+                        else if (name == "turbulence")
+                            turbulence_step(hand, ax, ay, az, h, g, noise,
+                                            float(kTornadoRestitution), float(kTornadoFriction),
+                                            pool.get());
                         else if (name == "cloth")
                             cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
                         else
@@ -572,7 +604,7 @@ int run_throughput(const BenchOptions& o) {
            << fmt("%.3f", it->hand_min_ns) << ") | " << fmt("%.3f", it->probe_ns) << " ("
            << fmt("%.3f", it->probe_min_ns) << ") | " << fmt("%.1f", 48.0 / it->probe_ns) << " |\n";
     }
-    md << "\n## Zero-strength forces\n\n| n | threads | gravity_only ns | with five zero forces "
+    md << "\n## Zero-strength forces\n\n| n | threads | gravity_only ns | with six zero forces "
           "ns | ratio |\n|---|---|---|---|---|\n";
     for (const auto& z : zero_forces) {
         md << "| " << std::size_t(z[0]) << " | " << std::size_t(z[1]) << " | " << fmt("%.3f", z[2])
@@ -601,7 +633,7 @@ int run_throughput(const BenchOptions& o) {
            "gravity_unchecked", 1000000, 1.10, false);
     for (const auto& z : zero_forces) {
         if (std::size_t(z[0]) == 1000000 && z[1] == 1.0) {
-            md << "- five zero-strength forces against none at n = 1M: " << fmt("%.3f", z[4])
+            md << "- six zero-strength forces against none at n = 1M: " << fmt("%.3f", z[4])
                << " (target <= 1.03): " << verdict(z[4], 1.03) << "\n";
         }
     }

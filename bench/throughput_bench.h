@@ -3,17 +3,19 @@
 // (handwritten_kernels.h), measured interleaved in the same process.
 //
 //   gravity_only         gravity alone (auto: the exact Verlet update)
-//   gravity_zero_forces  the same with five declared zero-strength forces: drag 0, magnetic
+//   gravity_zero_forces  the same with six declared zero-strength forces: drag 0, magnetic
 //                        field 0, vortex magnitude 0, tornado with no swirl, lift or inflow,
-//                        attractor strength 0 (measured interleaved with gravity_only)
+//                        attractor strength 0, turbulence amplitude 0 (measured interleaved
+//                        with gravity_only)
 //   gravity_unchecked    gravity_only with WorldSettings::check_finite = false: no Validate
 //                        stage, which the hand-written loop does not have either
 //   fountain             gravity, drag 0.0004 kg/s on 1 g droplets, a floor with restitution
 //                        0.25 and friction 0.4 (assets/scenes/fountain.toml's forces and wall)
 //   tornado              gravity, assets/scenes/tornado.toml's tornado and floor
+//   turbulence           the tornado's dust in three octaves of turbulence instead
 //   cloth                a square cloth of structural springs (w_max dt = 0.83 at 1/240 s, so
 //                        auto picks Verlet), drag, gravity, two pinned corners
-// The particles of the first four are a burst of a box emitter (so N = 10M needs no 10M
+// The particles of the first five are a burst of a box emitter (so N = 10M needs no 10M
 // descriptions); every scene steps at dt = 1/240 s. Each repeat restores the state saved
 // after two warm-up steps and times the next four, at every n: the particles are in flight
 // (a few hit the floor), so the work per particle is the same at every n. Small worlds get

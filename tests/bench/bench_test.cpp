@@ -255,12 +255,12 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
             CHECK(v > 0.0);
         }
     }
-    // Eight worlds, two sizes, one and two threads: every combination once.
-    CHECK(rows.size() == 32);
-    CHECK(measured.size() == 32);
+    // Nine worlds, two sizes, one and two threads: every combination once.
+    CHECK(rows.size() == 36);
+    CHECK(measured.size() == 36);
     CHECK(scenes == std::set<std::string>{"gravity_only", "gravity_zero_forces",
                                           "gravity_unchecked", "fountain", "fountain_events",
-                                          "tornado", "cloth", "collisions"});
+                                          "tornado", "turbulence", "cloth", "collisions"});
     load(dir + "/zero_forces.csv", {"n", "threads", "ns_without", "ns_with", "ratio"});
     load(dir + "/throughput_reference.csv",
          {"scene", "n", "threads", "handwritten_ns_per_particle_step", "probe_ns_per_particle_step",
