@@ -5,12 +5,7 @@
 file(REMOVE_RECURSE ${WORK_DIR})
 set(installed "${WORK_DIR}/install prefix")
 set(prefix "${WORK_DIR}/moved prefix")
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_command.cmake)
 run(${CMAKE_COMMAND} --install ${GUST_BUILD_DIR} --prefix ${installed})
 file(RENAME ${installed} ${prefix})
 # No absolute path baked in: no installed text file names the prefix it was installed to.

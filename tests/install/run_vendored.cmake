@@ -2,12 +2,7 @@
 # would (Debug at -O0, to compile quickly), it must build gust's libraries and nothing else, and
 # its game must run. With RENDER=ON, a second tree asking for gust::render is configured too.
 file(REMOVE_RECURSE ${WORK_DIR})
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_command.cmake)
 set(common -G ${GENERATOR} -DGUST_SOURCE_DIR=${GUST_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Debug
   -DCMAKE_CXX_FLAGS_DEBUG=-O0)
 if(LAUNCHER)
