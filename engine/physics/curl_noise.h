@@ -25,11 +25,11 @@ namespace gust::detail {
 /// A turbulence force as the kernels evaluate it.
 template <typename T>
 struct Turbulence {
-    T speed = 0;      // m/s: the amplitude over the noise's RMS curl (the air's RMS speed)
+    T speed = 0;      // m/s: the amplitude over the octaves' RMS curl (the air's RMS speed)
     T inv_scale = 0;  // 1/m
     T coupling = 0;   // 1/s
     T frequency = 0;  // lattice cells a second the potential slides
-    T drift = 0;      // lattice cells it has slid: frequency times the step's middle time
+    T drift = 0;      // lattice cells it has slid: frequency times the time sampled (set_time)
     std::uint32_t seed = 0;
     std::uint32_t octaves = 1;
 };
@@ -38,9 +38,9 @@ struct Turbulence {
 /// by it makes the amplitude the air's RMS speed.
 inline constexpr double kCurlNoiseRms = 1.222;
 
-/// The air velocity of a turbulence at x, m/s. Out of line (curl_noise.cpp): a few hundred
-/// operations a particle, so a call costs little, and the kernels' sixteen force variants do
-/// not each inline it.
+/// The air velocity of a turbulence at x, m/s. Out of line (curl_noise.cpp): some 400
+/// operations an octave, so a call costs little beside it, and the kernels' force variants
+/// do not each inline it (inlined, each kernel unit took minutes to compile).
 template <typename T>
 Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x);
 
