@@ -31,36 +31,30 @@ inline void check_same(const Range& a, const Range& b) {
     CHECK(a.max == b.max);
 }
 
-/// Field by field through the kind's schema (gust/world_desc.h), each CHECK naming its key.
-inline void check_same(const ForceDesc& a, const ForceDesc& b) {
+/// A force or a collider (`Variant`), field by field through its kind's schema (gust/schema.h),
+/// each CHECK naming its kind and key.
+template <typename Variant>
+void check_same_kind(const Variant& a, const Variant& b) {
     REQUIRE(a.index() == b.index());
     std::visit(
-        [&b](const auto& f) {
-            using Desc = std::decay_t<decltype(f)>;
-            const Desc& g = std::get<Desc>(b);
-            INFO(ForceSchema<Desc>::type);
-            for_each_field(f, [&](const auto& spec, const auto& value) {
+        [&b](const auto& x) {
+            using Desc = std::decay_t<decltype(x)>;
+            const Desc& y = std::get<Desc>(b);
+            INFO(schema_of<Desc>::type);
+            for_each_field(x, [&y](const auto& spec, const auto& value) {
                 INFO(spec.key);
-                CHECK(value == spec.get(g));
+                CHECK(value == spec.get(y));
             });
         },
         a);
 }
 
-/// Field by field through the kind's schema (gust/colliders.h), each CHECK naming its key.
+inline void check_same(const ForceDesc& a, const ForceDesc& b) {
+    check_same_kind(a, b);
+}
+
 inline void check_same(const ColliderDesc& a, const ColliderDesc& b) {
-    REQUIRE(a.index() == b.index());
-    std::visit(
-        [&b](const auto& c) {
-            using Desc = std::decay_t<decltype(c)>;
-            const Desc& d = std::get<Desc>(b);
-            INFO(ColliderSchema<Desc>::type);
-            for_each_field(c, [&d](const auto& spec, const auto& value) {
-                INFO(spec.key);
-                CHECK(value == d.*(spec.member));
-            });
-        },
-        a);
+    check_same_kind(a, b);
 }
 
 inline void check_same(const WorldDesc& a, const WorldDesc& b) {
