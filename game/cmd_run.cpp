@@ -258,10 +258,8 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     ParticleView<T> view(sc.look);
     // The code-driven demo: its game moves the world between steps and adds to the frame.
     std::optional<FireworksGame<T>> game;
-    if (o.demo == kFireworksDemo) {
+    if (o.demo == kFireworksDemo)
         game.emplace();
-        view.set_emitter_styles(fireworks_styles());
-    }
     ParticleDraw draw;
     std::vector<float> spring_ends;
 

@@ -135,12 +135,20 @@ scene::SceneDesc fireworks_scene() {
     look.size_start = 0.34;
     look.size_end = 0.12;
     look.color_by = scene::ColorBy::Age;
-    // Brightness over life; the colour comes from the emitter (fireworks_styles()).
+    // Brightness over life; the colour and size come from the emitter.
     look.gradient = {
         {0.0, {1.0, 1.0, 1.0, 1.0}}, {0.55, {1.0, 1.0, 1.0, 0.85}}, {1.0, {1.0, 1.0, 1.0, 0.0}}};
     look.plane_color = {0.07, 0.07, 0.09, 1.0};
     look.plane_size = 40.0;
     look.grid_spacing = 2.0;
+    // By emitter: rockets warm white and a little larger, each tube's sparks in its colour, the
+    // crackle's embers pale gold and small.
+    look.emitters.resize(E::kCount);
+    for (std::uint32_t k = 0; k < E::kTubes; ++k) {
+        look.emitters[E::kFirstTube + k] = {E::kRocketColour, 1.3};
+        look.emitters[E::kFirstSparks + k] = {E::kTubeColour[k], 1.0};
+    }
+    look.emitters[E::kCrackle] = {{1.0, 0.9, 0.6, 1.0}, 0.45};
     sc.duration = 20.0;
     return sc;
 }

@@ -36,6 +36,14 @@ struct FireworksEmitters {
     static constexpr std::uint32_t kFirstSparks = 4;  // 4..7: tube k's burst is emitter 4 + k
     static constexpr std::uint32_t kCrackle = 8;      // embers where a gold spark lands
     static constexpr std::uint32_t kCount = 9;
+    /// Each tube's colour (gold, red, cyan, violet), which its sparks and flashes take.
+    static constexpr scene::Rgba kTubeColour[kTubes] = {
+        {1.00, 0.72, 0.25, 1.0},
+        {1.00, 0.22, 0.18, 1.0},
+        {0.25, 0.85, 1.00, 1.0},
+        {0.78, 0.40, 1.00, 1.0},
+    };
+    static constexpr scene::Rgba kRocketColour{1.0, 0.85, 0.6, 1.0};
     static bool is_rocket(std::uint32_t emitter) { return emitter < kFirstSparks; }
     static bool is_spark(std::uint32_t emitter) {
         return emitter >= kFirstSparks && emitter < kFirstSparks + kTubes;

@@ -8,14 +8,6 @@ namespace {
 
 using E = FireworksEmitters;
 
-// Each tube's colour: gold, red, cyan, violet.
-constexpr scene::Rgba kTubeColour[E::kTubes] = {
-    {1.00, 0.72, 0.25, 1.0},
-    {1.00, 0.22, 0.18, 1.0},
-    {0.25, 0.85, 1.00, 1.0},
-    {0.78, 0.40, 1.00, 1.0},
-};
-constexpr scene::Rgba kRocketColour{1.0, 0.85, 0.6, 1.0};
 constexpr scene::Rgba kRackColour{1.0, 0.55, 0.2, 0.5};
 
 constexpr int kStreakSprites = 8;        // sprites behind each rocket
@@ -32,16 +24,6 @@ void push(ParticleDraw& out, const Vec3d& p, const scene::Rgba& colour, double s
 }
 
 }  // namespace
-
-std::vector<EmitterStyle> fireworks_styles() {
-    std::vector<EmitterStyle> styles(E::kCount);
-    for (std::uint32_t k = 0; k < E::kTubes; ++k) {
-        styles[E::kFirstTube + k] = {kRocketColour, 1.3};
-        styles[E::kFirstSparks + k] = {kTubeColour[k], 1.0};
-    }
-    styles[E::kCrackle] = {{1.0, 0.9, 0.6, 1.0}, 0.45};
-    return styles;
-}
 
 template <typename T>
 void add_fireworks_sprites(const FireworksGame<T>& game, const World<T>& world, ParticleDraw& out) {
@@ -69,7 +51,7 @@ void add_fireworks_sprites(const FireworksGame<T>& game, const World<T>& world, 
         } else if (E::is_rocket(emitter)) {
             for (int j = 1; j <= kStreakSprites; ++j) {
                 const double u = double(j) / kStreakSprites;
-                scene::Rgba c = kRocketColour;
+                scene::Rgba c = E::kRocketColour;
                 c.g *= 1.0 - 0.4 * u;
                 c.b *= 1.0 - 0.8 * u;
                 c.a = 0.7 * (1.0 - u);
@@ -81,7 +63,7 @@ void add_fireworks_sprites(const FireworksGame<T>& game, const World<T>& world, 
     const double now = world.time();
     for (const Flash& f : game.flashes()) {
         const double u = std::clamp((now - f.time) / FireworksGame<T>::kFlashSeconds, 0.0, 1.0);
-        scene::Rgba c = kTubeColour[f.emitter - E::kFirstSparks];
+        scene::Rgba c = E::kTubeColour[f.emitter - E::kFirstSparks];
         c.a = 0.8 * (1.0 - u) * (1.0 - u) * std::min(1.0, f.speed / 5.0);
         push(out, f.position + Vec3d{0.0, 0.04, 0.0}, c, 0.35 + 1.3 * u);
     }

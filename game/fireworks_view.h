@@ -1,6 +1,7 @@
-// The fireworks show's look, beside the plain particle view: each emitter's colour and size,
-// the rockets' streaks, the flashes where sparks land and the rack on the ground. Sprites only;
-// the renderer draws them with the particles (additively).
+// The fireworks show's look beyond the plain particle view (which draws each emitter in the
+// colour and size fireworks_scene() gives it): the rockets' streaks, the flashes where sparks
+// land and the rack on the ground. Sprites only; the renderer draws them with the particles
+// (additively).
 #pragma once
 
 #include <vector>
@@ -9,10 +10,6 @@
 #include "game/particle_view.h"
 
 namespace gust::game {
-
-/// By emitter index (FireworksEmitters): rockets warm white and a little larger, each tube's
-/// sparks in its colour, the crackle's embers pale gold and small.
-std::vector<EmitterStyle> fireworks_styles();
 
 /// Appends to `out` (after ParticleView::build) the rockets' streaks, the game's flashes and
 /// the rack, as of the world's current time.

@@ -92,8 +92,8 @@ void ParticleView<T>::build(const World<T>& world, double alpha, ParticleDraw& o
         double size = look_.size_start + (look_.size_end - look_.size_start) * life;
         // ParticleStore::emitter is the emitter's index + 1 (0: explicit or spawned).
         const std::uint32_t emitter = s.has_emitter() ? s.emitter[i] : 0;
-        if (emitter > 0 && emitter <= styles_.size()) {
-            const EmitterStyle& style = styles_[emitter - 1];
+        if (emitter > 0 && emitter <= look_.emitters.size()) {
+            const scene::EmitterLook& style = look_.emitters[emitter - 1];
             colour = {colour.r * style.tint.r, colour.g * style.tint.g, colour.b * style.tint.b,
                       colour.a * style.tint.a};
             size *= style.size;

@@ -46,21 +46,10 @@ render::Rgba8 to_rgba8(const scene::Rgba& c);
 /// by orbit * t degrees.
 Vec3d camera_eye(const scene::CameraDesc& camera, double t);
 
-/// How the particles of one emitter are drawn, on top of the scene's look: the gradient's
-/// colour times `tint` (channel by channel, alpha too), the diameter times `size`.
-struct EmitterStyle {
-    scene::Rgba tint{1.0, 1.0, 1.0, 1.0};
-    double size = 1.0;
-};
-
 template <typename T>
 class ParticleView {
 public:
     explicit ParticleView(const scene::RenderDesc& look) : look_(look) {}
-
-    /// Styles by emitter index (WorldDesc::emitters order, EmitterId::value); particles of other
-    /// emitters, and explicit or spawned ones, keep the plain look.
-    void set_emitter_styles(std::vector<EmitterStyle> styles) { styles_ = std::move(styles); }
 
     /// Remembers the live particles' ids and positions as the "previous" state; call before the
     /// last physics step of a frame, so that build() can blend across it.
@@ -91,7 +80,6 @@ public:
 
 private:
     scene::RenderDesc look_;
-    std::vector<EmitterStyle> styles_;
     std::vector<std::uint32_t> prev_ids_;  // the remembered particles' ids
     std::vector<float> prev_pos_;          // and their positions, xyz interleaved
 

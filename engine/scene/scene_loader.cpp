@@ -62,7 +62,7 @@ constexpr std::array kEmitterKeys = {
     "shape"sv, "position"sv, "direction"sv, "radius"sv, "half_extents"sv, "spread"sv,
     "rate"sv,  "bursts"sv,   "start"sv,     "stop"sv,   "speed"sv,        "lifetime"sv,
     "mass"sv,  "charge"sv,   "trigger"sv,   "parent"sv, "count"sv,        "inherit_velocity"sv,
-    "path"sv};
+    "path"sv,  "tint"sv,     "size_scale"sv};
 constexpr std::array kBurstKeys = {"time"sv, "count"sv};
 constexpr std::array kCameraKeys = {"position"sv, "target"sv, "up"sv, "fov"sv,
                                     "orbit"sv,    "near"sv,   "far"sv};
@@ -560,6 +560,11 @@ private:
             for (const auto& k : keys)
                 e.path.push_back(PathKey{k[0], Vec3d{k[1], k[2], k[3]}});
         }
+        // How its particles are drawn: the renderer's, not the physics'.
+        EmitterLook& look = scene_.look.emitters.emplace_back();
+        r.color("tint", look.tint);
+        if (r.number("size_scale", look.size))
+            r.check("size_scale", look.size, kPositive);
 
         const bool uses_radius = e.shape == EmitterShape::Sphere ||
                                  e.shape == EmitterShape::SphereSurface ||

@@ -172,7 +172,8 @@ std::string format_scene(const SceneDesc& scene) {
         w.key("restitution", number(world.collisions->restitution));
         w.key("friction", number(world.collisions->friction));
     }
-    for (const EmitterDesc& e : world.emitters) {
+    for (std::size_t i = 0; i < world.emitters.size(); ++i) {
+        const EmitterDesc& e = world.emitters[i];
         w.table("[[emitters]]");
         w.key("shape", quoted(kShapeNames[static_cast<int>(e.shape)]));
         w.key("position", vec(e.position));
@@ -219,6 +220,11 @@ std::string format_scene(const SceneDesc& scene) {
             }
             path.push_back(']');
             w.key("path", path);
+        }
+        if (i < scene.look.emitters.size()) {
+            const EmitterLook& look = scene.look.emitters[i];
+            w.key("tint", color(look.tint));
+            w.key("size_scale", number(look.size));
         }
     }
 

@@ -212,8 +212,11 @@ bool TableReader::number(std::string_view key, double& out, const Bound& bound) 
 }
 
 bool TableReader::check(std::string_view key, double value, const Bound& bound) {
-    const Location where = value_location(key);
-    const std::string what(key);
+    return check_value(key, value_location(key), std::string(key), value, bound);
+}
+
+bool TableReader::check_value(std::string_view key, Location where, const std::string& what,
+                              double value, const Bound& bound) {
     if (!std::isfinite(value)) {
         fail(key, where, "'" + what + "' must be finite, got " + format_number(value));
         return false;
@@ -414,7 +417,7 @@ bool TableReader::color(std::string_view key, Rgba& out) {
         const std::string what = std::string(key) + "[" + std::to_string(i) + "]";
         const toml::node& element = *array->get(i);
         ok = read_number_node(key, element, what, c[i]) &&
-             check_bound(key, location_of(element.source()), what, c[i], kUnitInterval) && ok;
+             check_value(key, location_of(element.source()), what, c[i], kUnitInterval) && ok;
     }
     if (!ok)
         return false;

@@ -120,7 +120,8 @@ public:
               std::string_view form);
     /// A number (min = max) or [min, max] with min <= max (Checked only), both in `bound`.
     bool range(std::string_view key, Range& out, const Bound& bound);
-    /// [r, g, b] or [r, g, b, a], each in [0, 1]; a defaults to 1.
+    /// [r, g, b] or [r, g, b, a], each in [0, 1] (in a Raw table too: a colour is never
+    /// physics); a defaults to 1.
     bool color(std::string_view key, Rgba& out);
     /// An array whose elements are all tables (also written as [[name.key]]).
     const toml::array* table_array(std::string_view key);
@@ -148,6 +149,9 @@ private:
     bool read_number_node(std::string_view key, const toml::node& node, const std::string& what,
                           double& out);
     bool check_bound(std::string_view key, Location where, const std::string& what, double value,
+                     const Bound& bound);
+    /// Reports a non-finite `value`, or one outside `bound`, whatever the table's Values.
+    bool check_value(std::string_view key, Location where, const std::string& what, double value,
                      const Bound& bound);
 
     DiagnosticSink& sink_;

@@ -103,6 +103,7 @@ SceneDesc every_key_expected() {
     r.plane_size = 6.0;
     r.grid_spacing = 0.25;
     r.spring_color = {0.9, 0.1, 0.1, 1.0};
+    r.emitters = {EmitterLook{}, EmitterLook{{0.5, 0.25, 1.0, 0.75}, 2.5}};
     return s;
 }
 

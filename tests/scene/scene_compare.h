@@ -2,6 +2,7 @@
 // names the field. `spread` is compared to 1e-15 relative (the file holds degrees).
 #pragma once
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <ostream>
 #include <type_traits>
@@ -178,6 +179,14 @@ inline void check_same(const SceneDesc& a, const SceneDesc& b) {
     CHECK(r.texture == s.texture);
     CHECK(r.flipbook_columns == s.flipbook_columns);
     CHECK(r.flipbook_rows == s.flipbook_rows);
+    // An emitter without a look of its own is drawn with the default one, which the writer
+    // writes and the loader reads back.
+    for (std::size_t i = 0; i < std::max(r.emitters.size(), s.emitters.size()); ++i) {
+        INFO("emitter " << i);
+        const EmitterLook plain;
+        CHECK((i < r.emitters.size() ? r.emitters[i] : plain) ==
+              (i < s.emitters.size() ? s.emitters[i] : plain));
+    }
 }
 
 }  // namespace gust::scene::testing

@@ -56,6 +56,15 @@ enum class ColorBy {
     Speed,  // t = |v| in m/s
 };
 
+/// How one emitter's particles are drawn on top of the scene's look (the `tint` and `size_scale`
+/// keys of its [[emitters]] table): the gradient's colour times `tint`, channel by channel,
+/// alpha too; the diameter times `size`.
+struct EmitterLook {
+    Rgba tint;
+    double size = 1.0;  // > 0
+    friend bool operator==(const EmitterLook&, const EmitterLook&) = default;
+};
+
 /// The [render] table: how the particles, walls and springs look.
 struct RenderDesc {
     Rgba background{0.02, 0.02, 0.03, 1.0};
@@ -82,6 +91,10 @@ struct RenderDesc {
     /// floor(age / lifetime * columns * rows); particles that never die show frame 0.
     std::uint32_t flipbook_columns = 1;
     std::uint32_t flipbook_rows = 1;
+    /// By emitter index (WorldDesc::emitters order); the loader gives every emitter one. A scene
+    /// built in code may give fewer: the particles of the others, and explicit or spawned ones,
+    /// keep the plain look.
+    std::vector<EmitterLook> emitters;
 };
 
 /// The most columns or rows of a [render] flipbook.
