@@ -44,8 +44,8 @@ for j in range(N):
         if j + 2 < N: spring(idx(i, j), idx(i, j + 2), K_BEND)
 w("""
 [camera]
-position = [4.2, 2.4, 4.2]
-target = [0.0, 0.7, 0.0]
+position = [-2.4, 2.1, 3.0]
+target = [0.0, 0.7, -1.1]
 fov = 50.0
 orbit = 10.0
 

@@ -113,15 +113,16 @@ TEST_CASE("gust run --video with --first-frame and no --out writes the frames re
     REQUIRE_H264_ENCODER();
     const fs::path dir = fresh_dir("first_frame");
     const fs::path whole = dir / "whole";
-    auto r = run_process({kGust, "run", "--demo", "tornado", "--frames", "10", "--size", "96x64",
+    // The fountain's jets half a second in: frames that differ enough to be told apart.
+    auto r = run_process({kGust, "run", "--demo", "fountain", "--frames", "34", "--size", "96x64",
                           "--out", whole.string(), "--quiet"});
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
-    // From an empty working directory, so that a default out/tornado would show.
+    // From an empty working directory, so that a default out/fountain would show.
     const fs::path cwd = dir / "cwd";
     fs::create_directories(cwd);
-    r = run_process({"/usr/bin/env", "-C", cwd.string(), kGust, "run", "--demo", "tornado",
-                     "--first-frame", "6", "--frames", "4", "--size", "96x64", "--video",
+    r = run_process({"/usr/bin/env", "-C", cwd.string(), kGust, "run", "--demo", "fountain",
+                     "--first-frame", "30", "--frames", "4", "--size", "96x64", "--video",
                      "chunk.mp4", "--quiet"});
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
@@ -130,7 +131,7 @@ TEST_CASE("gust run --video with --first-frame and no --out writes the frames re
     const gust::test::DecodedVideo v = gust::test::decode_video(cwd / "chunk.mp4");
     REQUIRE(v.error.empty());
     REQUIRE(v.luma.size() == 4);
-    check_frames(v, whole, 6);
+    check_frames(v, whole, 30);
 }
 
 TEST_CASE("the same run gives the same video, byte for byte", "[run][video]") {
