@@ -48,4 +48,21 @@ int integrator_order(Integrator integrator) {
     return 0;
 }
 
+double constant_force_drift(Integrator integrator) {
+    switch (integrator) {
+        case Integrator::Auto:
+        case Integrator::Euler:
+            return 0.0;
+        case Integrator::SymplecticEuler:
+        case Integrator::ImplicitEuler:
+            return 1.0;
+        case Integrator::Midpoint:
+        case Integrator::Rk4:
+        case Integrator::Verlet:
+        case Integrator::Boris:
+            return 0.5;
+    }
+    return 0.0;
+}
+
 }  // namespace gust

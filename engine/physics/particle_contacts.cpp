@@ -111,7 +111,8 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     order_.resize(capacity);
     sorted_.resize(capacity);
     for (std::vector<T>* a :
-         {&local_.x, &local_.y, &local_.z, &local_.vx, &local_.vy, &local_.vz, &local_.inv_mass})
+         {&local_.x, &local_.y, &local_.z, &local_.vx, &local_.vy, &local_.vz, &local_.inv_mass,
+          &local_.support_x, &local_.support_y, &local_.support_z})
         a->resize(capacity);
     local_.id.resize(capacity);
     local_.row.resize(capacity);
@@ -429,6 +430,11 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         set_position(l, c.b, position(l, c.b) + (cj * ago) * change);
     });
 
+    // The velocities before the warm start, to tell the support it gives (below).
+    for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k)
+            l.support_x[k] = l.vx[k], l.support_y[k] = l.vy[k], l.support_z[k] = l.vz[k];
+    });
     // Resting contacts, velocities: sequential impulses, warm-started from the impulses the
     // same pair needed a step ago. lambda is the change of the pair's relative velocity
     // along the normal (kept >= 0: contacts push), friction the change across it (kept within
@@ -511,6 +517,22 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         });
     };
     stop_all_at_walls();
+    // The support: what the warm start and the walls' share of it changed. In a resting pile
+    // it is the step's weight carried, a sustained force; the scheme's drift already moved the
+    // particle under gravity alone, so it moves the particle back as the scheme would have under
+    // the force: by drift * h times the change (1/2 h for Verlet). Without this each step sank a
+    // supported particle by the drift's a h^2, and the position sweeps pushed it back along the
+    // contacts' normals, not up: the pile crept down and in, 2 cm/s at its top, however many
+    // sweeps or however much friction. The sweeps' own corrections are impulses at the step's
+    // end and move nothing.
+    for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+        const T reach = set_.drift * h;
+        for (std::size_t k = begin; k < end; ++k) {
+            l.support_x[k] = reach * (l.vx[k] - l.support_x[k]);
+            l.support_y[k] = reach * (l.vy[k] - l.support_y[k]);
+            l.support_z[k] = reach * (l.vz[k] - l.support_z[k]);
+        }
+    });
     for (int it = 0; it < set_.iterations; ++it) {
         for_each_pair_by_slab(pool, [&](std::uint32_t q) {
             Contact& k = contacts_[q];
@@ -548,6 +570,11 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         });
     }
 
+    for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            l.x[k] += l.support_x[k], l.y[k] += l.support_y[k], l.z[k] += l.support_z[k];
+        }
+    });
     // Resting contacts, positions: what overlaps is moved apart, and out of the walls, with
     // no change of velocity (the impulses above already stopped the approach).
     const T most = T(kMaxPushSpeed) * h / T(set_.iterations);  // a pair's move in one sweep

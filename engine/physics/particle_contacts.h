@@ -56,12 +56,16 @@ struct ContactSettings {
     int iterations = 8;    // Gauss-Seidel sweeps of the resting contacts
     T largest = radius;    // m, the largest radius a particle may have (own ones included)
     bool sized = false;    // whether particles may have radii of their own
+    T drift = T(0);        // the scheme's constant_force_drift: how the support moves a particle
 };
 
 /// What the contact sweeps read and write of each particle, copied into the grid's cell order.
 template <typename T>
 struct ContactState {
     std::vector<T> x, y, z, vx, vy, vz, inv_mass;
+    /// The change of velocity the warm start gave (the walls' share with it): what the
+    /// contacts' sustained force did over the step, which moves the particle too.
+    std::vector<T> support_x, support_y, support_z;
     std::vector<std::uint32_t> id;   // the particle's
     std::vector<std::uint32_t> row;  // its row in the last step's Memory, or Memory::kNoRow
 };

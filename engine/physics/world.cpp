@@ -239,6 +239,7 @@ void World<T>::compile() {
         settings.largest =
             T(plan_.radii.empty() ? c.radius : std::max(c.radius, plan_.radii.back()));
         settings.sized = !plan_.radii.empty();
+        settings.drift = T(constant_force_drift(plan_.integrator));
         im.contacts.configure(settings, cap, parts);
     }
     // The forces, springs or scheme may have changed: a_n is recomputed before the next kick.

@@ -166,11 +166,19 @@ WorldDesc pour(std::uint32_t n, double r, double side, double pour) {
 TEST_CASE("1000 balls poured into a box come to rest, without overlapping or sinking",
           "[collisions]") {
     const double r = 0.05, pour_time = 2.0;
-    World<double> world = World<double>::create(pour(1000, r, 1.0, pour_time)).value();
+    const Integrator scheme = GENERATE(Integrator::Verlet, Integrator::SymplecticEuler,
+                                       Integrator::Euler, Integrator::Midpoint, Integrator::Rk4,
+                                       Integrator::Boris, Integrator::ImplicitEuler);
+    INFO(integrator_name(scheme));
+    WorldDesc desc = pour(1000, r, 1.0, pour_time);
+    desc.settings.integrator = scheme;
+    World<double> world = World<double>::create(desc).value();
     const auto steps = [](double s) { return std::uint64_t(std::llround(s * 240.0)); };
     run_ok(world, steps(pour_time + 3.0));
-    // Measured every 0.25 s for a second: at rest but for the odd ball that still slips, down a
-    // wall or off the heap (docs/physics.md, "Particle collisions": what is left).
+    // Measured every 0.25 s for a second, from 3 s after the pour: every ball at rest (the
+    // issue's criterion: below 0.05 m/s), the heap standing (docs/physics.md, "Particle
+    // collisions", the convergence criterion).
+    double top = 0.0;
     for (int sample = 0; sample < 5; ++sample) {
         if (sample > 0)
             run_ok(world, steps(0.25));
@@ -189,13 +197,17 @@ TEST_CASE("1000 balls poured into a box come to rest, without overlapping or sin
                 deepest = std::max(
                     deepest, 2.0 * r - distance(position_of(world, i), position_of(world, j)));
         }
-        std::cout << "poured pile of 1000 (r = " << r << " m), " << 3.0 + 0.25 * sample
-                  << " s after the pour: mean speed " << mean << " m/s, " << moving
-                  << " at 0.05 m/s or more (fastest " << fastest << " m/s), deepest overlap "
-                  << deepest / (2.0 * r) * 100.0 << "% of a diameter, lowest centre " << lowest
-                  << " m, top " << highest << " m\n";
-        CHECK(mean < 0.005);
-        CHECK(moving <= 10);
+        std::cout << integrator_name(scheme) << ": poured pile of 1000 (r = " << r << " m), "
+                  << 3.0 + 0.25 * sample << " s after the pour: mean speed " << mean << " m/s, "
+                  << moving << " at 0.05 m/s or more (fastest " << fastest
+                  << " m/s), deepest overlap " << deepest / (2.0 * r) * 100.0
+                  << "% of a diameter, lowest centre " << lowest << " m, top " << highest << " m\n";
+        CHECK(mean < 0.001);
+        CHECK(moving == 0);
+        // It stands: the heap's top sinks less than a millimetre in a quarter second.
+        if (sample > 0)
+            CHECK(highest > top - 0.001);
+        top = highest;
         CHECK(deepest < 0.02 * 2.0 * r);
         CHECK(lowest > r - 1e-9);
         CHECK(highest > 5.0 * r);  // a pile, several balls deep, not a carpet

@@ -125,8 +125,7 @@ WorldDesc mixed_pile(int n, std::uint64_t seed) {
 TEST_CASE("a pile of two sizes settles without overlapping or sinking", "[collisions][radius]") {
     World<double> world = World<double>::create(mixed_pile(360, 5)).value();
     run_ok(world, 240 * 4);
-    // Sampled every 0.5 s for 2 s: at rest but for the odd small ball squeezed between large
-    // ones and a wall (docs/physics.md, "Particle collisions": what is left).
+    // Sampled every 0.5 s for 2 s: every ball at rest (below 0.05 m/s).
     for (int sample = 0; sample < 5; ++sample) {
         if (sample > 0)
             run_ok(world, 120);
@@ -149,7 +148,8 @@ TEST_CASE("a pile of two sizes settles without overlapping or sinking", "[collis
                   << " s: mean speed " << mean << " m/s (fastest " << fastest
                   << "), deepest overlap " << 100.0 * deepest
                   << "% of the contact distance, lowest bottom " << lowest << " m\n";
-        CHECK(mean < 0.005);
+        CHECK(mean < 0.001);
+        CHECK(fastest < 0.05);
         CHECK(deepest < 0.02);
         CHECK(lowest > -1e-9);
     }

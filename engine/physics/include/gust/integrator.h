@@ -30,4 +30,12 @@ std::span<const std::string_view> integrator_names();
 /// Theoretical global order of accuracy of a scheme (Auto has none: 0).
 int integrator_order(Integrator integrator);
 
+/// How far one step of h moves a particle that starts at rest under a constant acceleration a,
+/// in units of a h^2: 1/2 for Verlet, Boris, midpoint and RK4 (exact), 1 for symplectic and
+/// implicit Euler (the kick comes before the drift), 0 for explicit Euler (after it). The
+/// particle contacts move a supported particle by this share of their sustained impulse, as
+/// the scheme would have moved it under the contact's force (docs/physics.md, "Particle
+/// collisions"). Auto has none: 0.
+double constant_force_drift(Integrator integrator);
+
 }  // namespace gust
