@@ -252,11 +252,15 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
             const std::uint32_t slab_i = slab_of(xi.x);
             std::size_t found = 0, looked = 0;
-            // Its own cell (the others of higher slot) and the 13 cells after it in (z, y, x)
-            // order: each pair is found once, by the particle in the earlier cell.
-            for (std::int64_t dz = 0; dz <= 1; ++dz) {
-                for (std::int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy) {
-                    for (std::int64_t dx = dz == 0 && dy == 0 ? 0 : -1; dx <= 1; ++dx) {
+            // Its own cell (the others of higher slot) and the 13 cells after it in (x, y, z)
+            // order, the dense grid's memory order: each pair is found once, by the particle in
+            // the earlier cell, and the finder's first pair is with the cell next to it in
+            // memory. Rejected: the 13 after it in (z, y, x) order (the first version), whose
+            // last pair was with the next cell, so the next finder's first pair waited for it:
+            // one chain of dependent pairs through every sweep, 1.5 times as long.
+            for (std::int64_t dx = 0; dx <= 1; ++dx) {
+                for (std::int64_t dy = dx == 0 ? 0 : -1; dy <= 1; ++dy) {
+                    for (std::int64_t dz = dx == 0 && dy == 0 ? 0 : -1; dz <= 1; ++dz) {
                         const bool own = dz == 0 && dy == 0 && dx == 0;
                         const std::uint64_t key = key_of(ix + dx, iy + dy, iz + dz);
                         const std::uint32_t b = bucket_at(ix + dx, iy + dy, iz + dz);

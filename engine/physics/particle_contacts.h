@@ -7,7 +7,8 @@
 //     largest radius and the margin of step 3), its cells hashed into buckets and the
 //     particles counting-sorted by bucket (stable: by slot within a bucket), each with a copy
 //     of its cell, position and radius. Each particle looks in its own cell (for later slots)
-//     and the 13 cells after it (half the stencil of 27, so each pair is found once), the
+//     and the 13 cells after it in (x, y, z) order, the dense grid's memory order (half the
+//     stencil of 27, so each pair is found once; the first pair is with the next cell), the
 //     finders taken in the sorted order, and the pair list is in that order whatever the
 //     threads; a particle's search stops at 64 pairs or 4096 candidates.
 //  2. Impacts. A pair that overlaps at the step's end and came into contact inside the step
