@@ -233,12 +233,19 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
     const T grow = T(1.0 + kMargin);
     const T reach = (set_.radius + set_.radius) * grow;  // of two balls of the [collisions] radius
     const T reach2 = reach * reach;
+    // A pair is in its finder's slab: the other particle's cell is in the same x column of
+    // cells or the next (the stencil below), and slabs are runs of whole columns in x order.
     const auto slab_of = [&](T x) {
         const std::int64_t cells = cell_of(x, inv_cell_) - x_low_;
         return std::uint32_t(std::min<std::int64_t>(slabs_ - 1, cells / slab_cells_));
     };
-    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+    slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
+    // The dense grid's buckets are the cells, so a bucket holds no other cell (no key to
+    // compare) and a neighbour's bucket is the finder's plus an offset.
+    const std::int64_t column = extent_[1] * extent_[2];
+    const auto search = [&]<bool kDense>(unsigned p, std::size_t begin, std::size_t end) {
         std::vector<Found>& out = part_pairs_[p];
+        std::uint32_t* count = slab_counts_.data() + std::size_t(p) * slabs_;
         out.clear();
         // The finders in cell order: their pairs are, and the sweeps go through the particles'
         // copy in that order.
@@ -250,7 +257,12 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
             const std::int64_t ix = cell_of(xi.x, inv_cell_);
             const std::int64_t iy = cell_of(xi.y, inv_cell_);
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
-            const std::uint32_t slab_i = slab_of(xi.x);
+            const std::uint32_t slab = slab_of(xi.x);
+            std::int64_t x = 0, y = 0, z = 0, base = 0;  // in the dense grid's box; its bucket
+            if constexpr (kDense) {
+                x = ix - low_cell_[0], y = iy - low_cell_[1], z = iz - low_cell_[2];
+                base = (x * extent_[1] + y) * extent_[2] + z;
+            }
             std::size_t found = 0, looked = 0;
             // Its own cell (the others of higher slot) and the 13 cells after it in (x, y, z)
             // order, the dense grid's memory order: each pair is found once, by the particle in
@@ -262,26 +274,33 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
                 for (std::int64_t dy = dx == 0 ? 0 : -1; dy <= 1; ++dy) {
                     for (std::int64_t dz = dx == 0 && dy == 0 ? 0 : -1; dz <= 1; ++dz) {
                         const bool own = dz == 0 && dy == 0 && dx == 0;
-                        const std::uint64_t key = key_of(ix + dx, iy + dy, iz + dz);
-                        const std::uint32_t b = bucket_at(ix + dx, iy + dy, iz + dz);
-                        if (b == kNoBucket)
-                            continue;
+                        std::uint32_t b;
+                        std::uint64_t key = 0;
+                        if constexpr (kDense) {
+                            if (x + dx >= extent_[0] || y + dy < 0 || y + dy >= extent_[1] ||
+                                z + dz < 0 || z + dz >= extent_[2])
+                                continue;
+                            b = std::uint32_t(base + dx * column + dy * extent_[2] + dz);
+                        } else {
+                            key = key_of(ix + dx, iy + dy, iz + dz);
+                            b = bucket_of(key, mask_);
+                        }
                         for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
                             const Candidate& c = sorted_[k];
                             const std::uint32_t j = order_[k];
-                            if (c.key != key || (own && j <= i))
+                            if ((!kDense && c.key != key) || (own && j <= i))
                                 continue;
                             if (++looked > kMaxCandidates || found == kMaxPairsPerParticle)
                                 break;
                             const Vec3<T> d = Vec3<T>{c.x, c.y, c.z} - xi;
                             const T within = set_.sized ? (ri + c.radius) * grow : reach;
                             if (dot(d, d) < (set_.sized ? within * within : reach2)) {
-                                const std::uint32_t slab = std::min(slab_i, slab_of(c.x));
                                 const std::uint32_t place = std::uint32_t(at);
                                 if (i < j)
-                                    out.push_back({i, j, place, k, slab});
+                                    out.push_back({place, k, slab});
                                 else
-                                    out.push_back({j, i, k, place, slab});
+                                    out.push_back({k, place, slab});
+                                ++count[slab];
                                 ++found;
                             }
                         }
@@ -289,15 +308,15 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
                 }
             }
         }
+    };
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        if (dense_)
+            search.template operator()<true>(p, begin, end);
+        else
+            search.template operator()<false>(p, begin, end);
     });
     // By slab, stably: within a slab in the order found (the finders' sorted order). Each part
     // places its own pairs, from offsets in (slab, part) order.
-    slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
-    for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
-        std::uint32_t* count = slab_counts_.data() + std::size_t(p) * slabs_;
-        for (const Found& f : part_pairs_[p])
-            ++count[f.slab];
-    });
     slab_start_.assign(slabs_ + 1, 0);
     std::uint32_t running = 0;
     for (std::uint32_t k = 0; k < slabs_; ++k) {

@@ -182,8 +182,8 @@ private:
     std::uint32_t bucket_at(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
     std::int64_t x_low_ = 0, slab_cells_ = 1;
     std::uint32_t slabs_ = 1;
-    struct Found {  // a pair as the search finds it: its slots, places and slab
-        std::uint32_t i, j, a, b, slab;
+    struct Found {  // a pair as the search finds it: its places (a: the lower slot's) and slab
+        std::uint32_t a, b, slab;
     };
     std::vector<std::vector<Found>> part_pairs_;          // per part: the pairs its particles found
     std::vector<std::vector<std::uint32_t>> part_walls_;  // per part: its places near a wall
