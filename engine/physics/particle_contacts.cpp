@@ -123,6 +123,7 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     part_walls_.resize(max_parts_);
     part_wall_contacts_.resize(max_parts_);
     slab_start_.reserve(kMaxSlabs + 1);
+    slab_bounces_.resize(kMaxSlabs);
     slab_counts_.reserve(std::size_t(kMaxSlabs) * max_parts_);
     memory_.owner.reserve(capacity);
     memory_.row.reserve(capacity);
@@ -349,13 +350,9 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
 
 template <typename T>
 template <typename Fn>
-void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
+void ParticleContacts<T>::for_each_slab(ThreadPool* pool, Fn&& fn) {
     for (std::uint32_t parity = 0; parity < 2; ++parity) {
-        const auto slab = [&](unsigned k) {
-            const std::uint32_t slab = 2 * k + parity;
-            for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
-                fn(q);
-        };
+        const auto slab = [&](unsigned k) { fn(std::uint32_t(2 * k + parity)); };
         const unsigned count = (slabs_ + 1 - parity) / 2;
         if (parts_ > 1 && count > 1)
             pool->run(count, slab);
@@ -363,6 +360,15 @@ void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
             for (unsigned k = 0; k < count; ++k)
                 slab(k);
     }
+}
+
+template <typename T>
+template <typename Fn>
+void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
+    for_each_slab(pool, [&](std::uint32_t slab) {
+        for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
+            fn(q);
+    });
 }
 
 template <typename T>
@@ -407,7 +413,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
     };
 
     // Impacts at their time inside the step.
-    for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+    const auto impact = [&](std::uint32_t q, std::vector<Bounce>& bounces) {
         const Link& c = links_[q];
         const Vec3<T> d = position(l, c.b) - position(l, c.a);
         const T dist2 = dot(d, d);
@@ -418,12 +424,11 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         // Apart (or just touching) and approaching faster than resting: the bounce that the
         // speculative sweeps would stop, given back after them (Box2D's restitution pass). The
         // approach is the particles' own, before any impulse (the impacts are the first).
-        T& parting = contacts_[q].bounce;
-        parting = T(0);
         if (!(dist2 < reach2)) {
             const T approach = -closing / std::sqrt(dist2);
-            if (approach >= set_.rest_speed)
-                parting = set_.restitution * approach;
+            const T parting = set_.restitution * approach;
+            if (approach >= set_.rest_speed && parting > T(0))
+                bounces.push_back({q, parting});
             return;
         }
         if (!(closing < T(0)) || weight == T(0))
@@ -450,6 +455,12 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         set_velocity(l, c.b, velocity(l, c.b) + cj * change);
         set_position(l, c.a, position(l, c.a) - (ci * ago) * change);
         set_position(l, c.b, position(l, c.b) + (cj * ago) * change);
+    };
+    for_each_slab(pool, [&](std::uint32_t slab) {
+        std::vector<Bounce>& bounces = slab_bounces_[slab];
+        bounces.clear();
+        for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
+            impact(q, bounces);
     });
 
     // Resting contacts, velocities: sequential impulses, warm-started from the impulses the
@@ -557,17 +568,20 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         stop_all_at_walls();
     }
     // Restitution: a pair that met approaching faster than resting, and that the sweeps
-    // stopped (lambda > 0), parts at its bounce speed.
+    // stopped (lambda > 0), parts at its bounce speed. Only the pairs with a bounce are
+    // visited, in pair order.
     if (set_.restitution > T(0)) {
-        for_each_pair_by_slab(pool, [&](std::uint32_t q) {
-            Contact& k = contacts_[q];
-            if (!k.touching || !(k.bounce > T(0)) || !(k.lambda > T(0)))
-                return;
-            const Link& c = links_[q];
-            const T normal = dot(velocity(l, c.b) - velocity(l, c.a), k.normal);
-            const T lambda = std::max(k.lambda + (k.bounce - normal), T(0));
-            apply(l, c, (lambda - k.lambda) * k.normal);
-            k.lambda = lambda;
+        for_each_slab(pool, [&](std::uint32_t slab) {
+            for (const Bounce& bounce : slab_bounces_[slab]) {
+                Contact& k = contacts_[bounce.q];
+                if (!k.touching || !(k.lambda > T(0)))
+                    continue;
+                const Link& c = links_[bounce.q];
+                const T normal = dot(velocity(l, c.b) - velocity(l, c.a), k.normal);
+                const T lambda = std::max(k.lambda + (bounce.speed - normal), T(0));
+                apply(l, c, (lambda - k.lambda) * k.normal);
+                k.lambda = lambda;
+            }
         });
     }
 

@@ -120,13 +120,19 @@ private:
         T gap = T(0);           // m, how far apart the balls are (< 0: overlapping)
         T lambda = T(0);        // m/s, the normal impulse (as a change of relative velocity)
         Vec3<T> friction;       // m/s, the tangential one
-        T bounce = T(0);        // m/s: apart and approaching faster than resting, the
-                                // speed they part at (restitution times the approach)
         bool touching = false;  // within the speculative margin, and not both pinned
+    };
+    /// A pair apart (or just touching) and approaching faster than resting at the step's end,
+    /// for the restitution pass: the speed they part at if the sweeps stop them.
+    struct Bounce {
+        std::uint32_t q = 0;  // the pair's place in links_
+        T speed = T(0);       // m/s, restitution times the approach, > 0
     };
 
     void build_grid(const ParticleStore<T>& s, ThreadPool* pool);
     void find_pairs(ThreadPool* pool);
+    template <typename Fn>
+    void for_each_slab(ThreadPool* pool, Fn&& fn);  // fn(slab): the even ones, then the odd
     template <typename Fn>
     void for_each_pair_by_slab(ThreadPool* pool, Fn&& fn);
     template <typename Fn>
@@ -191,8 +197,9 @@ private:
     std::vector<Link> links_;                                   // the pairs by slab, then as found
     std::vector<Contact> contacts_;                             // of each pair
     std::vector<std::uint32_t> slab_start_;                     // slabs + 1
-    std::vector<std::uint32_t> slab_counts_;  // parts x slabs: where each part's pairs go
-    Memory memory_;                           // the last step's impulses
+    std::vector<std::vector<Bounce>> slab_bounces_;  // per slab: its pairs that may bounce
+    std::vector<std::uint32_t> slab_counts_;         // parts x slabs: where each part's pairs go
+    Memory memory_;                                  // the last step's impulses
 };
 
 extern template class ParticleContacts<float>;
