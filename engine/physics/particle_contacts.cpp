@@ -124,6 +124,7 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     part_walls_.resize(max_parts_);
     part_wall_contacts_.resize(max_parts_);
     slab_start_.reserve(kMaxSlabs + 1);
+    slab_bounces_.resize(kMaxSlabs);
     slab_counts_.reserve(std::size_t(kMaxSlabs) * max_parts_);
     memory_.owner.reserve(capacity);
     memory_.row.reserve(capacity);
@@ -234,12 +235,19 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
     const T grow = T(1.0 + kMargin);
     const T reach = (set_.radius + set_.radius) * grow;  // of two balls of the [collisions] radius
     const T reach2 = reach * reach;
+    // A pair is in its finder's slab: the other particle's cell is in the same x column of
+    // cells or the next (the stencil below), and slabs are runs of whole columns in x order.
     const auto slab_of = [&](T x) {
         const std::int64_t cells = cell_of(x, inv_cell_) - x_low_;
         return std::uint32_t(std::min<std::int64_t>(slabs_ - 1, cells / slab_cells_));
     };
-    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+    slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
+    // The dense grid's buckets are the cells, so a bucket holds no other cell (no key to
+    // compare) and a neighbour's bucket is the finder's plus an offset.
+    const std::int64_t column = extent_[1] * extent_[2];
+    const auto search = [&]<bool kDense>(unsigned p, std::size_t begin, std::size_t end) {
         std::vector<Found>& out = part_pairs_[p];
+        std::uint32_t* count = slab_counts_.data() + std::size_t(p) * slabs_;
         out.clear();
         // The finders in cell order: their pairs are, and the sweeps go through the particles'
         // copy in that order.
@@ -251,34 +259,50 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
             const std::int64_t ix = cell_of(xi.x, inv_cell_);
             const std::int64_t iy = cell_of(xi.y, inv_cell_);
             const std::int64_t iz = cell_of(xi.z, inv_cell_);
-            const std::uint32_t slab_i = slab_of(xi.x);
+            const std::uint32_t slab = slab_of(xi.x);
+            std::int64_t x = 0, y = 0, z = 0, base = 0;  // in the dense grid's box; its bucket
+            if constexpr (kDense) {
+                x = ix - low_cell_[0], y = iy - low_cell_[1], z = iz - low_cell_[2];
+                base = (x * extent_[1] + y) * extent_[2] + z;
+            }
             std::size_t found = 0, looked = 0;
-            // Its own cell (the others of higher slot) and the 13 cells after it in (z, y, x)
-            // order: each pair is found once, by the particle in the earlier cell.
-            for (std::int64_t dz = 0; dz <= 1; ++dz) {
-                for (std::int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy) {
-                    for (std::int64_t dx = dz == 0 && dy == 0 ? 0 : -1; dx <= 1; ++dx) {
+            // Its own cell (the others of higher slot) and the 13 cells after it in (x, y, z)
+            // order, the dense grid's memory order: each pair is found once, by the particle in
+            // the earlier cell, and the finder's first pair is with the cell next to it in
+            // memory. Rejected: the 13 after it in (z, y, x) order (the first version), whose
+            // last pair was with the next cell, so the next finder's first pair waited for it:
+            // one chain of dependent pairs through every sweep, 1.5 times as long.
+            for (std::int64_t dx = 0; dx <= 1; ++dx) {
+                for (std::int64_t dy = dx == 0 ? 0 : -1; dy <= 1; ++dy) {
+                    for (std::int64_t dz = dx == 0 && dy == 0 ? 0 : -1; dz <= 1; ++dz) {
                         const bool own = dz == 0 && dy == 0 && dx == 0;
-                        const std::uint64_t key = key_of(ix + dx, iy + dy, iz + dz);
-                        const std::uint32_t b = bucket_at(ix + dx, iy + dy, iz + dz);
-                        if (b == kNoBucket)
-                            continue;
+                        std::uint32_t b;
+                        std::uint64_t key = 0;
+                        if constexpr (kDense) {
+                            if (x + dx >= extent_[0] || y + dy < 0 || y + dy >= extent_[1] ||
+                                z + dz < 0 || z + dz >= extent_[2])
+                                continue;
+                            b = std::uint32_t(base + dx * column + dy * extent_[2] + dz);
+                        } else {
+                            key = key_of(ix + dx, iy + dy, iz + dz);
+                            b = bucket_of(key, mask_);
+                        }
                         for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
                             const Candidate& c = sorted_[k];
                             const std::uint32_t j = order_[k];
-                            if (c.key != key || (own && j <= i))
+                            if ((!kDense && c.key != key) || (own && j <= i))
                                 continue;
                             if (++looked > kMaxCandidates || found == kMaxPairsPerParticle)
                                 break;
                             const Vec3<T> d = Vec3<T>{c.x, c.y, c.z} - xi;
                             const T within = set_.sized ? (ri + c.radius) * grow : reach;
                             if (dot(d, d) < (set_.sized ? within * within : reach2)) {
-                                const std::uint32_t slab = std::min(slab_i, slab_of(c.x));
                                 const std::uint32_t place = std::uint32_t(at);
                                 if (i < j)
-                                    out.push_back({i, j, place, k, slab});
+                                    out.push_back({place, k, slab});
                                 else
-                                    out.push_back({j, i, k, place, slab});
+                                    out.push_back({k, place, slab});
+                                ++count[slab];
                                 ++found;
                             }
                         }
@@ -286,15 +310,15 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
                 }
             }
         }
+    };
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        if (dense_)
+            search.template operator()<true>(p, begin, end);
+        else
+            search.template operator()<false>(p, begin, end);
     });
     // By slab, stably: within a slab in the order found (the finders' sorted order). Each part
     // places its own pairs, from offsets in (slab, part) order.
-    slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
-    for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
-        std::uint32_t* count = slab_counts_.data() + std::size_t(p) * slabs_;
-        for (const Found& f : part_pairs_[p])
-            ++count[f.slab];
-    });
     slab_start_.assign(slabs_ + 1, 0);
     std::uint32_t running = 0;
     for (std::uint32_t k = 0; k < slabs_; ++k) {
@@ -327,13 +351,9 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
 
 template <typename T>
 template <typename Fn>
-void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
+void ParticleContacts<T>::for_each_slab(ThreadPool* pool, Fn&& fn) {
     for (std::uint32_t parity = 0; parity < 2; ++parity) {
-        const auto slab = [&](unsigned k) {
-            const std::uint32_t slab = 2 * k + parity;
-            for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
-                fn(q);
-        };
+        const auto slab = [&](unsigned k) { fn(std::uint32_t(2 * k + parity)); };
         const unsigned count = (slabs_ + 1 - parity) / 2;
         if (parts_ > 1 && count > 1)
             pool->run(count, slab);
@@ -341,6 +361,15 @@ void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
             for (unsigned k = 0; k < count; ++k)
                 slab(k);
     }
+}
+
+template <typename T>
+template <typename Fn>
+void ParticleContacts<T>::for_each_pair_by_slab(ThreadPool* pool, Fn&& fn) {
+    for_each_slab(pool, [&](std::uint32_t slab) {
+        for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
+            fn(q);
+    });
 }
 
 template <typename T>
@@ -385,7 +414,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
     };
 
     // Impacts at their time inside the step.
-    for_each_pair_by_slab(pool, [&](std::uint32_t q) {
+    const auto impact = [&](std::uint32_t q, std::vector<Bounce>& bounces) {
         const Link& c = links_[q];
         const Vec3<T> d = position(l, c.b) - position(l, c.a);
         const T dist2 = dot(d, d);
@@ -396,12 +425,11 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         // Apart (or just touching) and approaching faster than resting: the bounce that the
         // speculative sweeps would stop, given back after them (Box2D's restitution pass). The
         // approach is the particles' own, before any impulse (the impacts are the first).
-        T& parting = contacts_[q].bounce;
-        parting = T(0);
         if (!(dist2 < reach2)) {
             const T approach = -closing / std::sqrt(dist2);
-            if (approach >= set_.rest_speed)
-                parting = set_.restitution * approach;
+            const T parting = set_.restitution * approach;
+            if (approach >= set_.rest_speed && parting > T(0))
+                bounces.push_back({q, parting});
             return;
         }
         if (!(closing < T(0)) || weight == T(0))
@@ -428,6 +456,12 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         set_velocity(l, c.b, velocity(l, c.b) + cj * change);
         set_position(l, c.a, position(l, c.a) - (ci * ago) * change);
         set_position(l, c.b, position(l, c.b) + (cj * ago) * change);
+    };
+    for_each_slab(pool, [&](std::uint32_t slab) {
+        std::vector<Bounce>& bounces = slab_bounces_[slab];
+        bounces.clear();
+        for (std::uint32_t q = slab_start_[slab]; q < slab_start_[slab + 1]; ++q)
+            impact(q, bounces);
     });
 
     // The velocities before the warm start, to tell the support it gives (below).
@@ -557,17 +591,20 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         stop_all_at_walls();
     }
     // Restitution: a pair that met approaching faster than resting, and that the sweeps
-    // stopped (lambda > 0), parts at its bounce speed.
+    // stopped (lambda > 0), parts at its bounce speed. Only the pairs with a bounce are
+    // visited, in pair order.
     if (set_.restitution > T(0)) {
-        for_each_pair_by_slab(pool, [&](std::uint32_t q) {
-            Contact& k = contacts_[q];
-            if (!k.touching || !(k.bounce > T(0)) || !(k.lambda > T(0)))
-                return;
-            const Link& c = links_[q];
-            const T normal = dot(velocity(l, c.b) - velocity(l, c.a), k.normal);
-            const T lambda = std::max(k.lambda + (k.bounce - normal), T(0));
-            apply(l, c, (lambda - k.lambda) * k.normal);
-            k.lambda = lambda;
+        for_each_slab(pool, [&](std::uint32_t slab) {
+            for (const Bounce& bounce : slab_bounces_[slab]) {
+                Contact& k = contacts_[bounce.q];
+                if (!k.touching || !(k.lambda > T(0)))
+                    continue;
+                const Link& c = links_[bounce.q];
+                const T normal = dot(velocity(l, c.b) - velocity(l, c.a), k.normal);
+                const T lambda = std::max(k.lambda + (bounce.speed - normal), T(0));
+                apply(l, c, (lambda - k.lambda) * k.normal);
+                k.lambda = lambda;
+            }
         });
     }
 

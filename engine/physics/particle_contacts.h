@@ -7,7 +7,8 @@
 //     largest radius and the margin of step 3), its cells hashed into buckets and the
 //     particles counting-sorted by bucket (stable: by slot within a bucket), each with a copy
 //     of its cell, position and radius. Each particle looks in its own cell (for later slots)
-//     and the 13 cells after it (half the stencil of 27, so each pair is found once), the
+//     and the 13 cells after it in (x, y, z) order, the dense grid's memory order (half the
+//     stencil of 27, so each pair is found once; the first pair is with the next cell), the
 //     finders taken in the sorted order, and the pair list is in that order whatever the
 //     threads; a particle's search stops at 64 pairs or 4096 candidates.
 //  2. Impacts. A pair that overlaps at the step's end and came into contact inside the step
@@ -123,13 +124,19 @@ private:
         T gap = T(0);           // m, how far apart the balls are (< 0: overlapping)
         T lambda = T(0);        // m/s, the normal impulse (as a change of relative velocity)
         Vec3<T> friction;       // m/s, the tangential one
-        T bounce = T(0);        // m/s: apart and approaching faster than resting, the
-                                // speed they part at (restitution times the approach)
         bool touching = false;  // within the speculative margin, and not both pinned
+    };
+    /// A pair apart (or just touching) and approaching faster than resting at the step's end,
+    /// for the restitution pass: the speed they part at if the sweeps stop them.
+    struct Bounce {
+        std::uint32_t q = 0;  // the pair's place in links_
+        T speed = T(0);       // m/s, restitution times the approach, > 0
     };
 
     void build_grid(const ParticleStore<T>& s, ThreadPool* pool);
     void find_pairs(ThreadPool* pool);
+    template <typename Fn>
+    void for_each_slab(ThreadPool* pool, Fn&& fn);  // fn(slab): the even ones, then the odd
     template <typename Fn>
     void for_each_pair_by_slab(ThreadPool* pool, Fn&& fn);
     template <typename Fn>
@@ -185,8 +192,8 @@ private:
     std::uint32_t bucket_at(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
     std::int64_t x_low_ = 0, slab_cells_ = 1;
     std::uint32_t slabs_ = 1;
-    struct Found {  // a pair as the search finds it: its slots, places and slab
-        std::uint32_t i, j, a, b, slab;
+    struct Found {  // a pair as the search finds it: its places (a: the lower slot's) and slab
+        std::uint32_t a, b, slab;
     };
     std::vector<std::vector<Found>> part_pairs_;          // per part: the pairs its particles found
     std::vector<std::vector<std::uint32_t>> part_walls_;  // per part: its places near a wall
@@ -194,8 +201,9 @@ private:
     std::vector<Link> links_;                                   // the pairs by slab, then as found
     std::vector<Contact> contacts_;                             // of each pair
     std::vector<std::uint32_t> slab_start_;                     // slabs + 1
-    std::vector<std::uint32_t> slab_counts_;  // parts x slabs: where each part's pairs go
-    Memory memory_;                           // the last step's impulses
+    std::vector<std::vector<Bounce>> slab_bounces_;  // per slab: its pairs that may bounce
+    std::vector<std::uint32_t> slab_counts_;         // parts x slabs: where each part's pairs go
+    Memory memory_;                                  // the last step's impulses
 };
 
 extern template class ParticleContacts<float>;
