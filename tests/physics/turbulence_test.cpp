@@ -1,11 +1,17 @@
 // The turbulence force (curl noise), through World: its law f = m coupling (u - v), its air
 // divergence-free (measured by central differences that shrink as h^2), its RMS speed the
 // amplitude, seeded and reproducible, tracers kept evenly spread, a tracer's path converging at
-// the integrator's order in a frozen field and at second order in a changing one.
+// the integrator's order in a frozen field and at second order in a changing one; the noise
+// equal bit for bit to the scalar reference it was vectorised from.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <iomanip>
+#include <random>
 #include <vector>
 
+#include "engine/physics/curl_noise.h"
+#include "tests/physics/curl_noise_reference.h"
 #include "tests/physics/physics_test_support.h"
 
 namespace gust::test {
@@ -67,6 +73,94 @@ double worst_divergence(const std::vector<Vec3d>& points, const TurbulenceDesc& 
         sum2 += dot(p[0], p[0]);
     }
     return worst / std::sqrt(sum2 / double(points.size()));
+}
+
+/// A point of the bit-for-bit comparison and the turbulence it is evaluated in.
+struct NoiseSample {
+    Vec3d x;
+    detail::Turbulence<double> t;
+};
+
+/// Points that exercise every path of the noise, deterministic: spread over a few eddies, far
+/// out (1e6 m, where a float's lattice coordinate is a whole number), on the lattice planes and
+/// half-way between them (floor's edge cases, -0 included), and beyond the cell clamp (2^30);
+/// 1 to 8 octaves, with and without drift, negative drift included.
+std::vector<NoiseSample> noise_samples(std::size_t n) {
+    std::mt19937_64 random(12);
+    const auto uniform = [&](double lo, double hi) {
+        return lo + (hi - lo) * (double(random() >> 11) * 0x1p-53);
+    };
+    const auto whole = [&](int lo, int hi) { return double(lo + int(random() % (hi - lo + 1))); };
+    constexpr double kDrift[] = {0.0, 0.37, -2.75, 3.0, 1234.5};
+    std::vector<NoiseSample> samples;
+    for (std::size_t i = 0; i < n; ++i) {
+        detail::Turbulence<double> t;
+        t.speed = uniform(0.1, 3.0);
+        t.inv_scale = uniform(0.2, 4.0);
+        t.drift = kDrift[random() % 5];
+        t.seed = std::uint32_t(random());
+        t.octaves = 1 + std::uint32_t(i % 8);
+        Vec3d x;
+        switch (i % 5) {
+            case 0:
+                x = {uniform(-8, 8), uniform(-8, 8), uniform(-8, 8)};
+                break;
+            case 1:
+                x = {uniform(-1e6, 1e6), uniform(-1e6, 1e6), uniform(-1e6, 1e6)};
+                break;
+            case 2:  // on the lattice planes at every octave
+                t.inv_scale = 1.0;
+                x = {whole(-64, 64), whole(-64, 64), whole(-64, 64)};
+                break;
+            case 3: {  // each coordinate whole, half-way, signed zero or not
+                t.inv_scale = 1.0;
+                double c[3];
+                for (double& v : c) {
+                    const std::uint64_t kind = random() % 4;
+                    v = kind == 0   ? whole(-9, 9)
+                        : kind == 1 ? whole(-9, 9) + 0.5
+                        : kind == 2 ? (random() % 2 ? -0.0 : 0.0)
+                                    : uniform(-9, 9);
+                }
+                x = {c[0], c[1], c[2]};
+                break;
+            }
+            default:  // beyond the clamp, and tiny
+                x = {uniform(-1e10, 1e10), uniform(-1e-30, 1e-30), uniform(-3e9, 3e9)};
+                break;
+        }
+        samples.push_back({x, t});
+    }
+    return samples;
+}
+
+template <typename T>
+detail::Turbulence<T> in_precision(const detail::Turbulence<double>& t) {
+    return {T(t.speed), T(t.inv_scale), T(t.coupling), T(t.frequency),
+            T(t.drift), t.seed,         t.octaves};
+}
+
+/// How many samples' air differs in any bit from the scalar reference's, the first printed.
+template <typename T, typename Noise>
+std::size_t noise_mismatches(const std::vector<NoiseSample>& samples, const Noise& noise) {
+    std::size_t mismatches = 0;
+    for (const NoiseSample& s : samples) {
+        const detail::Turbulence<T> t = in_precision<T>(s.t);
+        const Vec3<T> x(s.x);
+        const Vec3<T> expected = reference::turbulence_velocity(t, x);
+        const Vec3<T> got = noise(t, x);
+        if (std::memcmp(&expected, &got, sizeof(Vec3<T>)) == 0)
+            continue;
+        if (mismatches++ == 0) {
+            UNSCOPED_INFO(std::hexfloat << "first mismatch at x = (" << x.x << ", " << x.y << ", "
+                                        << x.z << "), inv_scale " << t.inv_scale << ", drift "
+                                        << t.drift << ", " << t.octaves << " octaves: expected ("
+                                        << expected.x << ", " << expected.y << ", " << expected.z
+                                        << "), got (" << got.x << ", " << got.y << ", " << got.z
+                                        << ")");
+        }
+    }
+    return mismatches;
 }
 
 }  // namespace
@@ -226,6 +320,15 @@ TEST_CASE("a tracer's path in turbulence converges at the integrator's order",
         CHECK(std::log2(e1 / e2) == Approx(c.order).margin(0.35));
         CHECK(std::log2(e2 / e3) == Approx(c.order).margin(0.35));
     }
+}
+
+TEST_CASE("the vectorised noise equals the scalar reference bit for bit", "[turbulence]") {
+    const std::vector<NoiseSample> samples = noise_samples(200000);
+    const auto noise = [](const auto& t, const auto& x) {
+        return detail::turbulence_velocity(t, x);
+    };
+    CHECK(noise_mismatches<float>(samples, noise) == 0);
+    CHECK(noise_mismatches<double>(samples, noise) == 0);
 }
 
 }  // namespace gust::test
