@@ -46,6 +46,11 @@ add_library(gust_physics STATIC
   ${gust_generic_units}
 )
 add_library(gust::physics ALIAS gust_physics)
+# The curl noise's vector helpers take 32- to 128-byte vectors by value; they are all inlined
+# into the noise's entry points, so no such vector crosses a call, but GCC notes the ABI of
+# such parameters at every definition (-Wpsabi) and a #pragma does not silence it.
+set_source_files_properties(curl_noise.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wno-psabi>")
 set_target_properties(gust_physics PROPERTIES EXPORT_NAME physics)
 target_include_directories(gust_physics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gust_physics PUBLIC gust::core PRIVATE $<BUILD_INTERFACE:gust_flags>)

@@ -84,7 +84,7 @@ struct NoiseSample {
 /// Points that exercise every path of the noise, deterministic: spread over a few eddies, far
 /// out (1e6 m, where a float's lattice coordinate is a whole number), on the lattice planes and
 /// half-way between them (floor's edge cases, -0 included), and beyond the cell clamp (2^30);
-/// 1 to 8 octaves, with and without drift, negative drift included.
+/// 0 to 8 octaves, with and without drift, negative drift included.
 std::vector<NoiseSample> noise_samples(std::size_t n) {
     std::mt19937_64 random(12);
     const auto uniform = [&](double lo, double hi) {
@@ -99,7 +99,7 @@ std::vector<NoiseSample> noise_samples(std::size_t n) {
         t.inv_scale = uniform(0.2, 4.0);
         t.drift = kDrift[random() % 5];
         t.seed = std::uint32_t(random());
-        t.octaves = 1 + std::uint32_t(i % 8);
+        t.octaves = std::uint32_t(i % 9);  // 0 is evaluated as 1
         Vec3d x;
         switch (i % 5) {
             case 0:
@@ -323,12 +323,29 @@ TEST_CASE("a tracer's path in turbulence converges at the integrator's order",
 }
 
 TEST_CASE("the vectorised noise equals the scalar reference bit for bit", "[turbulence]") {
+    // In each instruction set it is compiled for that this CPU has, and as the force calls it.
     const std::vector<NoiseSample> samples = noise_samples(200000);
-    const auto noise = [](const auto& t, const auto& x) {
+    using detail::NoiseIsa;
+    for (const NoiseIsa isa : {NoiseIsa::Baseline, NoiseIsa::Avx2, NoiseIsa::Avx512}) {
+        const char* name = isa == NoiseIsa::Baseline ? "baseline"
+                           : isa == NoiseIsa::Avx2   ? "AVX2"
+                                                     : "AVX-512F";
+        if (!detail::noise_isa_available(isa)) {
+            WARN(name << " not compared: not on this CPU");
+            continue;
+        }
+        INFO(name);
+        const auto noise = [isa](const auto& t, const auto& x) {
+            return detail::turbulence_velocity(t, x, isa);
+        };
+        CHECK(noise_mismatches<float>(samples, noise) == 0);
+        CHECK(noise_mismatches<double>(samples, noise) == 0);
+    }
+    const auto dispatched = [](const auto& t, const auto& x) {
         return detail::turbulence_velocity(t, x);
     };
-    CHECK(noise_mismatches<float>(samples, noise) == 0);
-    CHECK(noise_mismatches<double>(samples, noise) == 0);
+    CHECK(noise_mismatches<float>(samples, dispatched) == 0);
+    CHECK(noise_mismatches<double>(samples, dispatched) == 0);
 }
 
 }  // namespace gust::test
