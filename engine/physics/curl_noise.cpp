@@ -12,7 +12,8 @@
 // chain of some hundred dependent operations (floor, cell, hash, gradient, dot product, three
 // levels of lerps) that the core does not overlap with the next octave's (some 400
 // instructions later); side by side in one vector, the octaves' chains run together. Three
-// octaves of float on AVX-512F: 145 ns a call one octave a pass, 95 ns four a pass.
+// octaves of float on AVX-512F: 142 ns a call one octave a pass, 73 ns four a pass
+// (docs/benchmarks.md, "Turbulence").
 //
 // Rejected: the 8 corners of one component as the lanes (3 hashes of 8 lanes an octave). The
 // blends then reduce across lanes (7 lerps of 8, 4, 2, 1 corners), a shuffle at every level,
@@ -269,7 +270,8 @@ GUST_NOISE_INLINE Vec3<T> velocity(const Turbulence<T>& t, const Vec3<T>& x) {
 
 /// The air velocity in an instruction set whose vectors are `bytes` wide: as many octaves a
 /// pass as fill the blends' vectors (4 component lanes an octave), but no more than there are
-/// octaves to fill them (a pass of 4 costs about twice one of 1; measured in docs/benchmarks.md).
+/// octaves to fill them (one octave of float on AVX-512F: 48 ns a call alone in its pass, 68 ns
+/// in a pass of four).
 template <int bytes, typename T>
 GUST_NOISE_INLINE Vec3<T> velocity_in(const Turbulence<T>& t, const Vec3<T>& x) {
     constexpr int kFill = bytes / int(4 * sizeof(T));
