@@ -551,21 +551,21 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         });
     };
     stop_all_at_walls();
-    // The support: what the warm start and the walls' share of it changed (from here on the
-    // support arrays hold the move it makes). In a resting pile it is the step's weight
-    // carried, a sustained force; the scheme's drift already moved the particle under gravity
-    // alone, so it moves the particle back as the scheme would have under the force: by
-    // drift * h times the change (1/2 h for Verlet). Without this each step sank a supported
-    // particle by the drift's a h^2, and the position sweeps pushed it back along the contacts'
-    // normals, not up: the pile crept down and in, 2 cm/s at its top, however many sweeps or
-    // however much friction. The sweeps' own corrections are impulses at the step's end and
-    // move nothing.
+    // The support: what the warm start and the walls' share of it changed. In a resting pile
+    // it is the step's weight carried, a sustained force; the scheme's drift already moved the
+    // particle under gravity alone, so it moves the particle back as the scheme would have
+    // under the force: by drift * h times the change (1/2 h for Verlet). Without this each step
+    // sank a supported particle by the drift's a h^2, and the position sweeps pushed it back
+    // along the contacts' normals, not up: the pile crept down and in, 2 cm/s at its top,
+    // however many sweeps or however much friction. The sweeps' own corrections are impulses at
+    // the step's end and move nothing. The move is made here, before the velocity sweeps: they
+    // read the normals and gaps found above, not the positions.
     for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
         const T drift = set_.drift * h;
         for (std::size_t k = begin; k < end; ++k) {
-            l.support_x[k] = drift * (l.vx[k] - l.support_x[k]);
-            l.support_y[k] = drift * (l.vy[k] - l.support_y[k]);
-            l.support_z[k] = drift * (l.vz[k] - l.support_z[k]);
+            l.x[k] += drift * (l.vx[k] - l.support_x[k]);
+            l.y[k] += drift * (l.vy[k] - l.support_y[k]);
+            l.z[k] += drift * (l.vz[k] - l.support_z[k]);
         }
     });
     for (int it = 0; it < set_.iterations; ++it) {
@@ -608,11 +608,6 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         });
     }
 
-    // The support's move (above), after the sweeps, whose normals and gaps are the step's end.
-    for_each_range(pool, [&](unsigned, std::size_t begin, std::size_t end) {
-        for (std::size_t k = begin; k < end; ++k)
-            l.x[k] += l.support_x[k], l.y[k] += l.support_y[k], l.z[k] += l.support_z[k];
-    });
     // Resting contacts, positions: what overlaps is moved apart, and out of the walls, with
     // no change of velocity (the impulses above already stopped the approach).
     const T most = T(kMaxPushSpeed) * h / T(set_.iterations);  // a pair's move in one sweep

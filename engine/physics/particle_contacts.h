@@ -64,8 +64,8 @@ struct ContactSettings {
 template <typename T>
 struct ContactState {
     std::vector<T> x, y, z, vx, vy, vz, inv_mass;
-    /// The change of velocity the warm start gave (the walls' share with it): what the
-    /// contacts' sustained force did over the step, which moves the particle too.
+    /// The velocities before the warm start: what the warm start (and the walls' share of it)
+    /// changes is the contacts' sustained force over the step, which moves the particle too.
     std::vector<T> support_x, support_y, support_z;
     std::vector<std::uint32_t> id;   // the particle's
     std::vector<std::uint32_t> row;  // its row in the last step's Memory, or Memory::kNoRow

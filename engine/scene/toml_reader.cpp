@@ -190,11 +190,7 @@ bool TableReader::read_number_node(std::string_view key, const toml::node& node,
 
 bool TableReader::check_bound(std::string_view key, Location where, const std::string& what,
                               double value, const Bound& bound) {
-    if (values_ == Values::Raw || bound.contains(value))
-        return true;
-    fail(key, where,
-         "'" + what + "' must be " + bound.describe() + ", got " + format_number(value));
-    return false;
+    return values_ == Values::Raw || check_value(key, where, what, value, bound);
 }
 
 bool TableReader::number(std::string_view key, double& out, const Bound& bound) {
