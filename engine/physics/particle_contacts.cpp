@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 namespace gust::detail {
 namespace {
@@ -116,7 +117,8 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
         a->resize(capacity);
     local_.id.resize(capacity);
     local_.row.resize(capacity);
-    row_.reserve(capacity + 1);
+    row_counts_.reserve(capacity * max_parts_);
+    part_sums_.resize(max_parts_);
     start_.reserve(kDenseCellsPerParticle * buckets + 1);
     counts_.reserve(kDenseCellsPerParticle * buckets * max_parts_);
     bounds_.resize(max_parts_);
@@ -139,6 +141,43 @@ void ParticleContacts<T>::for_each_range(ThreadPool* pool, Fn&& fn) const {
         pool->run(parts_, range);
     else
         range(0);
+}
+
+template <typename T>
+void ParticleContacts<T>::sort_offsets(ThreadPool* pool, std::uint32_t* counts, std::size_t bins,
+                                       std::uint32_t* start) {
+    const unsigned parts = parts_;
+    const auto each_run = [&](auto&& fn) {
+        const auto run = [&](unsigned p) { fn(p, bins * p / parts, bins * (p + 1) / parts); };
+        if (parts > 1)
+            pool->run(parts, run);
+        else
+            run(0);
+    };
+    // Where each run of bins begins: the counts of the runs before it.
+    part_sums_[0] = 0;
+    if (parts > 1) {
+        each_run([&](unsigned p, std::size_t begin, std::size_t end) {
+            std::uint32_t sum = 0;
+            for (std::size_t b = begin; b < end; ++b)
+                for (unsigned q = 0; q < parts; ++q)
+                    sum += counts[q * bins + b];
+            part_sums_[p] = sum;
+        });
+        std::uint32_t running = 0;
+        for (unsigned p = 0; p < parts; ++p)
+            running += std::exchange(part_sums_[p], running);
+    }
+    each_run([&](unsigned p, std::size_t begin, std::size_t end) {
+        std::uint32_t at = part_sums_[p];
+        for (std::size_t b = begin; b < end; ++b) {
+            start[b] = at;
+            for (unsigned q = 0; q < parts; ++q)
+                at += std::exchange(counts[q * bins + b], at);
+        }
+        if (end == bins)
+            start[bins] = at;
+    });
 }
 
 template <typename T>
@@ -204,16 +243,7 @@ void ParticleContacts<T>::build_grid(const ParticleStore<T>& s, ThreadPool* pool
         }
     });
     // Offsets in (bucket, part) order: a stable sort, by slot within a bucket.
-    std::uint32_t running = 0;
-    for (std::size_t b = 0; b < buckets; ++b) {
-        start_[b] = running;
-        for (unsigned p = 0; p < parts_; ++p) {
-            const std::uint32_t c = counts_[p * buckets + b];
-            counts_[p * buckets + b] = running;
-            running += c;
-        }
-    }
-    start_[buckets] = running;
+    sort_offsets(pool, counts_.data(), buckets, start_.data());
     for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
         std::uint32_t* next = counts_.data() + p * buckets;
         for (std::size_t i = begin; i < end; ++i) {
@@ -244,7 +274,9 @@ void ParticleContacts<T>::find_pairs(ThreadPool* pool) {
     slab_counts_.assign(std::size_t(parts_) * slabs_, 0);
     // The dense grid's buckets are the cells, so a bucket holds no other cell (no key to
     // compare) and a neighbour's bucket is the finder's plus an offset.
-    const std::int64_t column = extent_[1] * extent_[2];
+    // (Only the dense grid's box is small enough for its product: a sparse one spans up to
+    // 4e18 cells an axis.)
+    const std::int64_t column = dense_ ? extent_[1] * extent_[2] : 0;
     const auto search = [&]<bool kDense>(unsigned p, std::size_t begin, std::size_t end) {
         std::vector<Found>& out = part_pairs_[p];
         std::uint32_t* count = slab_counts_.data() + std::size_t(p) * slabs_;
@@ -637,7 +669,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
             s.vx[i] = l.vx[k], s.vy[i] = l.vy[k], s.vz[i] = l.vz[k];
         }
     });
-    remember();
+    remember(pool);
 }
 
 template <typename T>
@@ -679,36 +711,51 @@ void ParticleContacts<T>::warm_start(const Link& link, Contact& c) const {
 }
 
 template <typename T>
-void ParticleContacts<T>::remember() {
+void ParticleContacts<T>::remember(ThreadPool* pool) {
     Memory& m = memory_;
     const ContactState<T>& l = local_;
-    // A row a place, its particle's pairs in pair-list order (any order would do: a row is
-    // searched). A pair is in the row of its lower slot, `a`.
-    m.owner.assign(l.id.begin(), l.id.begin() + n_);
-    m.row.resize(n_);
-    for (std::size_t k = 0; k < n_; ++k)
-        m.row[order_[k]] = std::uint32_t(k);
-    m.start.assign(n_ + 1, 0);
-    for (const Link& c : links_)
-        ++m.start[c.a + 1];
-    for (std::size_t k = 0; k < n_; ++k)
-        m.start[k + 1] += m.start[k];
-    row_.assign(m.start.begin(), m.start.end() - 1);
     const std::size_t total = links_.size();
+    m.owner.resize(n_);
+    m.row.resize(n_);
+    m.start.resize(n_ + 1);
     m.other.resize(total);
     m.lambda.resize(total);
     m.friction.resize(3 * total);
-    for (std::size_t q = 0; q < total; ++q) {
-        const Link& link = links_[q];
-        const Contact& c = contacts_[q];
-        const std::uint32_t at = row_[link.a]++;
-        m.other[at] = l.id[link.b];
-        m.lambda[at] = c.touching ? c.lambda : T(0);
-        const Vec3<T> f = c.touching ? c.friction : Vec3<T>{};
-        m.friction[3 * at] = f.x;
-        m.friction[3 * at + 1] = f.y;
-        m.friction[3 * at + 2] = f.z;
-    }
+    // A row a place, its particle's pairs in pair-list order (any order would do: a row is
+    // searched). A pair is in the row of its lower slot, `a`. Each part counts and places a
+    // run of the pairs, after those of the parts before it in each row (a counting sort, as
+    // the grid's): the same rows for any number of parts.
+    row_counts_.resize(std::size_t(parts_) * n_);
+    const auto pairs_of = [&](unsigned p) {
+        return std::pair{total * p / parts_, total * (p + 1) / parts_};
+    };
+    for_each_range(pool, [&](unsigned p, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            m.owner[k] = l.id[k];
+            m.row[order_[k]] = std::uint32_t(k);
+        }
+        std::uint32_t* count = row_counts_.data() + std::size_t(p) * n_;
+        std::fill(count, count + n_, 0u);
+        const auto [first, last] = pairs_of(p);
+        for (std::size_t q = first; q < last; ++q)
+            ++count[links_[q].a];
+    });
+    sort_offsets(pool, row_counts_.data(), n_, m.start.data());
+    for_each_range(pool, [&](unsigned p, std::size_t, std::size_t) {
+        std::uint32_t* next = row_counts_.data() + std::size_t(p) * n_;
+        const auto [first, last] = pairs_of(p);
+        for (std::size_t q = first; q < last; ++q) {
+            const Link& link = links_[q];
+            const Contact& c = contacts_[q];
+            const std::uint32_t at = next[link.a]++;
+            m.other[at] = l.id[link.b];
+            m.lambda[at] = c.touching ? c.lambda : T(0);
+            const Vec3<T> f = c.touching ? c.friction : Vec3<T>{};
+            m.friction[3 * at] = f.x;
+            m.friction[3 * at + 1] = f.y;
+            m.friction[3 * at + 2] = f.z;
+        }
+    });
 }
 
 template <typename T>

@@ -141,6 +141,11 @@ private:
     void for_each_pair_by_slab(ThreadPool* pool, Fn&& fn);
     template <typename Fn>
     void for_each_range(ThreadPool* pool, Fn&& fn) const;
+    /// The offsets of a stable counting sort in (bin, part) order from counts (parts x bins,
+    /// each part's bins together), in place; start[bin] is where the bin begins, start[bins]
+    /// the total. In parallel over runs of bins, with the same result for any number of parts.
+    void sort_offsets(ThreadPool* pool, std::uint32_t* counts, std::size_t bins,
+                      std::uint32_t* start);
     static void apply(ContactState<T>& s, const Link& c, const Vec3<T>& change) {
         s.vx[c.a] -= c.share_i * change.x, s.vy[c.a] -= c.share_i * change.y;
         s.vz[c.a] -= c.share_i * change.z;
@@ -160,7 +165,7 @@ private:
     };
     static void stop_at_wall(ContactState<T>& s, WallContact& c);
     void warm_start(const Link& link, Contact& c) const;
-    void remember();
+    void remember(ThreadPool* pool);
 
     ContactSettings<T> set_;
     T inv_cell_ = T(0);
@@ -179,9 +184,10 @@ private:
     };
     std::vector<Candidate> sorted_;      // per place in order_: the slot's cell and position
     ContactState<T> local_;              // the particles in order_'s order, for the sweeps
-    std::vector<std::uint32_t> row_;     // slots: where the next pair of each row goes
+    std::vector<std::uint32_t> row_counts_;  // parts x places: the part's pairs in each row
     std::vector<std::uint32_t> start_;   // buckets + 1: where each bucket's slots begin in order_
     std::vector<std::uint32_t> counts_;  // parts x buckets
+    std::vector<std::uint32_t> part_sums_;  // per part: the count of its run of bins
     struct Bounds {
         std::array<std::int64_t, 3> low, high;
     };

@@ -290,6 +290,25 @@ TEST_CASE("a radius as large as the scene keeps the pair search bounded", "[coll
     CHECK(world.size() == 20000);
 }
 
+TEST_CASE("particles strewn as far as a double reaches keep the grid's arithmetic in range",
+          "[collisions]") {
+    // Cells clamp at 4e18 an axis, so a sparse grid's box spans up to 4e18 x 4e18 cells, whose
+    // product overflowed a 64-bit integer (UBSan; fuzz_snapshot found it). Touching pairs among
+    // them are still found.
+    WorldDesc d;
+    d.settings.dt = 0.1;
+    for (const double far : {-1e300, -1e30, 0.0, 1e30, 1e300}) {
+        d.particles.push_back(particle_at({far, -far, far}));
+        d.particles.push_back(particle_at({far, -far, far}));
+    }
+    d.collisions = collisions(0.5, 0.5, 0.3);
+    World<double> world = World<double>::create(d).value();
+    run_ok(world, 3);
+    CHECK(world.size() == 10);
+    // The pair at the origin, born inside each other, is being pushed apart.
+    CHECK(position_of(world, 4).y != position_of(world, 5).y);
+}
+
 TEST_CASE("validate() locates bad collision settings", "[collisions]") {
     WorldDesc d;
     d.collisions = collisions(-0.1, 1.5, -1.0);
