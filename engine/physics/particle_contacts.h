@@ -182,8 +182,8 @@ private:
         T x, y, z;          // its position
         T radius;  // its own, with radii of their own (else unset); the sweeps read it here
     };
-    std::vector<Candidate> sorted_;      // per place in order_: the slot's cell and position
-    ContactState<T> local_;              // the particles in order_'s order, for the sweeps
+    std::vector<Candidate> sorted_;          // per place in order_: the slot's cell and position
+    ContactState<T> local_;                  // the particles in order_'s order, for the sweeps
     std::vector<std::uint32_t> row_counts_;  // parts x places: the part's pairs in each row
     std::vector<std::uint32_t> start_;   // buckets + 1: where each bucket's slots begin in order_
     std::vector<std::uint32_t> counts_;  // parts x buckets

@@ -6,6 +6,7 @@
 // A spring of zero length has no direction and exerts no force.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -21,8 +22,100 @@ struct SpringSet {
     std::vector<T> damping;           // N s/m
     std::vector<T> rest;              // m
     bool damped = false;              // some k_d != 0
+    /// The sum split between threads (index_split, sum_split): the slots [0, slots) in runs,
+    /// one a part; a part's inner springs (both ends in its run) in spring order; its border
+    /// slots (a spring to another run's), each with all its springs in spring order (kEndB
+    /// set where the slot is the spring's b end).
+    struct Split {
+        static constexpr std::uint32_t kEndB = 0x80000000u;
+        unsigned parts = 0;
+        std::vector<std::uint32_t> slot_begin;            // parts + 1
+        std::vector<std::uint32_t> inner_begin, inner;    // parts + 1; springs
+        std::vector<std::uint32_t> border_begin, border;  // parts + 1; slots
+        std::vector<std::uint32_t> ends_begin, ends;      // border + 1; springs | kEndB
+        std::vector<std::uint8_t> on_border;              // per slot
+    };
+    Split split;
 
     std::size_t size() const { return a.size(); }
+
+    /// Spring s's force on its a end at positions p and velocities v into f, or false for a
+    /// spring of zero length, which has no direction and exerts no force.
+    bool force(std::size_t s, const T* px, const T* py, const T* pz, const T* vx, const T* vy,
+               const T* vz, Vec3<T>& f) const {
+        const std::uint32_t i = a[s];
+        const std::uint32_t j = b[s];
+        const Vec3<T> dx{px[i] - px[j], py[i] - py[j], pz[i] - pz[j]};
+        const T len = length(dx);
+        if (len == T(0))
+            return false;
+        const Vec3<T> dv{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]};
+        const T inv_len = T(1) / len;
+        const T magnitude = stiffness[s] * (len - rest[s]) + damping[s] * dot(dv, dx) * inv_len;
+        f = (-magnitude * inv_len) * dx;
+        return true;
+    }
+
+    /// Splits the sum into `parts` runs of slots (parts < 2: no split). Run again whenever
+    /// the springs change.
+    void index_split(unsigned parts) {
+        Split& sp = split;
+        sp = {};
+        if (parts < 2 || size() == 0 || size() >= Split::kEndB)
+            return;  // (a spring's index must leave kEndB free)
+        std::uint32_t slots = 0;
+        for (std::size_t s = 0; s < size(); ++s)
+            slots = std::max({slots, a[s] + 1, b[s] + 1});
+        sp.parts = parts;
+        sp.slot_begin.resize(parts + 1);
+        for (unsigned p = 0; p <= parts; ++p)
+            sp.slot_begin[p] = std::uint32_t(std::uint64_t(slots) * p / parts);
+        const auto part_of = [&](std::uint32_t slot) {
+            return unsigned(std::upper_bound(sp.slot_begin.begin() + 1, sp.slot_begin.end(), slot) -
+                            (sp.slot_begin.begin() + 1));
+        };
+        sp.on_border.assign(slots, 0);
+        std::vector<std::vector<std::uint32_t>> inner(parts);
+        for (std::size_t s = 0; s < size(); ++s) {
+            const unsigned pa = part_of(a[s]), pb = part_of(b[s]);
+            if (pa == pb)
+                inner[pa].push_back(std::uint32_t(s));
+            else
+                sp.on_border[a[s]] = sp.on_border[b[s]] = 1;
+        }
+        sp.inner_begin.assign(1, 0);
+        sp.border_begin.assign(1, 0);
+        for (unsigned p = 0; p < parts; ++p) {
+            sp.inner.insert(sp.inner.end(), inner[p].begin(), inner[p].end());
+            sp.inner_begin.push_back(std::uint32_t(sp.inner.size()));
+            for (std::uint32_t i = sp.slot_begin[p]; i < sp.slot_begin[p + 1]; ++i) {
+                if (sp.on_border[i])
+                    sp.border.push_back(i);
+            }
+            sp.border_begin.push_back(std::uint32_t(sp.border.size()));
+        }
+        // Each border slot's springs, in spring order.
+        std::vector<std::uint32_t> place(slots, 0xffffffffu);
+        for (std::size_t k = 0; k < sp.border.size(); ++k)
+            place[sp.border[k]] = std::uint32_t(k);
+        sp.ends_begin.assign(sp.border.size() + 1, 0);
+        for (std::size_t s = 0; s < size(); ++s) {
+            for (const std::uint32_t end : {a[s], b[s]}) {
+                if (sp.on_border[end])
+                    ++sp.ends_begin[place[end] + 1];
+            }
+        }
+        for (std::size_t k = 0; k < sp.border.size(); ++k)
+            sp.ends_begin[k + 1] += sp.ends_begin[k];
+        sp.ends.resize(sp.ends_begin.back());
+        std::vector<std::uint32_t> next(sp.ends_begin.begin(), sp.ends_begin.end() - 1);
+        for (std::size_t s = 0; s < size(); ++s) {
+            if (sp.on_border[a[s]])
+                sp.ends[next[place[a[s]]]++] = std::uint32_t(s);
+            if (sp.on_border[b[s]])
+                sp.ends[next[place[b[s]]]++] = std::uint32_t(s) | Split::kEndB;
+        }
+    }
 
     /// Adds every spring's force into f, evaluated at positions p and velocities v
     /// (arrays of the store, indexed by slot).
@@ -31,16 +124,11 @@ struct SpringSet {
                     const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                     T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
         for (std::size_t s = 0; s < a.size(); ++s) {
+            Vec3<T> f;
+            if (!force(s, px, py, pz, vx, vy, vz, f))
+                continue;
             const std::uint32_t i = a[s];
             const std::uint32_t j = b[s];
-            const Vec3<T> dx{px[i] - px[j], py[i] - py[j], pz[i] - pz[j]};
-            const T len = length(dx);
-            if (len == T(0))
-                continue;
-            const Vec3<T> dv{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]};
-            const T inv_len = T(1) / len;
-            const T magnitude = stiffness[s] * (len - rest[s]) + damping[s] * dot(dv, dx) * inv_len;
-            const Vec3<T> f = (-magnitude * inv_len) * dx;
             fx[i] += f.x;
             fy[i] += f.y;
             fz[i] += f.z;
@@ -48,6 +136,54 @@ struct SpringSet {
             fy[j] -= f.y;
             fz[j] -= f.z;
         }
+    }
+
+    /// The sums accumulate() adds into zeroed f, bit for bit, for the n slots of the store,
+    /// split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for between
+    /// threads: a part scatters its inner springs, in spring order, into the slots of its run
+    /// that are not on the border (whose springs are all inner ones: the scatter's additions
+    /// in the scatter's order), then sums each border slot's springs, in spring order (the
+    /// same additions again); the slots past every spring's get 0.
+    template <typename RunParts>
+    void sum_split(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
+                   const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
+                   T* __restrict fx, T* __restrict fy, T* __restrict fz, std::size_t n,
+                   RunParts&& run_parts) const {
+        const Split& sp = split;
+        run_parts(sp.parts, [&](unsigned p) {
+            const std::size_t first = std::min<std::size_t>(sp.slot_begin[p], n);
+            const std::size_t last =
+                p + 1 == sp.parts ? n : std::min<std::size_t>(sp.slot_begin[p + 1], n);
+            std::fill(fx + first, fx + last, T(0));
+            std::fill(fy + first, fy + last, T(0));
+            std::fill(fz + first, fz + last, T(0));
+            const std::uint8_t* border = sp.on_border.data();
+            for (std::uint32_t k = sp.inner_begin[p]; k < sp.inner_begin[p + 1]; ++k) {
+                const std::uint32_t s = sp.inner[k];
+                Vec3<T> f;
+                if (!force(s, px, py, pz, vx, vy, vz, f))
+                    continue;
+                const std::uint32_t i = a[s];
+                const std::uint32_t j = b[s];
+                if (!border[i])
+                    fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
+                if (!border[j])
+                    fx[j] -= f.x, fy[j] -= f.y, fz[j] -= f.z;
+            }
+            for (std::uint32_t k = sp.border_begin[p]; k < sp.border_begin[p + 1]; ++k) {
+                const std::uint32_t i = sp.border[k];
+                for (std::uint32_t e = sp.ends_begin[k]; e < sp.ends_begin[k + 1]; ++e) {
+                    const std::uint32_t s = sp.ends[e] & ~Split::kEndB;
+                    Vec3<T> f;
+                    if (!force(s, px, py, pz, vx, vy, vz, f))
+                        continue;
+                    if (sp.ends[e] & Split::kEndB)
+                        fx[i] -= f.x, fy[i] -= f.y, fz[i] -= f.z;
+                    else
+                        fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
+                }
+            }
+        });
     }
 
     /// Spring potential energy sum k_s (L - r)^2 / 2, J.

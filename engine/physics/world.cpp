@@ -299,6 +299,7 @@ void World<T>::compile_springs() {
         sp.rest.push_back(T(rest));
         sp.damped |= d.damping != 0.0;
     }
+    sp.index_split(im.pool ? im.pool->size() : 1);
     if (plan_.integrator == Integrator::ImplicitEuler)
         im.jacobians.resize(sp.size());
     im.springs_moved = false;

@@ -15,7 +15,7 @@
 //   * Verlet recomputes a_n = a(x_n, v_n) at the start of the step, bit for bit the value it
 //     would have cached, unless fields make the force costly (then f caches it).
 // With springs the spring forces need every particle's position first, so the kernels run in
-// passes; the per-particle passes are split between threads, the spring sum is not.
+// passes, each split between threads (the spring sum with the same bits: spring_forces).
 //
 // Notation: h the step, a = f/m, f = f_pos(x) + f_spring(x, v) + f_lin(v) (force_set.h),
 // c the velocity-linear damping, W = (q/m) B.
@@ -78,23 +78,6 @@ Arrays<T, Uniform> arrays_of(const typename World<T>::Impl& im, ParticleStore<T>
             im.mass0,          im.inv_mass0};
 }
 
-/// Spring forces of the current positions and the given velocities, into (sx, sy, sz).
-template <typename T>
-void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const T* vx, const T* vy,
-                   const T* vz) {
-    const std::size_t n = s.count;
-    std::fill_n(im.sx.data(), n, T(0));
-    std::fill_n(im.sy.data(), n, T(0));
-    std::fill_n(im.sz.data(), n, T(0));
-    im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
-                          im.sy.data(), im.sz.data());
-}
-
-template <typename T>
-Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
-    return {im.sx[i], im.sy[i], im.sz[i]};
-}
-
 /// The wall stage (collide_range, world_impl.h) for the particles [begin, end), from their
 /// step-start state s0 (indexed from begin); pinned particles never move.
 /// Its impacts go to the log of range `part` when the step records them.
@@ -124,6 +107,32 @@ struct Moved {
 template <typename T>
 ThreadPool* pool_for(const typename World<T>::Impl& im, std::size_t n) {
     return n >= kParallelMin ? im.pool.get() : nullptr;
+}
+
+/// Spring forces of the current positions and the given velocities, into (sx, sy, sz): on one
+/// thread scattered spring by spring, and split between threads with the same bits
+/// (SpringSet::sum_split).
+template <typename T>
+void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const T* vx, const T* vy,
+                   const T* vz) {
+    const std::size_t n = s.count;
+    ThreadPool* pool = pool_for<T>(im, n);
+    if (pool != nullptr && im.springs.split.parts == pool->size()) {
+        im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
+                             im.sy.data(), im.sz.data(), n,
+                             [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });
+        return;
+    }
+    std::fill_n(im.sx.data(), n, T(0));
+    std::fill_n(im.sy.data(), n, T(0));
+    std::fill_n(im.sz.data(), n, T(0));
+    im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
+                          im.sy.data(), im.sz.data());
+}
+
+template <typename T>
+Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
+    return {im.sx[i], im.sy[i], im.sz[i]};
 }
 
 /// The one pass of a kernel without springs, block by block, the blocks split between the
@@ -415,7 +424,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
 }
 
 // --- With springs -----------------------------------------------------------------------------
-// The same schemes in passes: every pass but the spring sum is split between threads.
+// The same schemes in passes, each split between threads.
 
 template <typename T>
 void save_start(typename World<T>::Impl& im, const Arrays<T, false>& a, std::size_t n) {

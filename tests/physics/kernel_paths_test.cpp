@@ -184,14 +184,20 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
                    "[kernel][threads]", float, double) {
     const FpTrapGuard traps;
     // 150 x 150 particles and their structural springs, two corners pinned, over a floor.
+    // Each particle is moved off the lattice by up to 1 mm (a tenth of the rest length), so
+    // that every spring pulls from the first step: the slots where the threads' runs meet see
+    // forces (on a flat cloth they would see none for hundreds of steps).
     constexpr std::size_t kSide = 150;
     WorldDesc d;
     d.settings.dt = 1.0 / 240.0;
+    const auto jitter = [](std::size_t k) { return 1e-6 * double(k * 7919 % 2001) - 1e-3; };
     for (std::size_t j = 0; j < kSide; ++j) {
         for (std::size_t i = 0; i < kSide; ++i) {
             const bool pinned = j == 0 && (i == 0 || i == kSide - 1);
-            d.particles.push_back(
-                {{0.01 * double(i), 0.05, 0.01 * double(j)}, {}, 0.01, 0.0, pinned});
+            const std::size_t k = j * kSide + i;
+            const Vec3d where{0.01 * double(i) + jitter(3 * k), 0.05 + jitter(3 * k + 1),
+                              0.01 * double(j) + jitter(3 * k + 2)};
+            d.particles.push_back({where, {}, 0.01, 0.0, pinned});
             const auto at = std::uint32_t(j * kSide + i);
             if (i + 1 < kSide)
                 d.springs.push_back({at, at + 1, 50.0, 0.02, 0.01});
@@ -204,16 +210,19 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
     for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
         INFO(name_of(integ));
         d.settings.integrator = integ;
-        d.settings.threads = 1;
-        World<TestType> one = World<TestType>::create(d).value();
-        d.settings.threads = 3;
-        World<TestType> three = World<TestType>::create(d).value();
-        for (int k = 0; k < 40; ++k) {
-            REQUIRE(one.step() != StepStatus::NonFinite);
-            REQUIRE(three.step() != StepStatus::NonFinite);
+        for (const unsigned threads : {2u, 3u}) {
+            INFO(threads << " threads");
+            d.settings.threads = 1;
+            World<TestType> one = World<TestType>::create(d).value();
+            d.settings.threads = threads;
+            World<TestType> split = World<TestType>::create(d).value();
+            for (int k = 0; k < 40; ++k) {
+                REQUIRE(one.step() != StepStatus::NonFinite);
+                REQUIRE(split.step() != StepStatus::NonFinite);
+            }
+            CHECK(one.state_hash() == split.state_hash());
+            CHECK(same_particles(one, split, one.size()));
         }
-        CHECK(one.state_hash() == three.state_hash());
-        CHECK(same_particles(one, three, one.size()));
     }
 }
 
