@@ -194,11 +194,10 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
     for (std::size_t j = 0; j < kSide; ++j) {
         for (std::size_t i = 0; i < kSide; ++i) {
             const bool pinned = j == 0 && (i == 0 || i == kSide - 1);
-            const std::size_t k = j * kSide + i;
-            const Vec3d where{0.01 * double(i) + jitter(3 * k), 0.05 + jitter(3 * k + 1),
-                              0.01 * double(j) + jitter(3 * k + 2)};
-            d.particles.push_back({where, {}, 0.01, 0.0, pinned});
             const auto at = std::uint32_t(j * kSide + i);
+            const Vec3d where{0.01 * double(i) + jitter(3 * at), 0.05 + jitter(3 * at + 1),
+                              0.01 * double(j) + jitter(3 * at + 2)};
+            d.particles.push_back({where, {}, 0.01, 0.0, pinned});
             if (i + 1 < kSide)
                 d.springs.push_back({at, at + 1, 50.0, 0.02, 0.01});
             if (j + 1 < kSide)

@@ -293,8 +293,8 @@ TEST_CASE("a radius as large as the scene keeps the pair search bounded", "[coll
 TEST_CASE("particles strewn as far as a double reaches keep the grid's arithmetic in range",
           "[collisions]") {
     // Cells clamp at 4e18 an axis, so a sparse grid's box spans up to 4e18 x 4e18 cells, whose
-    // product overflowed a 64-bit integer (UBSan; fuzz_snapshot found it). Touching pairs among
-    // them are still found.
+    // product overflowed a 64-bit integer (UBSan; fuzz_snapshot found it). The pair at the
+    // origin is still found (a push far out is lost to rounding, so only it is checked).
     WorldDesc d;
     d.settings.dt = 0.1;
     for (const double far : {-1e300, -1e30, 0.0, 1e30, 1e300}) {
