@@ -19,6 +19,7 @@
 #include "engine/core/fp_env.h"
 #include "engine/core/thread_pool.h"
 #include "engine/physics/force_kinds.h"
+#include "engine/physics/kernel_isa.h"
 #include "gust/world.h"
 
 namespace gust::bench {
@@ -418,14 +419,18 @@ int run_throughput(const BenchOptions& o) {
                 const std::size_t count = subjects.front().world->size();
                 if (o.verbose) {
                     std::printf(
-                        "gust bench throughput: %-12s n = %-9zu threads %u  integrator %s\n",
+                        "gust bench throughput: %-12s n = %-9zu threads %u  isa %s  "
+                        "integrator %s\n",
                         name.c_str(), count, threads,
+                        std::string(isa_name(detail::kernel_isa())).c_str(),
                         std::string(integrator_name(subjects.front().world->plan().integrator))
                             .c_str());
                     std::fflush(stdout);
                 }
 
-                // The hand-written loop for the same physics, from the same state.
+                // The hand-written loop for the same physics, from the same state, in the
+                // instruction set of gust's kernels.
+                const Handwritten& hw = bench::handwritten();
                 const SoaState start = copy_state(subjects.front().world->particles());
                 SoaState hand = start;
                 std::vector<float> ax(count), ay(count), az(count);
@@ -444,10 +449,10 @@ int run_throughput(const BenchOptions& o) {
                              float(t.lift),
                              float(1.0 / (t.lift_radius * t.lift_radius)),
                              float(t.inflow)};
-                    tornado_acceleration(start, ax, ay, az, g, field);
+                    hw.tornado_acceleration(start, ax, ay, az, g, field);
                 } else if (name == "turbulence") {
                     noise = compiled_turbulence(turbulence_scene(n));
-                    turbulence_acceleration(start, ax, ay, az, g, noise);
+                    hw.turbulence_acceleration(start, ax, ay, az, g, noise);
                 } else if (name == "cloth") {
                     cloth.side = cloth_side(n);
                     cloth.stiffness = float(kClothStiffness);
@@ -456,7 +461,7 @@ int run_throughput(const BenchOptions& o) {
                     cloth.drag_rate = float(kClothDrag / kClothMass);
                     cloth.fx.assign(count, 0.0f), cloth.fy.assign(count, 0.0f);
                     cloth.fz.assign(count, 0.0f);
-                    cloth_acceleration(start, ax, ay, az, cloth, g);
+                    hw.cloth_acceleration(start, ax, ay, az, cloth, g);
                 } else if (name == "collisions") {
                     const float wide = float(kBallSpacing * double(ball_side(n)));
                     balls.low = {0.0f, 0.0f, 0.0f};
@@ -467,47 +472,48 @@ int run_throughput(const BenchOptions& o) {
                     balls.iterations = subjects.front().world->plan().contact_iterations;
                 }
                 ax0 = ax, ay0 = ay, az0 = az;
-                Kernel handwritten{
-                    "handwritten",
-                    [&] {
-                        std::copy(start.x.begin(), start.x.end(), hand.x.begin());
-                        std::copy(start.y.begin(), start.y.end(), hand.y.begin());
-                        std::copy(start.z.begin(), start.z.end(), hand.z.begin());
-                        std::copy(start.vx.begin(), start.vx.end(), hand.vx.begin());
-                        std::copy(start.vy.begin(), start.vy.end(), hand.vy.begin());
-                        std::copy(start.vz.begin(), start.vz.end(), hand.vz.begin());
-                        std::copy(ax0.begin(), ax0.end(), ax.begin());
-                        std::copy(ay0.begin(), ay0.end(), ay.begin());
-                        std::copy(az0.begin(), az0.end(), az.begin());
-                        return true;
-                    },
-                    [&] {
-                        if (name == "gravity_only")
-                            gravity_step(hand, h, g, pool.get());
-                        else if (name == "fountain")
-                            fountain_step(hand, h, g, float(kFountainDrag / kFountainMass),
-                                          float(kFountainRestitution), float(kFountainFriction),
-                                          pool.get());
-                        else if (name == "tornado")
-                            tornado_step(hand, ax, ay, az, h, g, field, float(kTornadoRestitution),
-                                         float(kTornadoFriction), pool.get());
-                        else if (name == "turbulence")
-                            turbulence_step(hand, ax, ay, az, h, g, noise,
-                                            float(kTornadoRestitution), float(kTornadoFriction),
-                                            pool.get());
-                        else if (name == "cloth")
-                            cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
-                        else
-                            collisions_step(hand, balls, h, g, pool.get());
-                        return true;
-                    }};
+                Kernel handwritten{"handwritten",
+                                   [&] {
+                                       std::copy(start.x.begin(), start.x.end(), hand.x.begin());
+                                       std::copy(start.y.begin(), start.y.end(), hand.y.begin());
+                                       std::copy(start.z.begin(), start.z.end(), hand.z.begin());
+                                       std::copy(start.vx.begin(), start.vx.end(), hand.vx.begin());
+                                       std::copy(start.vy.begin(), start.vy.end(), hand.vy.begin());
+                                       std::copy(start.vz.begin(), start.vz.end(), hand.vz.begin());
+                                       std::copy(ax0.begin(), ax0.end(), ax.begin());
+                                       std::copy(ay0.begin(), ay0.end(), ay.begin());
+                                       std::copy(az0.begin(), az0.end(), az.begin());
+                                       return true;
+                                   },
+                                   [&] {
+                                       if (name == "gravity_only")
+                                           hw.gravity_step(hand, h, g, pool.get());
+                                       else if (name == "fountain")
+                                           hw.fountain_step(hand, h, g,
+                                                            float(kFountainDrag / kFountainMass),
+                                                            float(kFountainRestitution),
+                                                            float(kFountainFriction), pool.get());
+                                       else if (name == "tornado")
+                                           hw.tornado_step(hand, ax, ay, az, h, g, field,
+                                                           float(kTornadoRestitution),
+                                                           float(kTornadoFriction), pool.get());
+                                       else if (name == "turbulence")
+                                           hw.turbulence_step(hand, ax, ay, az, h, g, noise,
+                                                              float(kTornadoRestitution),
+                                                              float(kTornadoFriction), pool.get());
+                                       else if (name == "cloth")
+                                           hw.cloth_step(hand, ax, ay, az, cloth, h, g, pool.get());
+                                       else
+                                           hw.collisions_step(hand, balls, h, g, pool.get());
+                                       return true;
+                                   }};
                 SoaState probe;
                 probe.resize(count);
                 for (std::size_t i = 0; i < count; ++i)
                     probe.x[i] = float(i % 1024), probe.vx[i] = 1.0f;
                 Kernel probe_kernel{"probe", [] { return true; },
                                     [&] {
-                                        probe_pass(probe, h, 1.0f, pool.get());
+                                        hw.probe_pass(probe, h, 1.0f, pool.get());
                                         return true;
                                     }};
 
@@ -563,11 +569,13 @@ int run_throughput(const BenchOptions& o) {
         }
     }
 
+    // Every kernel of the run, gust's and the references, is of this instruction set.
+    const std::string isa(isa_name(detail::kernel_isa()));
     CsvWriter csv((dir / "throughput.csv").string(),
-                  {"scene", "n", "threads", "ns_per_particle_step", "ratio_vs_handwritten",
+                  {"scene", "n", "threads", "isa", "ns_per_particle_step", "ratio_vs_handwritten",
                    "ratio_vs_probe"});
     CsvWriter ref((dir / "throughput_reference.csv").string(),
-                  {"scene", "n", "threads", "handwritten_ns_per_particle_step",
+                  {"scene", "n", "threads", "isa", "handwritten_ns_per_particle_step",
                    "probe_ns_per_particle_step", "probe_gb_per_s"});
     CsvWriter zero((dir / "zero_forces.csv").string(),
                    {"n", "threads", "ns_without", "ns_with", "ratio"});
@@ -578,9 +586,10 @@ int run_throughput(const BenchOptions& o) {
         }
     }
     for (const Row& r : rows)
-        csv.row({r.scene, r.n, std::size_t(r.threads), r.ns, r.ratio_hand, r.ratio_probe});
+        csv.row({r.scene, r.n, std::size_t(r.threads), isa, r.ns, r.ratio_hand, r.ratio_probe});
     for (const Reference& r : references)
-        ref.row({r.scene, r.n, std::size_t(r.threads), r.hand_ns, r.probe_ns, 48.0 / r.probe_ns});
+        ref.row(
+            {r.scene, r.n, std::size_t(r.threads), isa, r.hand_ns, r.probe_ns, 48.0 / r.probe_ns});
     for (const auto& z : zero_forces)
         zero.row({std::size_t(z[0]), std::size_t(z[1]), z[2], z[3], z[4]});
 
@@ -589,20 +598,22 @@ int run_throughput(const BenchOptions& o) {
           "steps 3 to "
        << 2 + steps << " after the burst; the median of at least " << least_repeats
        << " interleaved repeats. threads: World<float> and both references split the particles "
-          "between this many threads. min: the fastest repeat (the least interference from "
+          "between this many threads. isa: the instruction set of gust's kernels and of both "
+          "references (GUST_ISA). min: the fastest repeat (the least interference from "
           "other processes).\n\n"
-          "| scene | n | threads | ns/particle-step | min | x hand-written | x probe | "
+          "| scene | n | threads | isa | ns/particle-step | min | x hand-written | x probe | "
           "hand-written ns (min) | probe ns (min) | probe GB/s |\n"
-          "|---|---|---|---|---|---|---|---|---|---|\n";
+          "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
         const auto it = std::find_if(references.begin(), references.end(), [&](const auto& x) {
             return x.scene == r.measurement && x.n == r.n && x.threads == r.threads;
         });
-        md << "| " << r.scene << " | " << r.n << " | " << r.threads << " | " << fmt("%.3f", r.ns)
-           << " | " << fmt("%.3f", r.min_ns) << " | " << fmt("%.3f", r.ratio_hand) << " | "
-           << fmt("%.3f", r.ratio_probe) << " | " << fmt("%.3f", it->hand_ns) << " ("
-           << fmt("%.3f", it->hand_min_ns) << ") | " << fmt("%.3f", it->probe_ns) << " ("
-           << fmt("%.3f", it->probe_min_ns) << ") | " << fmt("%.1f", 48.0 / it->probe_ns) << " |\n";
+        md << "| " << r.scene << " | " << r.n << " | " << r.threads << " | " << isa << " | "
+           << fmt("%.3f", r.ns) << " | " << fmt("%.3f", r.min_ns) << " | "
+           << fmt("%.3f", r.ratio_hand) << " | " << fmt("%.3f", r.ratio_probe) << " | "
+           << fmt("%.3f", it->hand_ns) << " (" << fmt("%.3f", it->hand_min_ns) << ") | "
+           << fmt("%.3f", it->probe_ns) << " (" << fmt("%.3f", it->probe_min_ns) << ") | "
+           << fmt("%.1f", 48.0 / it->probe_ns) << " |\n";
     }
     md << "\n## Zero-strength forces\n\n| n | threads | gravity_only ns | with six zero forces "
           "ns | ratio |\n|---|---|---|---|---|\n";

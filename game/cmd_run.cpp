@@ -56,6 +56,7 @@
 #include "game/particle_view.h"
 #include "game/scene_frame.h"
 #include "gust/fixed_step_loop.h"
+#include "gust/isa.h"
 #include "gust/physics.h"
 #include "gust/scene_loader.h"
 
@@ -393,6 +394,7 @@ int run_scene(const RunOptions& o, const scene::SceneDesc& sc, const std::string
     stats["width"] = width;
     stats["height"] = height;
     stats["backend"] = std::string(gl.name());
+    stats["isa"] = std::string(isa_name(active_isa()));
     stats["wall_seconds"] = wall;
     stats["steps"] = tel.steps;
     stats["substeps_min"] = tel.min_substeps;

@@ -9,7 +9,8 @@ set(GUST_TEST_TIMEOUT 300 CACHE STRING "Seconds a single CTest test may run befo
 # The Catch2 main, compiled once for every test executable: a run whose only non-passes are
 # GUST_SKIP cases exits with 77, which CTest reports as skipped (support/skip.h).
 add_library(gust_catch_main STATIC support/catch_main.cpp)
-target_link_libraries(gust_catch_main PUBLIC Catch2::Catch2 $<BUILD_INTERFACE:gust_flags>)
+target_link_libraries(gust_catch_main PUBLIC Catch2::Catch2 PRIVATE gust::physics
+  $<BUILD_INTERFACE:gust_flags>)
 target_include_directories(gust_catch_main PUBLIC ${PROJECT_SOURCE_DIR})
 set(GUST_TEST_PROPERTIES TIMEOUT ${GUST_TEST_TIMEOUT} SKIP_RETURN_CODE 77)
 

@@ -33,11 +33,7 @@
 #include <type_traits>
 #include <utility>
 
-#if defined(__x86_64__) || defined(__i386__)
-#define GUST_NOISE_X86 1
-#else
-#define GUST_NOISE_X86 0
-#endif
+#include "engine/physics/kernel_isa.h"
 
 namespace gust::detail {
 
@@ -290,7 +286,7 @@ template <typename T>
 Vec3<T> velocity_baseline(const Turbulence<T>& t, const Vec3<T>& x) {
     return velocity_in<16>(t, x);
 }
-#if GUST_NOISE_X86
+#if GUST_KERNEL_X86
 template <typename T>
 [[gnu::target("avx2")]] Vec3<T> velocity_avx2(const Turbulence<T>& t, const Vec3<T>& x) {
     return velocity_in<32>(t, x);
@@ -301,14 +297,6 @@ template <typename T>
 }
 #endif
 
-/// The widest instruction set this CPU runs the noise in.
-NoiseIsa widest_noise_isa() {
-    for (const NoiseIsa isa : {NoiseIsa::Avx512, NoiseIsa::Avx2})
-        if (noise_isa_available(isa))
-            return isa;
-    return NoiseIsa::Baseline;
-}
-
 }  // namespace
 
 std::uint32_t turbulence_seed(std::uint64_t world_seed, std::uint32_t force_id) {
@@ -316,39 +304,19 @@ std::uint32_t turbulence_seed(std::uint64_t world_seed, std::uint32_t force_id) 
                mix(force_id + 0x9e3779b9u));
 }
 
-bool noise_isa_available(NoiseIsa isa) {
-    switch (isa) {
-        case NoiseIsa::Baseline:
-            return true;
-#if GUST_NOISE_X86
-        case NoiseIsa::Avx2:
-            __builtin_cpu_init();
-            return __builtin_cpu_supports("avx2");
-        case NoiseIsa::Avx512:
-            __builtin_cpu_init();
-            return __builtin_cpu_supports("avx512f");
-#else
-        case NoiseIsa::Avx2:
-        case NoiseIsa::Avx512:
-            break;
-#endif
-    }
-    return false;
-}
-
 template <typename T>
-Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x, NoiseIsa isa) {
+Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x, Isa isa) {
     switch (isa) {
-        case NoiseIsa::Baseline:
+        case Isa::Sse2:
             break;
-#if GUST_NOISE_X86
-        case NoiseIsa::Avx2:
+#if GUST_KERNEL_X86
+        case Isa::Avx2:
             return velocity_avx2(t, x);
-        case NoiseIsa::Avx512:
+        case Isa::Avx512:
             return velocity_avx512(t, x);
 #else
-        case NoiseIsa::Avx2:
-        case NoiseIsa::Avx512:
+        case Isa::Avx2:
+        case Isa::Avx512:
             break;
 #endif
     }
@@ -357,13 +325,12 @@ Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x, NoiseIsa i
 
 template <typename T>
 Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x) {
-    static const NoiseIsa kIsa = widest_noise_isa();
-    return turbulence_velocity(t, x, kIsa);
+    return turbulence_velocity(t, x, kernel_isa());
 }
 
 template Vec3<float> turbulence_velocity(const Turbulence<float>&, const Vec3<float>&);
 template Vec3<double> turbulence_velocity(const Turbulence<double>&, const Vec3<double>&);
-template Vec3<float> turbulence_velocity(const Turbulence<float>&, const Vec3<float>&, NoiseIsa);
-template Vec3<double> turbulence_velocity(const Turbulence<double>&, const Vec3<double>&, NoiseIsa);
+template Vec3<float> turbulence_velocity(const Turbulence<float>&, const Vec3<float>&, Isa);
+template Vec3<double> turbulence_velocity(const Turbulence<double>&, const Vec3<double>&, Isa);
 
 }  // namespace gust::detail

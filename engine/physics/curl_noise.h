@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "gust/isa.h"
 #include "gust/vec3.h"
 
 namespace gust::detail {
@@ -39,24 +40,18 @@ struct Turbulence {
 /// by it makes the amplitude the air's RMS speed.
 inline constexpr double kCurlNoiseRms = 1.222;
 
-/// The instruction sets the noise is compiled for: the target's baseline (SSE2 on x86-64), and
-/// on x86 AVX2 and AVX-512F too. Each gives the same bits (no FMA; curl_noise.cpp).
-enum class NoiseIsa { Baseline, Avx2, Avx512 };
-
-/// Whether this CPU runs the noise compiled for isa.
-bool noise_isa_available(NoiseIsa isa);
-
-/// The air velocity of a turbulence at x, m/s, in the widest instruction set this CPU has
-/// (picked at the first call). Out of line (curl_noise.cpp): a few hundred vector operations
-/// an octave, so a call costs little beside it; the kernels' force variants do not each inline
-/// it (inlined, each kernel unit took minutes to compile); and so only curl_noise.cpp is
-/// compiled for more than the baseline instruction set, the kernels calling it unchanged.
+/// The air velocity of a turbulence at x, m/s, in the kernels' instruction set (kernels.h):
+/// the target's baseline (SSE2 on x86-64), AVX2 or AVX-512, each the same bits (no FMA;
+/// curl_noise.cpp). Out of line (curl_noise.cpp): a few hundred vector operations an octave,
+/// so a call costs little beside it, and the kernels' force variants do not each inline it
+/// (inlined, each kernel unit took minutes to compile).
 template <typename T>
 Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x);
 
-/// The same in a given instruction set, which must be available (the tests compare them).
+/// The same in a given instruction set, which must be available (isa_available; the tests
+/// compare them).
 template <typename T>
-Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x, NoiseIsa isa);
+Vec3<T> turbulence_velocity(const Turbulence<T>& t, const Vec3<T>& x, Isa isa);
 
 /// The seed of a turbulence from the world's seed and the force's id.
 std::uint32_t turbulence_seed(std::uint64_t world_seed, std::uint32_t force_id);

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <variant>
 #include <vector>
 
 #include "engine/physics/force_kinds.h"
+#include "gust/isa.h"
 
 namespace gust {
 namespace {
@@ -409,6 +412,13 @@ std::string StepPlan::describe() const {
     std::snprintf(line, sizeof line, "integrator: %s (%s)\n",
                   std::string(integrator_name(integrator)).c_str(), reason.c_str());
     out += line;
+    std::string isa;
+    try {
+        isa = isa_name(active_isa());
+    } catch (const std::runtime_error& e) {
+        isa = std::string("none (") + e.what() + ")";
+    }
+    out += "instruction set:       " + isa + "\n";
     auto flag = [&](const char* name, bool on) {
         std::snprintf(line, sizeof line, "%-22s %s\n", name, on ? "yes" : "no");
         out += line;

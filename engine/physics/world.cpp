@@ -15,6 +15,7 @@
 #include "engine/core/hash.h"
 #include "engine/physics/emitter.h"
 #include "engine/physics/force_kinds.h"
+#include "engine/physics/kernel_isa.h"
 #include "engine/physics/validate_rules.h"
 #include "engine/physics/world_checks.h"
 #include "engine/physics/world_impl.h"
@@ -105,6 +106,7 @@ Created<World<T>> World<T>::create(const WorldDesc& desc) {
     std::vector<DescError> errors = gust::validate(desc);
     if (!errors.empty())
         return Created<World<T>>(std::move(errors));
+    (void)detail::kernel_isa();  // a GUST_ISA that cannot be honoured throws here, not at a step
     return Created<World<T>>(World<T>(desc));
 }
 

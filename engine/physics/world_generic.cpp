@@ -1,8 +1,26 @@
 // Explicit Euler, explicit midpoint and classical RK4: the stage times and the dispatch to each
-// scheme's kernels (world_generic.h).
-#include "engine/physics/world_generic.h"
+// scheme's kernels (world_generic.h) in the instruction set of the process (kernels.h).
+#include "engine/physics/kernels.h"
 
 namespace gust::detail {
+
+namespace {
+
+template <Integrator I, typename T>
+void generic_in_isa(typename World<T>::Impl& im, ParticleStore<T>& store, T h) {
+    switch (kernel_isa()) {
+#define GUST_ISA_CASE(ns, value)                      \
+    case Isa::value:                                  \
+        generic::ns::step_scheme<I, T>(im, store, h); \
+        return;
+        GUST_FOR_EACH_KERNEL_ISA(GUST_ISA_CASE)
+#undef GUST_ISA_CASE
+        default:
+            generic::baseline::step_scheme<I, T>(im, store, h);
+    }
+}
+
+}  // namespace
 
 template <typename T>
 void integrate_generic(World<T>& world, typename World<T>::Impl& im, ParticleStore<T>& store,
@@ -13,15 +31,15 @@ void integrate_generic(World<T>& world, typename World<T>::Impl& im, ParticleSto
     world.set_stage_time(t);
     switch (integrator) {
         case Integrator::Euler:
-            generic::step_scheme<Integrator::Euler>(im, store, h);
+            generic_in_isa<Integrator::Euler, T>(im, store, h);
             break;
         case Integrator::Midpoint:
             world.set_stage_time(t + 0.5 * im.dt);
-            generic::step_scheme<Integrator::Midpoint>(im, store, h);
+            generic_in_isa<Integrator::Midpoint, T>(im, store, h);
             break;
         case Integrator::Rk4:
             world.set_stage_time(t + im.dt);
-            generic::step_scheme<Integrator::Rk4>(im, store, h);
+            generic_in_isa<Integrator::Rk4, T>(im, store, h);
             break;
         default:
             break;

@@ -240,7 +240,7 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
     o.sizes = {1000, 3000};
     REQUIRE(run_throughput(o) == kBenchOk);
     const auto rows =
-        load(dir + "/throughput.csv", {"scene", "n", "threads", "ns_per_particle_step",
+        load(dir + "/throughput.csv", {"scene", "n", "threads", "isa", "ns_per_particle_step",
                                        "ratio_vs_handwritten", "ratio_vs_probe"});
     std::set<std::string> scenes;
     std::set<std::tuple<std::string, std::string, std::string>> measured;  // scene, n, threads
@@ -248,6 +248,7 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
         scenes.insert(r.at("scene"));
         measured.insert({r.at("scene"), r.at("n"), r.at("threads")});
         CHECK((r.at("threads") == "1" || r.at("threads") == "2"));
+        CHECK(r.at("isa") == isa_name(active_isa()));
         CHECK(number(r.at("n")) >= 900);
         for (const char* c : {"ns_per_particle_step", "ratio_vs_handwritten", "ratio_vs_probe"}) {
             const double v = number(r.at(c));
@@ -263,8 +264,8 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
                                           "tornado", "turbulence", "cloth", "collisions"});
     load(dir + "/zero_forces.csv", {"n", "threads", "ns_without", "ns_with", "ratio"});
     load(dir + "/throughput_reference.csv",
-         {"scene", "n", "threads", "handwritten_ns_per_particle_step", "probe_ns_per_particle_step",
-          "probe_gb_per_s"});
+         {"scene", "n", "threads", "isa", "handwritten_ns_per_particle_step",
+          "probe_ns_per_particle_step", "probe_gb_per_s"});
 }
 
 TEST_CASE("the hand-written grid finds every pair within reach and keeps the balls apart",
@@ -292,7 +293,7 @@ TEST_CASE("the hand-written grid finds every pair within reach and keeps the bal
         const float h = 1.0f / 240.0f;
         const Vec3<float> g{0.0f, -9.81f, 0.0f};
         const SoaState before = s;
-        collisions_step(s, box, h, g, pool.get());
+        handwritten().collisions_step(s, box, h, g, pool.get());
         std::size_t found = 0;
         for (const auto& slab : box.slabs)
             found += slab.size();
@@ -301,7 +302,7 @@ TEST_CASE("the hand-written grid finds every pair within reach and keeps the bal
         BallBox lone = box;
         lone.iterations = 0;
         lone.inv_cell = 0.0f;
-        collisions_step(moved, lone, h, g, nullptr);
+        handwritten().collisions_step(moved, lone, h, g, nullptr);
         const float reach = 2.0f * 0.03f * 1.05f;
         std::size_t brute = 0;
         for (std::size_t i = 0; i < moved.size(); ++i) {
@@ -315,7 +316,7 @@ TEST_CASE("the hand-written grid finds every pair within reach and keeps the bal
         CHECK(found == brute);
 
         for (int step = 1; step < 240; ++step)
-            collisions_step(s, box, h, g, pool.get());
+            handwritten().collisions_step(s, box, h, g, pool.get());
         float deepest = 0.0f;
         for (std::size_t i = 0; i < s.size(); ++i) {
             CHECK(s.y[i] >= 0.03f - 1e-6f);

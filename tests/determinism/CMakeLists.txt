@@ -21,3 +21,19 @@ if(TARGET gust)
   target_compile_definitions(gust_determinism_tests PRIVATE GUST_EXE="$<TARGET_FILE:gust>")
   add_dependencies(gust_determinism_tests gust)
 endif()
+
+# The suite again under each instruction set the kernels are compiled for (GUST_ISA,
+# gust/isa.h): every committed hash must hold in each. A run under one this build or CPU does
+# not have is skipped (tests/support/catch_main.cpp); the run above has the widest. Left out of
+# these runs, to keep CI's minutes: the box's 10 000 steps and its resume (96 s a run; the pair
+# collisions they spend them on are compiled for the baseline only, and the box's integration
+# is in its 480-step hash) and the render-rate tests (the loop's, not the kernels').
+# Catch's discovery names its files by its test spec and extra arguments only, so each run gets
+# a suite name of its own (--name) to keep its tests apart.
+foreach(isa sse2 avx2 avx512)
+  catch_discover_tests(gust_determinism_tests
+    TEST_SPEC [=[~"box reaches*" ~"the box saved*" ~"*rendered at*"]=]
+    TEST_SUFFIX " [GUST_ISA=${isa}]"
+    EXTRA_ARGS --name "determinism-${isa}"
+    PROPERTIES LABELS "determinism;isa" ENVIRONMENT GUST_ISA=${isa} ${GUST_TEST_PROPERTIES})
+endforeach()

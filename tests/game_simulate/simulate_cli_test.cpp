@@ -318,6 +318,41 @@ TEST_CASE("the verbose flag prints the step plan", "[game][simulate]") {
     CHECK_THAT(r.err, Catch::StartsWith("integrator: "));
 }
 
+/// Sets an environment variable for the scope (the child processes run_gust starts inherit it).
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+    ~ScopedEnv() { ::unsetenv(name_); }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+    const char* name_;
+};
+
+TEST_CASE("GUST_ISA picks the kernels' instruction set, which the verbose plan names",
+          "[game][simulate]") {
+    TempDir dir;
+    const std::string scene = dir.write("drift.toml", kDriftScene);
+    const ScopedEnv isa("GUST_ISA", "sse2");
+    const Result r = run_gust(dir, {"simulate", scene, "--steps", "1", "--verbose"});
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.err, Catch::Contains("\ninstruction set:       sse2\n"));
+}
+
+TEST_CASE("a GUST_ISA that cannot be honoured exits 2 before any work", "[game][simulate]") {
+    TempDir dir;
+    const std::string scene = dir.write("drift.toml", kDriftScene);
+    const std::string dump = (dir / "dump.csv").string();
+    const ScopedEnv isa("GUST_ISA", "avx3");
+    const Result r = run_gust(dir, {"simulate", scene, "--steps", "1", "--dump", dump});
+    CHECK(r.exit_code == 2);
+    CHECK(r.err ==
+          "gust: error: GUST_ISA=avx3: not an instruction set (use sse2, avx2 or avx512)\n");
+    CHECK(r.out.empty());
+    CHECK_FALSE(fs::exists(dump));
+}
+
 TEST_CASE("a blow-up exits 3 naming the step, particle and quantity, and writes nothing",
           "[game][simulate]") {
     TempDir dir;

@@ -3,8 +3,10 @@
 # its game must run. With RENDER=ON, a second tree asking for gust::render is configured too.
 file(REMOVE_RECURSE ${WORK_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/run_command.cmake)
+# The baseline kernels only (GUST_KERNEL_ISAS empty): the test checks what a vendoring game
+# gets built, and each instruction set more compiles every kernel again.
 set(common -G ${GENERATOR} -DGUST_SOURCE_DIR=${GUST_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Debug
-  -DCMAKE_CXX_FLAGS_DEBUG=-O0)
+  -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DGUST_KERNEL_ISAS=)
 if(LAUNCHER)
   list(APPEND common -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DCMAKE_C_COMPILER_LAUNCHER=${LAUNCHER})
 endif()

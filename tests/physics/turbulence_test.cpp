@@ -325,13 +325,10 @@ TEST_CASE("a tracer's path in turbulence converges at the integrator's order",
 TEST_CASE("the vectorised noise equals the scalar reference bit for bit", "[turbulence]") {
     // In each instruction set it is compiled for that this CPU has, and as the force calls it.
     const std::vector<NoiseSample> samples = noise_samples(200000);
-    using detail::NoiseIsa;
-    for (const NoiseIsa isa : {NoiseIsa::Baseline, NoiseIsa::Avx2, NoiseIsa::Avx512}) {
-        const char* name = isa == NoiseIsa::Baseline ? "baseline"
-                           : isa == NoiseIsa::Avx2   ? "AVX2"
-                                                     : "AVX-512F";
-        if (!detail::noise_isa_available(isa)) {
-            WARN(name << " not compared: not on this CPU");
+    for (const Isa isa : kIsas) {
+        const std::string_view name = isa_name(isa);
+        if (!isa_available(isa)) {
+            WARN(name << " not compared: not in this build or not on this CPU");
             continue;
         }
         INFO(name);

@@ -10,6 +10,7 @@
 
 #include "gust/events.h"
 #include "gust/integrator.h"
+#include "gust/isa.h"
 #include "gust/particle_store.h"
 #include "gust/step_plan.h"
 #include "gust/vec3.h"

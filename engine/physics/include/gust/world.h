@@ -115,7 +115,9 @@ private:
 template <typename T>
 class World {
 public:
-    /// Checks desc (validate()) and builds the world, or returns every error.
+    /// Checks desc (validate()) and builds the world, or returns every error. Throws
+    /// std::runtime_error when GUST_ISA asks for an instruction set that this build or this CPU
+    /// does not have (gust/isa.h).
     static Created<World> create(const WorldDesc& desc);
 
     ~World();
