@@ -14,7 +14,7 @@ GUST_FOR_EACH_KERNEL_ISA(GUST_DECLARE_HANDWRITTEN)
 #undef GUST_DECLARE_HANDWRITTEN
 
 void SoaState::resize(std::size_t n) {
-    for (std::vector<float>* a : {&x, &y, &z, &vx, &vy, &vz})
+    for (AlignedVector<float>* a : {&x, &y, &z, &vx, &vy, &vz})
         a->assign(n, 0.0f);
 }
 

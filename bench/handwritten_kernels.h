@@ -1,11 +1,11 @@
 // The references of `gust bench throughput`: for each scene a hand-written fused loop for the
 // same physics, as a game programmer who knows the scene would write it, and a bandwidth probe
-// with the particle access pattern. Float, structure of arrays, compiled with the same flags as
-// gust (-O2/-O3 of the build type, -ffp-contract=off, no -march) and, like its kernels, for each
-// instruction set of the build (handwritten_loops.h): handwritten() gives the loops of the
-// instruction set gust's kernels run in (gust/isa.h). Each step splits its
-// particles into contiguous ranges on `pool` (null: one thread), as World does; the cloth's
-// spring sum stays on one thread, as World's does.
+// with the particle access pattern. Float, structure of arrays 64-byte aligned as gust's are
+// (AlignedVector), compiled with the same flags as gust (-O2/-O3 of the build type,
+// -ffp-contract=off, no -march) and, like its kernels, for each instruction set of the build
+// (handwritten_loops.h): handwritten() gives the loops of the instruction set gust's kernels
+// run in (gust/isa.h). Each step splits its particles into contiguous ranges on `pool` (null:
+// one thread), as World does; the cloth's spring sum stays on one thread.
 //
 // What each hand-written loop knows that gust does not: every particle has the same mass (no
 // mass or inverse-mass arrays are read), which forces exist (nothing is dispatched), and for
@@ -20,13 +20,14 @@
 
 #include "engine/core/thread_pool.h"
 #include "engine/physics/curl_noise.h"
+#include "gust/aligned_vector.h"
 #include "gust/vec3.h"
 
 namespace gust::bench {
 
 /// Six float arrays: positions and velocities.
 struct SoaState {
-    std::vector<float> x, y, z, vx, vy, vz;
+    AlignedVector<float> x, y, z, vx, vy, vz;
     std::size_t size() const { return x.size(); }
     void resize(std::size_t n);
 };
@@ -45,7 +46,7 @@ struct TornadoField {
 struct ClothGrid {
     std::size_t side = 0;
     float stiffness = 0, rest = 0, inv_mass = 0, drag_rate = 0;
-    std::vector<float> fx, fy, fz;  // scratch, side^2
+    AlignedVector<float> fx, fy, fz;  // scratch, side^2
 };
 
 /// collisions: balls of one radius and one mass in an open-topped box (the floor y = low.y and
@@ -95,29 +96,32 @@ struct Handwritten {
     /// cached in (ax, ay, az) between steps as gust caches it (the field costs a pow a
     /// particle), and the floor. The cache must hold a(x0, v0) on the first call
     /// (tornado_acceleration).
-    void (*tornado_step)(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                         std::vector<float>& az, float h, Vec3<float> g, const TornadoField& field,
-                         float restitution, float friction, ThreadPool* pool);
-    void (*tornado_acceleration)(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                                 std::vector<float>& az, Vec3<float> g, const TornadoField& field);
+    void (*tornado_step)(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                         AlignedVector<float>& az, float h, Vec3<float> g,
+                         const TornadoField& field, float restitution, float friction,
+                         ThreadPool* pool);
+    void (*tornado_acceleration)(const SoaState& s, AlignedVector<float>& ax,
+                                 AlignedVector<float>& ay, AlignedVector<float>& az, Vec3<float> g,
+                                 const TornadoField& field);
 
     /// turbulence: as tornado_step, in the air of a turbulence, evaluated by the function
     /// gust's kernels call (engine/physics/curl_noise.h), so that the ratio is what World adds
     /// around the same noise.
-    void (*turbulence_step)(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                            std::vector<float>& az, float h, Vec3<float> g,
+    void (*turbulence_step)(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                            AlignedVector<float>& az, float h, Vec3<float> g,
                             const detail::Turbulence<float>& noise, float restitution,
                             float friction, ThreadPool* pool);
-    void (*turbulence_acceleration)(const SoaState& s, std::vector<float>& ax,
-                                    std::vector<float>& ay, std::vector<float>& az, Vec3<float> g,
-                                    const detail::Turbulence<float>& noise);
+    void (*turbulence_acceleration)(const SoaState& s, AlignedVector<float>& ax,
+                                    AlignedVector<float>& ay, AlignedVector<float>& az,
+                                    Vec3<float> g, const detail::Turbulence<float>& noise);
 
     /// cloth: one step of a ClothGrid, and the acceleration of its first step.
-    void (*cloth_step)(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                       std::vector<float>& az, ClothGrid& cloth, float h, Vec3<float> g,
+    void (*cloth_step)(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                       AlignedVector<float>& az, ClothGrid& cloth, float h, Vec3<float> g,
                        ThreadPool* pool);
-    void (*cloth_acceleration)(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                               std::vector<float>& az, ClothGrid& cloth, Vec3<float> g);
+    void (*cloth_acceleration)(const SoaState& s, AlignedVector<float>& ax,
+                               AlignedVector<float>& ay, AlignedVector<float>& az, ClothGrid& cloth,
+                               Vec3<float> g);
 
     /// collisions: one step of a BallBox.
     void (*collisions_step)(SoaState& s, BallBox& box, float h, Vec3<float> g, ThreadPool* pool);

@@ -136,8 +136,8 @@ namespace {
 
 /// a = g + c (u(x) - v) at the state, for a field's first step.
 template <typename Air>
-void air_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                      std::vector<float>& az, Vec3<float> g, float c, const Air& air) {
+void air_acceleration(const SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                      AlignedVector<float>& az, Vec3<float> g, float c, const Air& air) {
     const std::size_t n = s.size();
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3<float> u = air(s.x[i], s.y[i], s.z[i]);
@@ -180,9 +180,9 @@ void air_loop(std::size_t n, float* __restrict x, float* __restrict y, float* __
 }
 
 template <typename Air>
-void air_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
-              float h, Vec3<float> g, float c, const Air& air, float restitution, float friction,
-              ThreadPool* pool) {
+void air_step(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+              AlignedVector<float>& az, float h, Vec3<float> g, float c, const Air& air,
+              float restitution, float friction, ThreadPool* pool) {
     parallel_ranges(pool, s.size(), kAlign, [&](std::size_t b, std::size_t e) {
         air_loop(e - b, s.x.data() + b, s.y.data() + b, s.z.data() + b, s.vx.data() + b,
                  s.vy.data() + b, s.vz.data() + b, ax.data() + b, ay.data() + b, az.data() + b, h,
@@ -202,25 +202,25 @@ auto turbulence_air(const detail::Turbulence<float>& noise) {
 
 }  // namespace
 
-void tornado_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                          std::vector<float>& az, Vec3<float> g, const TornadoField& field) {
+void tornado_acceleration(const SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                          AlignedVector<float>& az, Vec3<float> g, const TornadoField& field) {
     air_acceleration(s, ax, ay, az, g, field.coupling, tornado_air(field));
 }
 
-void tornado_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                  std::vector<float>& az, float h, Vec3<float> g, const TornadoField& field,
+void tornado_step(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                  AlignedVector<float>& az, float h, Vec3<float> g, const TornadoField& field,
                   float restitution, float friction, ThreadPool* pool) {
     air_step(s, ax, ay, az, h, g, field.coupling, tornado_air(field), restitution, friction, pool);
 }
 
-void turbulence_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                             std::vector<float>& az, Vec3<float> g,
+void turbulence_acceleration(const SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                             AlignedVector<float>& az, Vec3<float> g,
                              const detail::Turbulence<float>& noise) {
     air_acceleration(s, ax, ay, az, g, noise.coupling, turbulence_air(noise));
 }
 
-void turbulence_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                     std::vector<float>& az, float h, Vec3<float> g,
+void turbulence_step(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                     AlignedVector<float>& az, float h, Vec3<float> g,
                      const detail::Turbulence<float>& noise, float restitution, float friction,
                      ThreadPool* pool) {
     air_step(s, ax, ay, az, h, g, noise.coupling, turbulence_air(noise), restitution, friction,
@@ -261,7 +261,7 @@ void cloth_springs(const SoaState& s, ClothGrid& cloth) {
 }
 
 /// The two pinned corners keep still.
-void pin(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
+void pin(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay, AlignedVector<float>& az,
          const ClothGrid& cloth, const float* start_x, const float* start_y, const float* start_z) {
     for (std::size_t i : {std::size_t{0}, cloth.side - 1}) {
         s.x[i] = start_x[i == 0 ? 0 : 1], s.y[i] = start_y[i == 0 ? 0 : 1];
@@ -273,8 +273,8 @@ void pin(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vecto
 
 }  // namespace
 
-void cloth_acceleration(const SoaState& s, std::vector<float>& ax, std::vector<float>& ay,
-                        std::vector<float>& az, ClothGrid& cloth, Vec3<float> g) {
+void cloth_acceleration(const SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                        AlignedVector<float>& az, ClothGrid& cloth, Vec3<float> g) {
     cloth_springs(s, cloth);
     const float m = cloth.inv_mass, c = cloth.drag_rate;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -320,8 +320,9 @@ void cloth_second_kick(std::size_t n, float* __restrict vx, float* __restrict vy
 
 }  // namespace
 
-void cloth_step(SoaState& s, std::vector<float>& ax, std::vector<float>& ay, std::vector<float>& az,
-                ClothGrid& cloth, float h, Vec3<float> g, ThreadPool* pool) {
+void cloth_step(SoaState& s, AlignedVector<float>& ax, AlignedVector<float>& ay,
+                AlignedVector<float>& az, ClothGrid& cloth, float h, Vec3<float> g,
+                ThreadPool* pool) {
     const float corner_x[2] = {s.x[0], s.x[cloth.side - 1]};
     const float corner_y[2] = {s.y[0], s.y[cloth.side - 1]};
     const float corner_z[2] = {s.z[0], s.z[cloth.side - 1]};

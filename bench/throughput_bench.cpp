@@ -433,8 +433,8 @@ int run_throughput(const BenchOptions& o) {
                 const Handwritten& hw = bench::handwritten();
                 const SoaState start = copy_state(subjects.front().world->particles());
                 SoaState hand = start;
-                std::vector<float> ax(count), ay(count), az(count);
-                std::vector<float> ax0, ay0, az0;
+                AlignedVector<float> ax(count), ay(count), az(count);
+                AlignedVector<float> ax0, ay0, az0;
                 TornadoField field;
                 detail::Turbulence<float> noise;
                 ClothGrid cloth;

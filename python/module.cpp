@@ -170,9 +170,9 @@ py::array_t<T> vectors(const World<T>& world, bool velocity) {
     const std::size_t n = p.size();
     py::array_t<T> out({py::ssize_t(n), py::ssize_t(3)});
     auto a = out.template mutable_unchecked<2>();
-    const std::vector<T>& x = velocity ? p.vx : p.x;
-    const std::vector<T>& y = velocity ? p.vy : p.y;
-    const std::vector<T>& z = velocity ? p.vz : p.z;
+    const AlignedVector<T>& x = velocity ? p.vx : p.x;
+    const AlignedVector<T>& y = velocity ? p.vy : p.y;
+    const AlignedVector<T>& z = velocity ? p.vz : p.z;
     for (std::size_t i = 0; i < n; ++i) {
         a(py::ssize_t(i), 0) = x[i];
         a(py::ssize_t(i), 1) = y[i];

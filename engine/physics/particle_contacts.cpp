@@ -111,7 +111,7 @@ void ParticleContacts<T>::configure(const ContactSettings<T>& settings, std::siz
     bucket_.resize(capacity);
     order_.resize(capacity);
     sorted_.resize(capacity);
-    for (std::vector<T>* a :
+    for (AlignedVector<T>* a :
          {&local_.x, &local_.y, &local_.z, &local_.vx, &local_.vy, &local_.vz, &local_.inv_mass,
           &local_.support_x, &local_.support_y, &local_.support_z})
         a->resize(capacity);
@@ -436,7 +436,7 @@ void ParticleContacts<T>::resolve(ParticleStore<T>& s, const Walls<T>& walls, T 
         }
     });
 
-    const std::vector<T>& w = l.inv_mass;
+    const AlignedVector<T>& w = l.inv_mass;
     // A particle's radius, and the walls it meets.
     const auto radius_of = [&](std::size_t k) {
         return set_.sized ? sorted_[k].radius : set_.radius;

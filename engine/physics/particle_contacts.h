@@ -63,10 +63,10 @@ struct ContactSettings {
 /// What the contact sweeps read and write of each particle, copied into the grid's cell order.
 template <typename T>
 struct ContactState {
-    std::vector<T> x, y, z, vx, vy, vz, inv_mass;
+    AlignedVector<T> x, y, z, vx, vy, vz, inv_mass;
     /// The velocities before the warm start: what the warm start (and the walls' share of it)
     /// changes is the contacts' sustained force over the step, which moves the particle too.
-    std::vector<T> support_x, support_y, support_z;
+    AlignedVector<T> support_x, support_y, support_z;
     std::vector<std::uint32_t> id;   // the particle's
     std::vector<std::uint32_t> row;  // its row in the last step's Memory, or Memory::kNoRow
 };

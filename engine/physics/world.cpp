@@ -30,8 +30,8 @@ Vec3<T> cast(const Vec3d& v) {
 
 /// Grows every array to n elements, keeping the first ones.
 template <typename V>
-void grow_all(std::size_t n, std::initializer_list<std::vector<V>*> arrays) {
-    for (std::vector<V>* a : arrays) {
+void grow_all(std::size_t n, std::initializer_list<AlignedVector<V>*> arrays) {
+    for (AlignedVector<V>* a : arrays) {
         if (a->size() < n)
             a->resize(n, V(0));
     }
@@ -545,12 +545,12 @@ void World<T>::age() {
 template <typename T>
 bool World<T>::validate() {
     const ParticleStore<T>& s = store_;
-    const std::vector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
+    const AlignedVector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
     static constexpr const char* kNames[6] = {"position.x", "position.y", "position.z",
                                               "velocity.x", "velocity.y", "velocity.z"};
     // One branch-free pass per array; the rare failure is located after.
     bool ok = true;
-    for (const std::vector<T>* a : arrays)
+    for (const AlignedVector<T>* a : arrays)
         ok &= detail::all_finite(a->data(), s.count);
     if (ok)
         return true;
@@ -597,7 +597,7 @@ std::uint64_t World<T>::state_hash() const {
     for (const detail::EmitterState& e : impl_->emitter_state)
         h.add(e.spawned);
     h.add_span(s.live(s.id));
-    for (const std::vector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz})
+    for (const AlignedVector<T>* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz})
         h.add_span(s.live(*a));
     if (plan_.needs_age)  // not has_age(): arrays a change grew and a load left unused
         h.add_span(s.live(s.age));
@@ -873,7 +873,7 @@ void World<T>::get_state(std::span<T> y) const {
     const ParticleStore<T>& s = store_;
     const std::size_t n = s.count;
     assert(y.size() >= 6 * n);
-    const std::vector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
+    const AlignedVector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
     for (int k = 0; k < 6; ++k)
         std::copy_n(arrays[k]->data(), n, y.data() + k * n);
 }
@@ -883,7 +883,7 @@ void World<T>::set_state(std::span<const T> y) {
     ParticleStore<T>& s = store_;
     const std::size_t n = s.count;
     assert(y.size() >= 6 * n);
-    std::vector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
+    AlignedVector<T>* arrays[6] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz};
     for (int k = 0; k < 6; ++k)
         std::copy_n(y.data() + k * n, n, arrays[k]->data());
     impl_->accel_valid = 0;

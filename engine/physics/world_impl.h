@@ -157,13 +157,13 @@ struct World<T>::Impl {
     std::unique_ptr<ThreadPool> pool;
 
     // Scratch, sized to capacity when built, only for the plans that use it.
-    std::vector<T> k1, yt;      // generic integrators: 6 * capacity each (RK4's k sum, stage state)
-    std::vector<T> sx, sy, sz;  // spring force of the fused kernels
-    std::vector<T> hx, hy, hz;  // half-step velocities (Verlet with damped springs)
-    std::vector<T> start;       // 6 * capacity: the step-start state (multi-pass + walls)
-    std::vector<T> cg_r, cg_z, cg_p, cg_q, cg_x, cg_b, cg_diag;  // implicit Euler: 3 * capacity
-    std::vector<T> cg_damping;                                   // implicit Euler: capacity
-    std::vector<detail::SpringJacobian<T>> jacobians;            // implicit Euler: per spring
+    AlignedVector<T> k1, yt;  // generic integrators: 6 * capacity each (RK4's k sum, stage state)
+    AlignedVector<T> sx, sy, sz;  // spring force of the fused kernels
+    AlignedVector<T> hx, hy, hz;  // half-step velocities (Verlet with damped springs)
+    AlignedVector<T> start;       // 6 * capacity: the step-start state (multi-pass + walls)
+    AlignedVector<T> cg_r, cg_z, cg_p, cg_q, cg_x, cg_b, cg_diag;  // implicit Euler: 3 * capacity
+    AlignedVector<T> cg_damping;                                   // implicit Euler: capacity
+    std::vector<detail::SpringJacobian<T>> jacobians;              // implicit Euler: per spring
 };
 
 namespace detail {

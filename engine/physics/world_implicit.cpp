@@ -29,12 +29,12 @@ struct Vec3Array {
 };
 
 template <typename T>
-Vec3Array<T> slice(std::vector<T>& a, std::size_t n) {
+Vec3Array<T> slice(AlignedVector<T>& a, std::size_t n) {
     return {a.data(), a.data() + n, a.data() + 2 * n};
 }
 
 template <typename T>
-T dot3(std::size_t n, const std::vector<T>& a, const std::vector<T>& b) {
+T dot3(std::size_t n, const AlignedVector<T>& a, const AlignedVector<T>& b) {
     double s = 0.0;  // accumulated in double: CG's inner products decide its convergence
     for (std::size_t i = 0; i < 3 * n; ++i)
         s += double(a[i]) * double(b[i]);
@@ -61,7 +61,7 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     std::fill_n(s.fz.data(), n, T(0));
     springs.accumulate(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
                        s.fx.data(), s.fy.data(), s.fz.data());
-    std::vector<T>& damping = im.cg_damping;
+    AlignedVector<T>& damping = im.cg_damping;
     dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
         for (std::size_t i = 0; i < n; ++i) {
             const Vec3<T> x{s.x[i], s.y[i], s.z[i]};
@@ -130,7 +130,7 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     };
 
     // Jacobi preconditioner: the diagonal of A (inverse kept in diag).
-    std::vector<T>& diag = im.cg_diag;
+    AlignedVector<T>& diag = im.cg_diag;
     {
         for (std::size_t i = 0; i < n; ++i) {
             const T base = s.mass[i] + h * damping[i];

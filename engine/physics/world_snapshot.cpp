@@ -302,7 +302,7 @@ bool colliders_consistent(const Header& h) {
 /// The particle arrays of a store, in snapshot order, with whether each is present.
 template <typename T, typename Fn>
 void for_each_array(ParticleStore<T>& s, const Header& h, Fn&& fn) {
-    for (std::vector<T>* v :
+    for (AlignedVector<T>* v :
          {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.inv_mass, &s.mass})
         fn(*v, true);
     fn(s.id, true);

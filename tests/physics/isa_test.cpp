@@ -1,6 +1,7 @@
 // The instruction sets of the kernels (gust/isa.h): what GUST_ISA may ask for, and what is
 // refused. That every one gives the same bits is the determinism suite's, run under each
 // (tests/determinism/CMakeLists.txt).
+#include <cstdint>
 #include <string>
 
 #include "gust/isa.h"
@@ -54,6 +55,27 @@ TEST_CASE("GUST_ISA naming an instruction set this machine lacks is an error", "
     }
     if (!any)
         GUST_SKIP("this build and CPU have every instruction set: none to refuse");
+}
+
+TEST_CASE("every particle array starts on a 64-byte boundary, for the widest vectors", "[isa]") {
+    // An AVX-512 load from an array 16 bytes into a cache line spans two lines: half speed.
+    WorldDesc d;
+    d.settings.dt = 1.0 / 60.0;
+    d.settings.seed = 3;
+    for (int i = 0; i < 1000; ++i)
+        d.particles.push_back({{double(i), 1, 0}, {0, 0, 0}, 1.0 + i % 3, 0.0, false});
+    d.forces.push_back(GravityDesc{});
+    World<float> world = World<float>::create(d).value();
+    const ParticleStore<float>& s = world.particles();
+    const auto aligned = [](const void* p) {
+        return reinterpret_cast<std::uintptr_t>(p) % kArrayAlignment == 0;
+    };
+    for (const float* a :
+         {s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(), s.fx.data(),
+          s.fy.data(), s.fz.data(), s.inv_mass.data(), s.mass.data()})
+        CHECK(aligned(a));
+    CHECK(aligned(s.id.data()));
+    CHECK(kArrayAlignment == 64);
 }
 
 }  // namespace gust::test

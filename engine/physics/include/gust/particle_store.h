@@ -10,31 +10,35 @@
 // (so that a magnetic field added at run time finds their charges), `age`/`lifetime`/`born`
 // only with finite lifetimes, `emitter` only with emitters, `radius` only with [collisions]
 // and particles of radii of their own.
+//
+// Every array starts on a 64-byte boundary (AlignedVector, gust/aligned_vector.h), so that the
+// kernels' 64-byte vectors never straddle two cache lines.
 #pragma once
 
 #include <cstdint>
 #include <span>
-#include <vector>
+
+#include "gust/aligned_vector.h"
 
 namespace gust {
 
 template <typename T>
 struct ParticleStore {
     // Hot: 40 bytes a particle in float, 80 in double.
-    std::vector<T> x, y, z;     // position, m
-    std::vector<T> vx, vy, vz;  // velocity, m/s
-    std::vector<T> fx, fy, fz;  // force accumulator, N (the fused kernels keep f/m here)
-    std::vector<T> inv_mass;    // 1/kg; 0 for a pinned particle
+    AlignedVector<T> x, y, z;     // position, m
+    AlignedVector<T> vx, vy, vz;  // velocity, m/s
+    AlignedVector<T> fx, fy, fz;  // force accumulator, N (the fused kernels keep f/m here)
+    AlignedVector<T> inv_mass;    // 1/kg; 0 for a pinned particle
 
     // Cold.
-    std::vector<T> mass;                 // kg (infinite for a pinned particle)
-    std::vector<std::uint32_t> id;       // stable: explicit particles 0..n-1, then emitted ones
-    std::vector<T> charge;               // C, only with charged particles
-    std::vector<T> age;                  // s since spawn, only with finite lifetimes
-    std::vector<T> lifetime;             // s, only with finite lifetimes
-    std::vector<double> born;            // s, the time it was spawned at, with finite lifetimes
-    std::vector<std::uint32_t> emitter;  // emitter index + 1, 0 for explicit; only with emitters
-    std::vector<T> radius;               // m, with [collisions] and radii of their own
+    AlignedVector<T> mass;                 // kg (infinite for a pinned particle)
+    AlignedVector<std::uint32_t> id;       // stable: explicit particles 0..n-1, then emitted ones
+    AlignedVector<T> charge;               // C, only with charged particles
+    AlignedVector<T> age;                  // s since spawn, only with finite lifetimes
+    AlignedVector<T> lifetime;             // s, only with finite lifetimes
+    AlignedVector<double> born;            // s, the time it was spawned at, with finite lifetimes
+    AlignedVector<std::uint32_t> emitter;  // emitter index + 1, 0 for explicit; only with emitters
+    AlignedVector<T> radius;               // m, with [collisions] and radii of their own
 
     std::size_t count = 0;
 
@@ -54,8 +58,8 @@ struct ParticleStore {
         fn(mass), fn(id), fn(charge), fn(age), fn(lifetime), fn(born), fn(emitter), fn(radius);
     }
 
-    std::span<const T> live(const std::vector<T>& a) const { return {a.data(), count}; }
-    std::span<const std::uint32_t> live(const std::vector<std::uint32_t>& a) const {
+    std::span<const T> live(const AlignedVector<T>& a) const { return {a.data(), count}; }
+    std::span<const std::uint32_t> live(const AlignedVector<std::uint32_t>& a) const {
         return {a.data(), count};
     }
 };
