@@ -25,10 +25,10 @@ struct CacheAlignedAllocator {
     T* allocate(std::size_t n) {
         if (n > std::numeric_limits<std::size_t>::max() / sizeof(T))
             throw std::bad_array_new_length();
-        return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{kArrayAlignment}));
+        return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kArrayAlignment}));
     }
     void deallocate(T* p, std::size_t n) noexcept {
-        ::operator delete(p, n * sizeof(T), std::align_val_t{kArrayAlignment});
+        ::operator delete (p, n * sizeof(T), std::align_val_t{kArrayAlignment});
     }
 
     template <typename U>
