@@ -95,9 +95,8 @@ IsaChoice choose_isa(const char* requested) {
             continue;
         const std::string asked = "GUST_ISA=" + std::string(name) + ": ";
         if (!isa_compiled(isa))
-            return {isa, asked + "this build has no " + std::string(name) +
-                             " kernels (it was configured with GUST_KERNEL_ISAS=" +
-                             list_isas(isa_compiled) + ")"};
+            return {isa, asked + "this build has no " + std::string(name) + " kernels (it has " +
+                             list_isas(isa_compiled) + ": CMake's GUST_KERNEL_ISAS)"};
         if (!isa_available(isa))
             return {isa, asked + "this CPU does not run " + std::string(name) + " (it runs " +
                              list_isas(isa_available) + ")"};
