@@ -1,7 +1,7 @@
 // The integrators' kernels of each instruction set this build has (kernel_isa.h), as the
-// dispatchers (world_fused.cpp, world_generic.cpp) call them, and the instruction set they
-// run in. Each is defined in world_fused.h or world_generic.h and instantiated, per scheme and
-// precision, in a generated unit of its instruction set. Internal.
+// dispatchers (world_fused.cpp, world_generic.cpp) call them; the one they run in is
+// kernel_isa(). Each is defined in world_fused.h or world_generic.h and instantiated, per
+// scheme and precision, in a generated unit of its instruction set. Internal.
 #pragma once
 
 #include "engine/physics/kernel_isa.h"
