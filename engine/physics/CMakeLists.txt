@@ -9,8 +9,8 @@
 #
 # GUST_KERNEL_ISAS: the instruction sets beside the baseline that the kernels are compiled for,
 # the widest the CPU runs chosen at run time (gust/isa.h). Each costs the kernels' compile time
-# again (about 13 CPU-minutes in Release), so the sanitizer and physics-only trees, which check
-# other things, build the baseline only (CMakePresets.json).
+# again (about 10 CPU-minutes in Release: 620 s measured for the baseline's), so the sanitizer
+# and physics-only trees, which check other things, build the baseline only (CMakePresets.json).
 set(gust_x86 OFF)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$" AND
    CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
