@@ -177,7 +177,7 @@ template <typename T>
 inline auto special_bits(T v) {
     using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
     constexpr Bits kAbs = ~Bits(0) >> 1;
-    constexpr Bits kExponentOne = sizeof(T) == 4 ? Bits(1) << 23 : Bits(1) << 52;
+    constexpr Bits kExponentOne = Bits(1) << (sizeof(T) == 4 ? 23 : 52);
     Bits b;
     std::memcpy(&b, &v, sizeof b);
     return (b & kAbs) + kExponentOne;

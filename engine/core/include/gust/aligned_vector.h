@@ -27,8 +27,10 @@ struct CacheAlignedAllocator {
             throw std::bad_array_new_length();
         return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kArrayAlignment}));
     }
-    void deallocate(T* p, std::size_t n) noexcept {
-        ::operator delete (p, n * sizeof(T), std::align_val_t{kArrayAlignment});
+    // The unsized form: Clang before 19 leaves the sized deallocation functions undeclared
+    // unless -fsized-deallocation is given.
+    void deallocate(T* p, std::size_t) noexcept {
+        ::operator delete (p, std::align_val_t{kArrayAlignment});
     }
 
     template <typename U>
