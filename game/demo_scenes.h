@@ -1,5 +1,6 @@
-// The demos of `gust run --demo NAME`: the scenes of assets/scenes/, built into the binary (so
-// they work from any directory, and tests and benchmarks read the same text the demos render),
+// The demos of `gust run --demo NAME`: the scenes of assets/scenes/ and the textures they name,
+// built into the binary (so they work from any directory, and tests and benchmarks read the
+// same text the demos render),
 // and the code-driven ones (game/fireworks.h), whose world game code drives between steps.
 #pragma once
 
@@ -27,17 +28,17 @@ const EmbeddedScene* find_demo_scene(std::string_view name);
 /// what the golden and determinism tests enumerate.
 std::vector<std::string_view> demo_names();
 
-/// "aurora, box, cloth, fireworks, fountain, tornado": demo_names() for messages.
+/// "aurora, box, cloth, fireworks, fountain, smoke, tornado": demo_names() for messages.
 std::string demo_scene_names();
 
 /// True for a demo that game code drives between steps (it is stepped through its game, e.g.
 /// FireworksGame::step, not World::step alone).
 bool is_code_demo(std::string_view name);
 
-/// The demo's scene: the embedded TOML parsed with `options` (errors located at
-/// "demo:NAME:line:col"), or the code-driven demo's scene with options.seed, threads and
-/// integrator applied (not dt: its script counts steps of 1/240 s). nullopt when no demo has
-/// that name.
+/// The demo's scene: the embedded TOML parsed with `options` and the embedded textures
+/// (LoadOptions::files; errors located at "demo:NAME:line:col"), or the code-driven demo's
+/// scene with options.seed, threads and integrator applied (not dt: its script counts steps of
+/// 1/240 s). nullopt when no demo has that name.
 std::optional<scene::LoadResult> load_demo_scene(std::string_view name,
                                                  const scene::LoadOptions& options = {});
 

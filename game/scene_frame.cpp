@@ -8,7 +8,9 @@ render::Result<std::uint32_t> create_look_texture(render::Renderer& renderer,
                                                   const scene::RenderDesc& look) {
     if (look.texture.empty())
         return std::uint32_t{0};
-    const auto image = render::read_png(look.texture);
+    const auto image = look.texture_bytes.empty()
+                           ? render::read_png(look.texture)
+                           : render::decode_png(look.texture_bytes, look.texture);
     if (!image)
         return render::Result<std::uint32_t>::failure(image.error());
     return renderer.create_texture(image.value());

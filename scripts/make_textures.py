@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the sprite texture of assets/looks/ (standard library only, deterministic):
+"""Writes the sprite texture of assets/scenes/ (standard library only, deterministic):
 
   smoke_flipbook.png  256 x 256: a 4 x 4 flipbook of a smoke puff that swells, breaks up and
                        fades over its 16 frames (row by row from the top left), grey-white
@@ -78,4 +78,4 @@ def smoke_flipbook(cell=64, columns=4, rows=4):
 
 
 if __name__ == "__main__":
-    write_png("assets/looks/smoke_flipbook.png", 256, 256, smoke_flipbook())
+    write_png("assets/scenes/smoke_flipbook.png", 256, 256, smoke_flipbook())

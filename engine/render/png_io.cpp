@@ -153,7 +153,7 @@ std::uint32_t big_endian32(const unsigned char* p) {
 /// length read 1.4e9 made it reserve 2 GiB before it found the data missing; found by
 /// tests/fuzz's fuzz_png), no IDAT may be empty, and the image must be at most kMaxReadSide on
 /// a side.
-std::string chunk_problem(const std::vector<unsigned char>& png) {
+std::string chunk_problem(std::span<const std::uint8_t> png) {
     static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (png.size() < 8 || std::memcmp(png.data(), kSignature, 8) != 0)
         return "no PNG signature";
@@ -210,6 +210,15 @@ Result<Image> read_png(const std::filesystem::path& path) {
     if (read_error)
         return fail(std::string("cannot read: ") + std::strerror(read_errno));
     if (too_large)
+        return fail("not a readable PNG (larger than 1 GiB)");
+    return decode_png(png, path.string());
+}
+
+Result<Image> decode_png(std::span<const std::uint8_t> png, std::string_view name) {
+    auto fail = [&](const std::string& why) {
+        return Result<Image>::failure(std::string(name) + ": error: " + why);
+    };
+    if (png.size() > kMaxReadBytes)
         return fail("not a readable PNG (larger than 1 GiB)");
     if (const std::string problem = chunk_problem(png); !problem.empty())
         return fail("not a readable PNG (" + problem + ")");

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <string_view>
 
 #include "engine/render/image.h"
 #include "engine/render/result.h"
@@ -52,5 +53,9 @@ Status write_png(const std::filesystem::path& path, const Image& image);
 
 /// Reads a PNG as 8-bit RGBA, whatever its colour type. Errors: "PATH: error: ...".
 Result<Image> read_png(const std::filesystem::path& path);
+
+/// Decodes a PNG in memory as read_png does a file; `name` stands for the file in the errors
+/// ("NAME: error: ..."), and the checks and limits are read_png's.
+Result<Image> decode_png(std::span<const std::uint8_t> png, std::string_view name);
 
 }  // namespace gust::render

@@ -671,7 +671,7 @@ private:
         r.color("spring_color", look.spring_color);
         r.number("trail", look.trail, Bound{0.0, kMaxTrailSeconds, false, false});
         if (r.string("texture", look.texture))
-            check_texture(r, look.texture);
+            check_texture(r, look);
         std::array<double, 2> flipbook{1.0, 1.0};
         const Bound side{1.0, double(kMaxFlipbookSide), false, false};
         if (r.number_array("flipbook", flipbook, side)) {
@@ -696,26 +696,47 @@ private:
         }
     }
 
-    /// Resolves a relative texture path from the scene file's directory and checks that the
-    /// file opens and starts with the PNG signature; decoding it is the renderer's (gust run),
-    /// which reports a damaged PNG at the same place.
-    void check_texture(TableReader& r, std::string& path) {
-        const std::filesystem::path written(path);
-        if (written.is_relative())
-            path = (std::filesystem::path(scene_.source.path).parent_path() / written).string();
-        std::FILE* file = std::fopen(path.c_str(), "rb");
-        if (file == nullptr) {
-            sink_.error(r.value_location("texture"),
-                        "cannot open texture '" + path + "': " + std::strerror(errno));
-            return;
+    /// Finds the texture and checks that it starts with the PNG signature: in
+    /// LoadOptions::files when the load has them (a demo's), else on the disk, a relative path
+    /// from the scene file's directory. Decoding it is the renderer's (gust run), which reports
+    /// a damaged PNG at the same place.
+    void check_texture(TableReader& r, RenderDesc& look) {
+        std::span<const std::uint8_t> head;
+        std::uint8_t read[8] = {};
+        if (!options_.files.empty()) {
+            const auto file =
+                std::find_if(options_.files.begin(), options_.files.end(),
+                             [&](const SceneFile& f) { return f.path == look.texture; });
+            if (file == options_.files.end()) {
+                std::string names;
+                for (const SceneFile& f : options_.files)
+                    names += (names.empty() ? "" : ", ") + std::string(f.path);
+                sink_.error(
+                    r.value_location("texture"),
+                    "no texture '" + look.texture + "' among this scene's files (" + names + ")");
+                return;
+            }
+            look.texture_bytes = file->bytes;
+            head = file->bytes.first(std::min(file->bytes.size(), sizeof read));
+        } else {
+            const std::filesystem::path written(look.texture);
+            if (written.is_relative()) {
+                look.texture =
+                    (std::filesystem::path(scene_.source.path).parent_path() / written).string();
+            }
+            std::FILE* file = std::fopen(look.texture.c_str(), "rb");
+            if (file == nullptr) {
+                sink_.error(r.value_location("texture"),
+                            "cannot open texture '" + look.texture + "': " + std::strerror(errno));
+                return;
+            }
+            head = std::span(read, std::fread(read, 1, sizeof read, file));
+            std::fclose(file);
         }
-        constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-        unsigned char head[8] = {};
-        const std::size_t got = std::fread(head, 1, sizeof head, file);
-        std::fclose(file);
-        if (got != sizeof head || std::memcmp(head, kSignature, sizeof head) != 0) {
+        constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+        if (!std::equal(head.begin(), head.end(), std::begin(kSignature), std::end(kSignature))) {
             sink_.error(r.value_location("texture"),
-                        "texture '" + path +
+                        "texture '" + look.texture +
                             "' is not a PNG file (it does not start with the "
                             "PNG signature)");
         }

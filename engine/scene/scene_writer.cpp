@@ -261,8 +261,10 @@ std::string format_scene(const SceneDesc& scene) {
     if (r.trail > 0.0)  // absent means none: scenes without a trail write what they always did
         w.key("trail", number(r.trail));
     if (!r.texture.empty()) {
-        // Absolute: the written file may be read from another directory.
-        const std::string path = std::filesystem::absolute(r.texture).string();
+        // Absolute: the written file may be read from another directory. A texture held in
+        // memory (LoadOptions::files) keeps its name, which only those files resolve.
+        const std::string path =
+            r.texture_bytes.empty() ? std::filesystem::absolute(r.texture).string() : r.texture;
         w.key("texture", quoted(std::string_view(path)));  // not ADL's std::quoted
         w.key("flipbook",
               list({number(double(r.flipbook_columns)), number(double(r.flipbook_rows))}));

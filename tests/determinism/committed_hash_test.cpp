@@ -41,7 +41,7 @@ void check_scene(const std::string& name) {
 
 TEST_CASE("every demo, the code-driven fireworks too, has committed hashes", "[determinism]") {
     const std::vector<std::string> names = demo_names();
-    CHECK(names.size() == 6);
+    CHECK(names.size() == 7);
     CHECK(std::find(names.begin(), names.end(), "fireworks") != names.end());
     const HashTable table = parse_hash_table(read_approved(kStateHashFile));
     for (const std::string& name : names) {
@@ -84,6 +84,11 @@ TEMPLATE_TEST_CASE(
     "fountain reaches its committed state hash at step 10000 and again from a snapshot",
     "[determinism]", float, double) {
     check_scene<TestType>("fountain");
+}
+
+TEMPLATE_TEST_CASE("smoke reaches its committed state hash at step 10000 and again from a snapshot",
+                   "[determinism]", float, double) {
+    check_scene<TestType>("smoke");
 }
 
 TEMPLATE_TEST_CASE(

@@ -170,7 +170,7 @@ TEST_CASE("an unknown demo's error lists fireworks among the demos", "[fireworks
     const auto r = gust::test::run_process({GUST_EXE, "run", "--demo", "nosuch", "--frames", "1"});
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Contains("the demos are: aurora, box, cloth, fireworks, fountain, "
-                                         "tornado"));
+                                         "smoke, tornado"));
     const auto help = gust::test::run_process({GUST_EXE, "run", "--help"});
     CHECK_THAT(help.output, Catch::Contains("fireworks"));
 }

@@ -1,9 +1,17 @@
-// ParticleView, the glue from a World to what is drawn: flipbook frames over a particle's life.
+// ParticleView, the glue from a World to what is drawn: flipbook frames over a particle's life;
+// and the textures the demos carry.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 
+#include "engine/render/png_io.h"
+#include "game/demo_scenes.h"
 #include "game/particle_view.h"
 #include "gust/scene_loader.h"
 
@@ -22,7 +30,7 @@ rate = 50.0
 speed = 1.0
 lifetime = 1.0
 [render]
-texture = "../../assets/looks/smoke_flipbook.png"
+texture = "../../assets/scenes/smoke_flipbook.png"
 flipbook = [4, 3]
 )",
                                            GUST_SOURCE_DIR "/tests/game_run/inline.toml");
@@ -110,4 +118,28 @@ trail = 0.2
     CHECK(strips > 5000);
     CHECK(longest_strip == 8);  // 0.2 s at 30 frames/s: 7 samples and the one cut at 0.2 s
     CHECK(longest <= 3.0 / kFps * 1.001);
+}
+
+TEST_CASE("the smoke demo carries its texture: the bytes of assets/scenes/smoke_flipbook.png",
+          "[view][texture][demo]") {
+    const auto loaded = game::load_demo_scene("smoke");
+    REQUIRE(loaded);
+    std::string errors;
+    for (const auto& e : loaded->errors)
+        errors += e.to_string() + "\n";
+    INFO(errors);
+    REQUIRE(loaded->scene);
+    const scene::RenderDesc& look = loaded->scene->look;
+    CHECK(look.texture == "smoke_flipbook.png");
+    std::ifstream file(GUST_SOURCE_DIR "/assets/scenes/smoke_flipbook.png", std::ios::binary);
+    const std::vector<char> on_disk{std::istreambuf_iterator<char>(file),
+                                    std::istreambuf_iterator<char>()};
+    REQUIRE(on_disk.size() > 8);
+    REQUIRE(look.texture_bytes.size() == on_disk.size());
+    CHECK(std::equal(look.texture_bytes.begin(), look.texture_bytes.end(), on_disk.begin(),
+                     [](std::uint8_t a, char b) { return a == std::uint8_t(b); }));
+    const auto image = render::decode_png(look.texture_bytes, look.texture);
+    REQUIRE(image);
+    CHECK(image.value().width == 256);
+    CHECK(image.value().height == 256);
 }

@@ -110,9 +110,11 @@ void check_golden(const std::string& scene) {
 
 TEST_CASE("the demos with golden frames are every demo, the code-driven fireworks too",
           "[golden]") {
-    CHECK(kGoldenScenes.size() == 6);
-    CHECK(std::find(kGoldenScenes.begin(), kGoldenScenes.end(), "fireworks") !=
-          kGoldenScenes.end());
+    CHECK(kGoldenScenes.size() == 7);
+    for (const char* demo : {"fireworks", "smoke"}) {  // code-driven; textured
+        INFO(demo);
+        CHECK(std::find(kGoldenScenes.begin(), kGoldenScenes.end(), demo) != kGoldenScenes.end());
+    }
 }
 
 TEST_CASE("every demo's frame at 2 s matches its golden frame", "[golden]") {

@@ -39,10 +39,9 @@ inline const std::vector<std::string> kGoldenScenes = [] {
     return names;
 }();
 /// Scene files with golden frames that are no demo: assets/looks/, the looks the demos do not
-/// use ([render] trail, texture), rendered from the file as `gust run FILE` with the same
-/// settings as the demos.
+/// use ([render] trail), rendered from the file as `gust run FILE` with the same settings as
+/// the demos.
 inline const std::map<std::string, std::string> kGoldenLooks = {
-    {"smoke", GUST_SOURCE_DIR "/assets/looks/smoke.toml"},
     {"sparks", GUST_SOURCE_DIR "/assets/looks/sparks.toml"},
 };
 inline const fs::path kGoldenDir = GUST_GOLDEN_DIR;

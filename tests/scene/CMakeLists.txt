@@ -4,6 +4,7 @@ gust_add_test_executable(gust_scene_tests scene
   bad_scene_test.cpp
   good_scene_test.cpp
   round_trip_test.cpp
+  scene_files_test.cpp
   stiff_spring_test.cpp
   toml_defect_test.cpp
   validate_location_test.cpp)

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,6 +87,10 @@ struct RenderDesc {
     /// The path as the loader resolved it: relative ones from the scene file's directory. The
     /// loader checks that it is a PNG file; `gust run` decodes it (RGBA).
     std::string texture;
+    /// The texture's bytes when the load took it from LoadOptions::files (a demo's texture,
+    /// carried in the program), pointing into the bytes given there; empty when `texture` is
+    /// read from the disk.
+    std::span<const std::uint8_t> texture_bytes;
     /// The texture as a flipbook of columns x rows frames (each in [1, kMaxFlipbookSide]),
     /// numbered row by row from the top left, played once over each particle's life: frame =
     /// floor(age / lifetime * columns * rows); particles that never die show frame 0.

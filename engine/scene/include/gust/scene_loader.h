@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +26,12 @@
 
 namespace gust::scene {
 
+/// A file that a scene names, held in memory.
+struct SceneFile {
+    std::string_view path;                // relative, as the scene names it: "smoke_flipbook.png"
+    std::span<const std::uint8_t> bytes;  // must outlive the SceneDesc that the load returns
+};
+
 /// Values that replace the file's (command-line overrides). They are applied before the checks
 /// that depend on them, so the stiff-spring warning is about the settings that will be used.
 /// They are checked with the file's values (gust::validate); an error about one has no place
@@ -34,6 +41,11 @@ struct LoadOptions {
     std::optional<Integrator> integrator;  // replaces [simulation] integrator
     std::optional<std::uint64_t> seed;     // replaces [simulation] seed
     std::optional<unsigned> threads;       // WorldSettings::threads (not a scene key)
+    /// When not empty, the only files the scene's relative paths may name: they are looked up
+    /// here by the path as written, and the disk is not read for them. A scene parsed from text
+    /// has no directory of its own; the demos carry their textures this way
+    /// (game::load_demo_scene).
+    std::span<const SceneFile> files;
 };
 
 struct LoadResult {
