@@ -1,5 +1,6 @@
 # Script mode of gust_embed_text and gust_embed_bytes (GustEmbed.cmake): MODE (text or bytes),
 # OUT, NAMESPACE, SOURCE_DIR, FILES ("|"-separated).
+cmake_minimum_required(VERSION 3.25)  # a script has no project's policies: IN_LIST, quoted if()
 set(delimiter "gust_embed")
 string(REPLACE "|" ";" FILES "${FILES}")
 set(constants "")
@@ -14,10 +15,16 @@ foreach(file IN LISTS FILES)
     string(TOUPPER "${first}" first)
     string(APPEND identifier "${first}${rest}")
   endforeach()
+  if(identifier IN_LIST names OR identifier STREQUAL "kAllFiles")
+    message(FATAL_ERROR "${file}: its constant ${identifier} is another file's")
+  endif()
   list(APPEND names ${identifier})
   if(MODE STREQUAL "bytes")
     # Two hex digits a byte, 16 bytes a line.
     file(READ "${SOURCE_DIR}/${file}" hex HEX)
+    if(hex STREQUAL "")
+      message(FATAL_ERROR "${file}: empty (a C++ array cannot be)")
+    endif()
     string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," byte_list "${hex}")
     string(REPEAT "0x..," 16 line)  # CMake's regular expressions have no {16}
     string(REGEX REPLACE "(${line})" "\\1\n    " byte_list "${byte_list}")

@@ -36,7 +36,8 @@ std::string demo_scene_names();
 bool is_code_demo(std::string_view name);
 
 /// The demo's scene: the embedded TOML parsed with `options` and the embedded textures
-/// (LoadOptions::files; errors located at "demo:NAME:line:col"), or the code-driven demo's
+/// (LoadOptions::files, in place of any that `options` has; errors located at
+/// "demo:NAME:line:col"), or the code-driven demo's
 /// scene with options.seed, threads and integrator applied (not dt: its script counts steps of
 /// 1/240 s). nullopt when no demo has that name.
 std::optional<scene::LoadResult> load_demo_scene(std::string_view name,

@@ -194,23 +194,17 @@ Result<Image> read_png(const std::filesystem::path& path) {
     std::FILE* file = std::fopen(path.c_str(), "rb");
     if (file == nullptr)
         return fail(std::string("cannot open: ") + std::strerror(errno));
+    // Read to one chunk past the limit at most: decode_png refuses what is over it.
     std::vector<unsigned char> png;
     unsigned char chunk[1 << 16];
-    bool too_large = false;
-    for (std::size_t n; (n = std::fread(chunk, 1, sizeof chunk, file)) > 0;) {
-        if (png.size() + n > kMaxReadBytes) {
-            too_large = true;
-            break;
-        }
+    for (std::size_t n;
+         png.size() <= kMaxReadBytes && (n = std::fread(chunk, 1, sizeof chunk, file)) > 0;)
         png.insert(png.end(), chunk, chunk + n);
-    }
     const bool read_error = std::ferror(file) != 0;
     const int read_errno = errno;
     std::fclose(file);
     if (read_error)
         return fail(std::string("cannot read: ") + std::strerror(read_errno));
-    if (too_large)
-        return fail("not a readable PNG (larger than 1 GiB)");
     return decode_png(png, path.string());
 }
 

@@ -703,17 +703,18 @@ private:
     void check_texture(TableReader& r, RenderDesc& look) {
         std::span<const std::uint8_t> head;
         std::uint8_t read[8] = {};
-        if (!options_.files.empty()) {
-            const auto file =
-                std::find_if(options_.files.begin(), options_.files.end(),
-                             [&](const SceneFile& f) { return f.path == look.texture; });
-            if (file == options_.files.end()) {
+        if (options_.files) {
+            const std::span<const SceneFile> files = *options_.files;
+            const auto file = std::find_if(files.begin(), files.end(), [&](const SceneFile& f) {
+                return f.path == look.texture;
+            });
+            if (file == files.end()) {
                 std::string names;
-                for (const SceneFile& f : options_.files)
+                for (const SceneFile& f : files)
                     names += (names.empty() ? "" : ", ") + std::string(f.path);
-                sink_.error(
-                    r.value_location("texture"),
-                    "no texture '" + look.texture + "' among this scene's files (" + names + ")");
+                sink_.error(r.value_location("texture"),
+                            "no texture '" + look.texture + "' among this scene's files (" +
+                                (names.empty() ? "none" : names) + ")");
                 return;
             }
             look.texture_bytes = file->bytes;

@@ -520,3 +520,28 @@ TEST_CASE(
     CHECK(int(gust::render::green(centre)) == Approx(102).margin(2));
     CHECK(int(gust::render::blue(centre)) == Approx(51).margin(2));
 }
+
+TEST_CASE("the smoke demo draws with the texture it carries what its scene file draws from disk",
+          "[run][texture]") {
+    const fs::path dir = fresh_dir("demo_texture");
+    const auto render = [&](std::vector<std::string> argv, const std::string& out) {
+        argv.insert(argv.begin(), {kGust, "run"});
+        argv.insert(argv.end(), {"--size", "96x64", "--fps", "5", "--first-frame", "10", "--frames",
+                                 "1", "--out", (dir / out).string(), "--quiet"});
+        const auto r = run_process(argv);
+        INFO(r.output);
+        REQUIRE(r.exit_code == 0);
+        const auto image = gust::render::read_png(dir / out / "frame_000010.png");
+        REQUIRE(image);
+        return image.value();
+    };
+    const auto demo = render({"--demo", "smoke"}, "demo");
+    const auto file = render({GUST_SOURCE_DIR "/assets/scenes/smoke.toml"}, "file");
+    CHECK(demo == file);
+    int drawn = 0;  // pixels not the background's: the plume, textured, is drawn
+    for (int y = 0; y < demo.height; ++y) {
+        for (int x = 0; x < demo.width; ++x)
+            drawn += demo.pixel(x, y) != demo.pixel(0, 0);
+    }
+    CHECK(drawn >= 100);
+}

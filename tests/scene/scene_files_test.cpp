@@ -96,3 +96,18 @@ TEST_CASE("without LoadOptions::files a texture is read from the disk and carrie
     CHECK(r.scene->look.texture == GUST_SOURCE_DIR
           "/tests/scene/../../assets/scenes/smoke_flipbook.png");
 }
+
+TEST_CASE("a load given no files names none, and reads none from the disk",
+          "[scene][texture][bad]") {
+    // The texture exists on the disk, relative to the scene's path: it must not be read.
+    scene::LoadOptions options;
+    options.files = std::span<const scene::SceneFile>{};
+    const scene::LoadResult r =
+        scene::parse_scene("[render]\ntexture = \"../../assets/scenes/smoke_flipbook.png\"\n",
+                           GUST_SOURCE_DIR "/tests/scene/inline.toml", options);
+    REQUIRE_FALSE(r);
+    REQUIRE(r.errors.size() == 1);
+    CHECK_THAT(r.errors[0].message,
+               Catch::Contains("no texture '../../assets/scenes/smoke_flipbook.png' among this "
+                               "scene's files (none)"));
+}

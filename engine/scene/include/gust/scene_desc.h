@@ -84,8 +84,9 @@ struct RenderDesc {
     /// line fading to transparent at this age; 0: no trail.
     double trail = 0.0;
     /// A PNG drawn as each particle's sprite, times its colour; empty: the soft round sprite.
-    /// The path as the loader resolved it: relative ones from the scene file's directory. The
-    /// loader checks that it is a PNG file; `gust run` decodes it (RGBA).
+    /// The path as the loader resolved it: relative ones from the scene file's directory, or
+    /// as written when the load had LoadOptions::files. The loader checks that it is a PNG
+    /// file; `gust run` decodes it (RGBA).
     std::string texture;
     /// The texture's bytes when the load took it from LoadOptions::files (a demo's texture,
     /// carried in the program), pointing into the bytes given there; empty when `texture` is

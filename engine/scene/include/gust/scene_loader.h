@@ -26,10 +26,12 @@
 
 namespace gust::scene {
 
-/// A file that a scene names, held in memory.
+/// A file that a scene names, held in memory. The bytes are not copied: they must outlive the
+/// SceneDesc that the load returns and its copies (RenderDesc::texture_bytes points into them);
+/// the demos' are static.
 struct SceneFile {
-    std::string_view path;                // relative, as the scene names it: "smoke_flipbook.png"
-    std::span<const std::uint8_t> bytes;  // must outlive the SceneDesc that the load returns
+    std::string_view path;  // as the scene names it: "smoke_flipbook.png"
+    std::span<const std::uint8_t> bytes;
 };
 
 /// Values that replace the file's (command-line overrides). They are applied before the checks
@@ -41,11 +43,10 @@ struct LoadOptions {
     std::optional<Integrator> integrator;  // replaces [simulation] integrator
     std::optional<std::uint64_t> seed;     // replaces [simulation] seed
     std::optional<unsigned> threads;       // WorldSettings::threads (not a scene key)
-    /// When not empty, the only files the scene's relative paths may name: they are looked up
-    /// here by the path as written, and the disk is not read for them. A scene parsed from text
-    /// has no directory of its own; the demos carry their textures this way
-    /// (game::load_demo_scene).
-    std::span<const SceneFile> files;
+    /// When set, the only files the scene may name: each path is looked up here as written,
+    /// and the disk is not read. A scene parsed from text has no directory of its own; the
+    /// demos carry their textures this way (game::load_demo_scene).
+    std::optional<std::span<const SceneFile>> files;
 };
 
 struct LoadResult {
