@@ -303,7 +303,12 @@ int run_accuracy(const BenchOptions& o) {
         return kBenchIoFailure;
     }
     const int repeats = o.repeats > 0 ? o.repeats : (o.quick ? 1 : 7);
-    const auto problems = make_accuracy_problems();
+    auto problems = make_accuracy_problems();
+    if (!o.problems.empty()) {
+        std::erase_if(problems, [&](const auto& p) {
+            return std::find(o.problems.begin(), o.problems.end(), p->name()) == o.problems.end();
+        });
+    }
     const std::vector<double> dts = step_sizes(o.quick);
     if (o.verbose && !odeint_available()) {
         std::printf("gust bench accuracy: built without Boost.Odeint: no odeint:* rows\n");

@@ -5,8 +5,10 @@
 #include <complex>
 #include <functional>
 #include <numbers>
+#include <type_traits>
 
 #include "engine/core/hash.h"
+#include "engine/physics/force_kinds.h"
 
 namespace gust::bench {
 namespace {
@@ -636,6 +638,9 @@ private:
 //   z'' + (c + d) z' - c lambda z = 0,  d = k / m,
 // so z(t) = A e^(r1 t) + B e^(r2 t) with r1,2 the roots of r^2 + (c + d) r - c lambda = 0.
 // Along the axis: y(t) = y0 + y0' (1 - e^(-(c + d) t)) / (c + d).
+// The odeint systems evaluate the force with gust's own code (compile_forces, total_force: the
+// general tornado field with its branches and its square root, as gust's kernels do), not with
+// the linear field above, so that both sides integrate the same physics at the same cost.
 class Swirl final : public Problem<Swirl> {
 public:
     static constexpr double kSpin = 1.5;      // w, rad/s (the vortex magnitude)
@@ -654,6 +659,11 @@ public:
             p.mass = uniform(7, i, 4, 1.0, 2.0);
             particles_.push_back(p);
         }
+        const WorldDesc d = desc();
+        const std::vector<std::uint32_t> ids(d.forces.size(), 0);
+        const StepPlan plan = make_step_plan(d);
+        forces_float_ = detail::compile_forces<float>(d, ids, plan);
+        forces_double_ = detail::compile_forces<double>(d, ids, plan);
     }
     std::string_view name() const override { return "swirl"; }
     std::string_view error_meaning() const override { return "largest position error at T, m"; }
@@ -696,20 +706,30 @@ public:
     template <typename T>
     void accel(const T* x, const T* v, T* a) const {
         const std::size_t n = kBatch;
-        const T w = T(kSpin), in = T(kInflow / kCore), c = T(kCoupling);
+        const detail::ForceView<T> fs = forces<T>().view();
         for (std::size_t i = 0; i < n; ++i) {
-            const T d = T(kDrag / particles_[i].mass);
-            const T px = x[i], pz = x[2 * n + i];
-            const T ux = w * pz - in * px;
-            const T uz = -w * px - in * pz;
-            a[i] = c * (ux - v[i]) - d * v[i];
-            a[n + i] = -(c + d) * v[n + i];
-            a[2 * n + i] = c * (uz - v[2 * n + i]) - d * v[2 * n + i];
+            const T m = T(particles_[i].mass);
+            const Vec3<T> f = detail::total_force<false, true, false, true>(
+                fs, Vec3<T>{x[i], x[n + i], x[2 * n + i]}, Vec3<T>{v[i], v[n + i], v[2 * n + i]}, m,
+                T(0), Vec3<T>{});
+            a[i] = f.x / m;
+            a[n + i] = f.y / m;
+            a[2 * n + i] = f.z / m;
         }
     }
 
 private:
+    template <typename T>
+    const detail::ForceSet<T>& forces() const {
+        if constexpr (std::is_same_v<T, float>)
+            return forces_float_;
+        else
+            return forces_double_;
+    }
+
     std::vector<ParticleDesc> particles_;
+    detail::ForceSet<float> forces_float_;
+    detail::ForceSet<double> forces_double_;
 };
 
 }  // namespace
@@ -735,6 +755,13 @@ std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems() {
     out.push_back(capsule_drop());
     out.push_back(std::make_unique<Swirl>());
     return out;
+}
+
+std::vector<std::string> accuracy_problem_names() {
+    std::vector<std::string> names;
+    for (const auto& problem : make_accuracy_problems())
+        names.emplace_back(problem->name());
+    return names;
 }
 
 }  // namespace gust::bench

@@ -28,6 +28,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -90,8 +91,11 @@ public:
     virtual void acceleration(const float* x, const float* v, float* a) const = 0;
 };
 
-/// The seven problems, in the order of the issue.
+/// The problems, in the order of the tables in docs/benchmarks.md.
 std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems();
+
+/// Their names, in that order (gust bench accuracy --problems).
+std::vector<std::string> accuracy_problem_names();
 
 /// The initial state of a description's explicit particles.
 BatchState initial_state(const WorldDesc& desc);

@@ -19,6 +19,8 @@ struct BenchOptions {
     std::vector<std::size_t> sizes;
     /// Throughput scenes (throughput_scenes()); empty: all of them.
     std::vector<std::string> scenes;
+    /// Accuracy problems (accuracy_problem_names()); empty: all of them.
+    std::vector<std::string> problems;
     /// Throughput thread counts (WorldSettings::threads); empty: 1 and 2.
     std::vector<unsigned> threads;
     bool plots = true;    // draw the PNG plots with gnuplot (when it is on PATH)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/accuracy_bench.h"
+#include "bench/accuracy_problem.h"
 #include "bench/bench_options.h"
 #include "bench/stability_bench.h"
 #include "bench/throughput_bench.h"
@@ -49,6 +50,10 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
                     "Throughput scenes (default gravity_only,fountain,tornado,cloth,collisions)")
         ->delimiter(',')
         ->check(CLI::IsMember(bench::throughput_scenes()));
+    sub->add_option("--problems", command->options.problems,
+                    "Accuracy problems (default: all of them)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(bench::accuracy_problem_names()));
     sub->add_option("--threads", command->options.threads, "Throughput thread counts (default 1,2)")
         ->delimiter(',')
         ->check(CLI::Range(1u, 256u));

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <variant>
 
 #include "engine/physics/force_set.h"
@@ -164,6 +165,25 @@ decltype(auto) for_force_kind(const ForceDesc& force, Fn&& fn) {
             return fn(ForceKind<std::decay_t<decltype(d)>>{}, d);
         },
         force);
+}
+
+/// The forces of `desc` as the kernels evaluate them: each field, turbulence and attractor
+/// compiled by its kind (keyed on the world's seed and force_ids[k], the id of desc.forces[k]),
+/// the uniform forces as `plan` merged them. World::compile's, and the benchmarks' that give a
+/// peer library gust's own force code.
+template <typename T>
+ForceSet<T> compile_forces(const WorldDesc& desc, std::span<const std::uint32_t> force_ids,
+                           const StepPlan& plan) {
+    ForceSet<T> fs;
+    for (std::size_t k = 0; k < desc.forces.size(); ++k) {
+        const ForceKey key{desc.settings.seed, force_ids[k]};
+        for_force_kind(desc.forces[k],
+                       [&](auto kind, const auto& f) { kind.template compile<T>(f, key, fs); });
+    }
+    fs.gravity = Vec3<T>(plan.gravity_acceleration);
+    fs.drag = T(plan.drag_coefficient);
+    fs.magnetic = Vec3<T>(plan.magnetic_field);
+    return fs;
 }
 
 }  // namespace gust::detail

@@ -155,18 +155,7 @@ void World<T>::compile() {
     plan_.capacity = std::max(plan_.capacity, store_.count);
     allocate(plan_.capacity);
 
-    // Forces: the uniform ones as the plan merged them, the fields and attractors one by one.
-    detail::ForceSet<T>& fs = im.forces;
-    fs = {};
-    for (std::size_t k = 0; k < desc.forces.size(); ++k) {
-        const detail::ForceKey key{desc.settings.seed, im.force_ids[k]};
-        detail::for_force_kind(desc.forces[k], [&](auto kind, const auto& f) {
-            kind.template compile<T>(f, key, fs);
-        });
-    }
-    fs.gravity = cast<T>(plan_.gravity_acceleration);
-    fs.drag = T(plan_.drag_coefficient);
-    fs.magnetic = cast<T>(plan_.magnetic_field);
+    im.forces = detail::compile_forces<T>(desc, im.force_ids, plan_);
     im.terms = {plan_.gravity, plan_.drag, plan_.magnetic, plan_.fields || plan_.attractors};
 
     // The walls at the [collisions] radius, and a copy at each radius of their own (their
