@@ -98,12 +98,13 @@ const WorkCurve* find_curve(const std::vector<WorkCurve>& curves, const std::str
 }
 
 std::string summary(const std::vector<WorkCurve>& curves,
-                    const std::vector<std::unique_ptr<AccuracyProblem>>& problems, int repeats) {
+                    const std::vector<std::unique_ptr<AccuracyProblem>>& problems, int repeats,
+                    std::size_t batch) {
     std::ostringstream out;
     out << "# gust bench accuracy: summary\n\n"
-        << "Every problem is a batch of " << kBatch
-        << " particles (or spring pairs) with different initial conditions. Times are wall "
-           "seconds per simulated second, the median of "
+        << "Every problem is a batch of " << batch
+        << " particles (the spring problems: as many as pairs allow) with different initial "
+           "conditions. Times are wall seconds per simulated second, the median of "
         << repeats << " timed run(s) after a warm-up.\n\nError measures:\n\n";
     for (const auto& p : problems)
         out << "- " << p->name() << ": " << p->error_meaning() << "\n";
@@ -267,7 +268,7 @@ std::string plot(const std::filesystem::path& dir, const std::vector<WorkCurve>&
       << "set key outside right top\n"
       << "set title "
       << gnuplot_quote(std::string(problem.name()) + " (" + precision + ", batch of " +
-                       std::to_string(kBatch) + ")")
+                       std::to_string(problem.desc().particles.size()) + ")")
       << "\n"
       << "set xlabel 'wall time per simulated second, s'\n"
       << "set ylabel " << gnuplot_quote("error: " + std::string(problem.error_meaning())) << "\n"
@@ -303,7 +304,8 @@ int run_accuracy(const BenchOptions& o) {
         return kBenchIoFailure;
     }
     const int repeats = o.repeats > 0 ? o.repeats : (o.quick ? 1 : 7);
-    auto problems = make_accuracy_problems();
+    const std::size_t batch = o.batch > 0 ? o.batch : kDefaultBatch;
+    auto problems = make_accuracy_problems(batch);
     if (!o.problems.empty()) {
         std::erase_if(problems, [&](const auto& p) {
             return std::find(o.problems.begin(), o.problems.end(), p->name()) == o.problems.end();
@@ -379,7 +381,7 @@ int run_accuracy(const BenchOptions& o) {
         return kBenchIoFailure;
     }
 
-    const std::string text = summary(curves, problems, repeats);
+    const std::string text = summary(curves, problems, repeats, batch);
     {
         const std::filesystem::path path = dir / "accuracy_summary.md";
         std::ofstream s(path);

@@ -47,23 +47,28 @@ private:
     std::function<Vec3d(std::size_t, double)> exact_;
 };
 
-/// a = g for every particle of the batch: the acceleration of the problems that only fall.
+/// a = g for each of the n particles: the acceleration of the problems that only fall.
 template <typename T>
-void falling(T* a) {
-    for (std::size_t i = 0; i < kBatch; ++i)
-        a[i] = T(0), a[kBatch + i] = T(-kG), a[2 * kBatch + i] = T(0);
+void falling(T* a, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i)
+        a[i] = T(0), a[n + i] = T(-kG), a[2 * n + i] = T(0);
 }
 
-/// CRTP glue: the two virtual acceleration() overloads call Derived::accel<T>.
+/// CRTP glue: the two virtual acceleration() overloads call Derived::accel<T>; and the batch
+/// size n_, the number of particles.
 template <typename Derived>
 class Problem : public AccuracyProblem {
 public:
+    explicit Problem(std::size_t n) : n_(n) {}
     void acceleration(const double* x, const double* v, double* a) const override {
         static_cast<const Derived*>(this)->template accel<double>(x, v, a);
     }
     void acceleration(const float* x, const float* v, float* a) const override {
         static_cast<const Derived*>(this)->template accel<float>(x, v, a);
     }
+
+protected:
+    std::size_t n_;
 };
 
 // --- drag_projectile --------------------------------------------------------------------------
@@ -72,8 +77,8 @@ public:
 class DragProjectile final : public Problem<DragProjectile> {
 public:
     static constexpr double kDrag = 0.8;  // kg/s
-    DragProjectile() {
-        for (std::size_t i = 0; i < kBatch; ++i) {
+    explicit DragProjectile(std::size_t n) : Problem(n) {
+        for (std::size_t i = 0; i < n_; ++i) {
             const double speed = uniform(1, i, 0, 8.0, 16.0);
             const double elevation = uniform(1, i, 1, 0.35, 1.2);  // rad
             const double azimuth = uniform(1, i, 2, -0.5, 0.5);
@@ -109,7 +114,7 @@ public:
     template <typename T>
     void accel(const T* x, const T* v, T* a) const {
         (void)x;
-        const std::size_t n = kBatch;
+        const std::size_t n = n_;
         for (std::size_t i = 0; i < n; ++i) {
             const T c = T(kDrag) * T(inv_mass_[i]);
             a[i] = -c * v[i];
@@ -135,11 +140,10 @@ public:
     static constexpr double kMassB = 3.0;       // kg
     static constexpr double kStiffness = 40.0;  // N/m
     static constexpr double kRest = 1.0;        // m
-    static constexpr std::size_t kPairs = kBatch / 2;
 
-    explicit SpringPairs(double damping) : damping_(damping) {
+    SpringPairs(std::size_t n, double damping) : Problem(n - n % 2), damping_(damping) {
         const double total = kMassA + kMassB;
-        for (std::size_t j = 0; j < kPairs; ++j) {
+        for (std::size_t j = 0; j < n_ / 2; ++j) {
             Pair p;
             p.dir = direction(2, j);
             p.center = {3.0 * double(j), 0.0, 0.0};
@@ -164,7 +168,7 @@ public:
     WorldDesc desc() const override {
         WorldDesc d;
         d.particles = particles_;
-        for (std::size_t j = 0; j < kPairs; ++j) {
+        for (std::size_t j = 0; j < n_ / 2; ++j) {
             d.springs.push_back(
                 {std::uint32_t(2 * j), std::uint32_t(2 * j + 1), kStiffness, damping_, kRest});
         }
@@ -186,10 +190,10 @@ public:
     }
     template <typename T>
     void accel(const T* x, const T* v, T* a) const {
-        const std::size_t n = kBatch;
+        const std::size_t n = n_;
         const T k = T(kStiffness), kd = T(damping_), r = T(kRest);
         const T inv_a = T(1.0 / kMassA), inv_b = T(1.0 / kMassB);
-        for (std::size_t j = 0; j < kPairs; ++j) {
+        for (std::size_t j = 0; j < n_ / 2; ++j) {
             const std::size_t ia = 2 * j, ib = 2 * j + 1;
             const Vec3<T> dx{x[ia] - x[ib], x[n + ia] - x[n + ib], x[2 * n + ia] - x[2 * n + ib]};
             const Vec3<T> dv{v[ia] - v[ib], v[n + ia] - v[n + ib], v[2 * n + ia] - v[2 * n + ib]};
@@ -217,7 +221,7 @@ protected:
 
 class DampedSpring final : public SpringPairs {
 public:
-    DampedSpring() : SpringPairs(0.8) {}
+    explicit DampedSpring(std::size_t n) : SpringPairs(n, 0.8) {}
     std::string_view name() const override { return "damped_spring"; }
     std::string_view error_meaning() const override { return "largest position error at T, m"; }
     std::unique_ptr<ErrorMeasure> measure() const override {
@@ -271,7 +275,7 @@ private:
 
 class UndampedSpring final : public SpringPairs {
 public:
-    UndampedSpring() : SpringPairs(0.0) {}
+    explicit UndampedSpring(std::size_t n) : SpringPairs(n, 0.0) {}
     std::string_view name() const override { return "undamped_spring"; }
     std::string_view error_meaning() const override {
         return "largest relative energy error |E(t) - E(0)| / E(0) over the run";
@@ -294,8 +298,8 @@ public:
 class MagneticHelix final : public Problem<MagneticHelix> {
 public:
     static constexpr double kField = 2.0;  // T, along z
-    MagneticHelix() {
-        for (std::size_t i = 0; i < kBatch; ++i) {
+    explicit MagneticHelix(std::size_t n) : Problem(n) {
+        for (std::size_t i = 0; i < n_; ++i) {
             ParticleDesc p;
             p.position = {0.5 * double(i), 0.0, 0.0};
             p.velocity = uniform(4, i, 0, 1.0, 3.0) * direction(4, i);
@@ -329,7 +333,7 @@ public:
     template <typename T>
     void accel(const T* x, const T* v, T* a) const {
         (void)x;
-        const std::size_t n = kBatch;
+        const std::size_t n = n_;
         for (std::size_t i = 0; i < n; ++i) {
             const T w = T(particles_[i].charge * kField / particles_[i].mass);
             // (q/m) v x B with B = (0, 0, B): (vy B, -vx B, 0) q/m.
@@ -401,8 +405,8 @@ private:
 class Bounce final : public Problem<Bounce> {
 public:
     static constexpr double kRestitution = 0.8;
-    Bounce() {
-        for (std::size_t i = 0; i < kBatch; ++i)
+    explicit Bounce(std::size_t n) : Problem(n) {
+        for (std::size_t i = 0; i < n_; ++i)
             heights_.push_back(uniform(5, i, 0, 1.0, 2.0));
     }
     std::string_view name() const override { return "bounce"; }
@@ -414,7 +418,7 @@ public:
     bool separable() const override { return true; }
     WorldDesc desc() const override {
         WorldDesc d;
-        for (std::size_t i = 0; i < kBatch; ++i) {
+        for (std::size_t i = 0; i < n_; ++i) {
             ParticleDesc p;
             p.position = {0.1 * double(i), heights_[i], 0.0};
             d.particles.push_back(p);
@@ -428,7 +432,7 @@ public:
     }
     template <typename T>
     void accel(const T*, const T*, T* a) const {
-        falling(a);
+        falling(a, n_);
     }
 
 private:
@@ -496,7 +500,10 @@ template <typename Shape>
 class Drop : public Problem<Drop<Shape>> {
 public:
     Drop(std::string_view name, ColliderDesc collider, std::vector<ParticleDesc> particles)
-        : name_(name), collider_(std::move(collider)), particles_(std::move(particles)) {}
+        : Problem<Drop<Shape>>(particles.size()),
+          name_(name),
+          collider_(std::move(collider)),
+          particles_(std::move(particles)) {}
     std::string_view name() const override { return name_; }
     std::string_view error_meaning() const override {
         return "largest error of the first impact time, s";
@@ -522,7 +529,7 @@ public:
     }
     template <typename T>
     void accel(const T*, const T*, T* a) const {
-        falling(a);
+        falling(a, this->n_);
     }
 
 private:
@@ -558,9 +565,9 @@ struct CapsuleShape {
     }
 };
 
-std::unique_ptr<AccuracyProblem> sphere_drop() {
+std::unique_ptr<AccuracyProblem> sphere_drop(std::size_t n) {
     std::vector<ParticleDesc> particles;
-    for (std::size_t i = 0; i < kBatch; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
         const double rho = uniform(8, i, 0, 0.0, 0.8);
         const double angle = uniform(8, i, 1, 0.0, 2.0 * std::numbers::pi);
         ParticleDesc& p = particles.emplace_back();
@@ -570,9 +577,9 @@ std::unique_ptr<AccuracyProblem> sphere_drop() {
                                                std::move(particles));
 }
 
-std::unique_ptr<AccuracyProblem> capsule_drop() {
+std::unique_ptr<AccuracyProblem> capsule_drop(std::size_t n) {
     std::vector<ParticleDesc> particles;
-    for (std::size_t i = 0; i < kBatch; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
         ParticleDesc& p = particles.emplace_back();
         p.position = {uniform(9, i, 0, -0.3, 0.3), uniform(9, i, 1, 1.5, 2.5),
                       uniform(9, i, 2, -1.3, 1.3)};
@@ -587,8 +594,8 @@ std::unique_ptr<AccuracyProblem> capsule_drop() {
 class Slide final : public Problem<Slide> {
 public:
     static constexpr double kFriction = 0.3;
-    Slide() {
-        for (std::size_t i = 0; i < kBatch; ++i) {
+    explicit Slide(std::size_t n) : Problem(n) {
+        for (std::size_t i = 0; i < n_; ++i) {
             const double speed = uniform(6, i, 0, 1.0, 3.0);
             const double heading = uniform(6, i, 1, 0.0, 2.0 * std::numbers::pi);
             ParticleDesc p;
@@ -623,7 +630,7 @@ public:
     }
     template <typename T>
     void accel(const T*, const T*, T* a) const {
-        falling(a);
+        falling(a, n_);
     }
 
 private:
@@ -648,8 +655,8 @@ public:
     static constexpr double kInflow = 25.0;   // m/s at R_c: a = 0.5 1/s
     static constexpr double kCoupling = 2.0;  // c, 1/s
     static constexpr double kDrag = 0.1;      // k, kg/s
-    Swirl() {
-        for (std::size_t i = 0; i < kBatch; ++i) {
+    explicit Swirl(std::size_t n) : Problem(n) {
+        for (std::size_t i = 0; i < n_; ++i) {
             const double radius = uniform(7, i, 0, 1.0, 3.0);
             const double angle = uniform(7, i, 1, 0.0, 2.0 * std::numbers::pi);
             ParticleDesc p;
@@ -705,7 +712,7 @@ public:
     }
     template <typename T>
     void accel(const T* x, const T* v, T* a) const {
-        const std::size_t n = kBatch;
+        const std::size_t n = n_;
         const detail::ForceView<T> fs = forces<T>().view();
         for (std::size_t i = 0; i < n; ++i) {
             const T m = T(particles_[i].mass);
@@ -743,23 +750,23 @@ BatchState initial_state(const WorldDesc& desc) {
     return s;
 }
 
-std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems() {
+std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems(std::size_t batch) {
     std::vector<std::unique_ptr<AccuracyProblem>> out;
-    out.push_back(std::make_unique<DragProjectile>());
-    out.push_back(std::make_unique<DampedSpring>());
-    out.push_back(std::make_unique<UndampedSpring>());
-    out.push_back(std::make_unique<MagneticHelix>());
-    out.push_back(std::make_unique<Bounce>());
-    out.push_back(std::make_unique<Slide>());
-    out.push_back(sphere_drop());
-    out.push_back(capsule_drop());
-    out.push_back(std::make_unique<Swirl>());
+    out.push_back(std::make_unique<DragProjectile>(batch));
+    out.push_back(std::make_unique<DampedSpring>(batch));
+    out.push_back(std::make_unique<UndampedSpring>(batch));
+    out.push_back(std::make_unique<MagneticHelix>(batch));
+    out.push_back(std::make_unique<Bounce>(batch));
+    out.push_back(std::make_unique<Slide>(batch));
+    out.push_back(sphere_drop(batch));
+    out.push_back(capsule_drop(batch));
+    out.push_back(std::make_unique<Swirl>(batch));
     return out;
 }
 
 std::vector<std::string> accuracy_problem_names() {
     std::vector<std::string> names;
-    for (const auto& problem : make_accuracy_problems())
+    for (const auto& problem : make_accuracy_problems(2))
         names.emplace_back(problem->name());
     return names;
 }

@@ -1,9 +1,10 @@
 // The accuracy problems of `gust bench accuracy`: each has a closed form, so every method's
 // error is measured against the exact answer, not against another integrator.
 //
-// Every problem is a batch of independent copies with different initial conditions (kBatch
-// particles: 64 single particles, or 32 spring pairs), so that the timings measure the work
-// per particle rather than the fixed cost of a step. The batch is the same for every method.
+// Every problem is a batch of independent copies with different initial conditions (64
+// particles by default, `--batch N`: single particles, or N/2 spring pairs), so that the
+// timings measure the work per particle rather than the fixed cost of a step. The batch is the
+// same for every method.
 //
 //   drag_projectile  gravity and linear drag f = -k v, unequal masses: the exponential approach
 //                    to terminal velocity. Error: the largest position error at T, m.
@@ -37,8 +38,8 @@
 
 namespace gust::bench {
 
-/// Particles in a problem's batch.
-constexpr std::size_t kBatch = 64;
+/// Particles in a problem's batch unless `--batch` says otherwise.
+constexpr std::size_t kDefaultBatch = 64;
 
 /// A batch of particles in double, structure of arrays: the closed forms' view of a state.
 struct BatchState {
@@ -92,7 +93,9 @@ public:
 };
 
 /// The problems, in the order of the tables in docs/benchmarks.md.
-std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems();
+/// Each of `batch` particles (the spring problems: the largest even number not above it).
+std::vector<std::unique_ptr<AccuracyProblem>> make_accuracy_problems(
+    std::size_t batch = kDefaultBatch);
 
 /// Their names, in that order (gust bench accuracy --problems).
 std::vector<std::string> accuracy_problem_names();

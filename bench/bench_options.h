@@ -21,6 +21,8 @@ struct BenchOptions {
     std::vector<std::string> scenes;
     /// Accuracy problems (accuracy_problem_names()); empty: all of them.
     std::vector<std::string> problems;
+    /// Accuracy: particles in each problem's batch; 0: kDefaultBatch (64).
+    std::size_t batch = 0;
     /// Throughput thread counts (WorldSettings::threads); empty: 1 and 2.
     std::vector<unsigned> threads;
     bool plots = true;    // draw the PNG plots with gnuplot (when it is on PATH)

@@ -54,6 +54,9 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
                     "Accuracy problems (default: all of them)")
         ->delimiter(',')
         ->check(CLI::IsMember(bench::accuracy_problem_names()));
+    sub->add_option("--batch", command->options.batch,
+                    "Accuracy: particles in each problem's batch (default 64)")
+        ->check(CLI::Range(std::size_t{2}, std::size_t{16384}));
     sub->add_option("--threads", command->options.threads, "Throughput thread counts (default 1,2)")
         ->delimiter(',')
         ->check(CLI::Range(1u, 256u));

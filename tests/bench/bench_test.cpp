@@ -115,7 +115,7 @@ TEST_CASE("every closed form agrees with a fine-step run of a high-order integra
         INFO(e.name);
         const AccuracyProblem& p = problem(problems, e.name);
         const WorldDesc desc = p.desc();
-        CHECK(desc.particles.size() == kBatch);
+        CHECK(desc.particles.size() == kDefaultBatch);
         const MethodRun fine =
             run_gust(p, desc, e.integrator, Precision::Double, 1.0 / 1920.0, RunMode::Error);
         CHECK(fine.error < e.fine_tolerance);
@@ -142,6 +142,44 @@ TEST_CASE("odeint's runge_kutta4 and gust's rk4 reach the same error on the same
             run_odeint(p, "runge_kutta4", Precision::Double, 1.0 / 60.0, RunMode::Error);
         CHECK(odeint.error == Approx(gust.error).epsilon(1e-4));
     }
+}
+
+TEST_CASE("a batch of any size: every problem holds it, the spring problems in whole pairs",
+          "[bench]") {
+    const auto problems = make_accuracy_problems(9);
+    REQUIRE(problems.size() == 9);
+    for (const auto& p : problems) {
+        INFO(p->name());
+        const WorldDesc desc = p->desc();
+        CHECK(desc.particles.size() == (desc.springs.empty() ? 9u : 8u));
+    }
+    // Every particle's closed form and acceleration, not the default batch's 64: gust and
+    // odeint agree on problems with and without springs.
+    if (!odeint_available())
+        GUST_SKIP("built without Boost.Odeint (libboost-dev)");
+    for (const char* name : {"drag_projectile", "damped_spring", "swirl"}) {
+        INFO(name);
+        const AccuracyProblem& p = problem(problems, name);
+        const MethodRun gust =
+            run_gust(p, p.desc(), Integrator::Rk4, Precision::Double, 1.0 / 60.0, RunMode::Error);
+        const MethodRun odeint =
+            run_odeint(p, "runge_kutta4", Precision::Double, 1.0 / 60.0, RunMode::Error);
+        CHECK(gust.error < 1e-5);  // each particle on its closed form
+        CHECK(odeint.error == Approx(gust.error).epsilon(1e-4));
+    }
+}
+
+TEST_CASE("an accuracy run of the problems named writes their rows only", "[bench]") {
+    const std::string dir = scratch("accuracy_problems");
+    BenchOptions o = quick(dir);
+    o.problems = {"swirl", "bounce"};
+    o.batch = 5;
+    REQUIRE(run_accuracy(o) == kBenchOk);
+    std::set<std::string> problems;
+    for (const auto& r : load(dir + "/work_precision.csv", {"problem", "method", "precision", "dt",
+                                                            "error", "seconds_per_sim_second"}))
+        problems.insert(r.at("problem"));
+    CHECK(problems == std::set<std::string>{"bounce", "swirl"});
 }
 
 TEST_CASE("the accuracy smoke run writes the documented columns and RK4 is fourth order",
