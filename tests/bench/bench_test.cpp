@@ -76,6 +76,16 @@ const AccuracyProblem& problem(const std::vector<std::unique_ptr<AccuracyProblem
     return *all.front();
 }
 
+/// The errors of gust's rk4 and of odeint's runge_kutta4 on `p` at dt = 1/60 s.
+struct Rk4Errors {
+    double gust, odeint;
+};
+Rk4Errors rk4_errors(const AccuracyProblem& p) {
+    const double dt = 1.0 / 60.0;
+    return {run_gust(p, p.desc(), Integrator::Rk4, Precision::Double, dt, RunMode::Error).error,
+            run_odeint(p, "runge_kutta4", Precision::Double, dt, RunMode::Error).error};
+}
+
 }  // namespace
 
 TEST_CASE("observed_order recovers the exponent of a power law", "[bench]") {
@@ -135,12 +145,8 @@ TEST_CASE("odeint's runge_kutta4 and gust's rk4 reach the same error on the same
     const auto problems = make_accuracy_problems();
     for (const char* name : {"drag_projectile", "damped_spring", "magnetic_helix", "swirl"}) {
         INFO(name);
-        const AccuracyProblem& p = problem(problems, name);
-        const MethodRun gust =
-            run_gust(p, p.desc(), Integrator::Rk4, Precision::Double, 1.0 / 60.0, RunMode::Error);
-        const MethodRun odeint =
-            run_odeint(p, "runge_kutta4", Precision::Double, 1.0 / 60.0, RunMode::Error);
-        CHECK(odeint.error == Approx(gust.error).epsilon(1e-4));
+        const Rk4Errors e = rk4_errors(problem(problems, name));
+        CHECK(e.odeint == Approx(e.gust).epsilon(1e-4));
     }
 }
 
@@ -159,13 +165,9 @@ TEST_CASE("a batch of any size: every problem holds it, the spring problems in w
         GUST_SKIP("built without Boost.Odeint (libboost-dev)");
     for (const char* name : {"drag_projectile", "damped_spring", "swirl"}) {
         INFO(name);
-        const AccuracyProblem& p = problem(problems, name);
-        const MethodRun gust =
-            run_gust(p, p.desc(), Integrator::Rk4, Precision::Double, 1.0 / 60.0, RunMode::Error);
-        const MethodRun odeint =
-            run_odeint(p, "runge_kutta4", Precision::Double, 1.0 / 60.0, RunMode::Error);
-        CHECK(gust.error < 1e-5);  // each particle on its closed form
-        CHECK(odeint.error == Approx(gust.error).epsilon(1e-4));
+        const Rk4Errors e = rk4_errors(problem(problems, name));
+        CHECK(e.gust < 1e-5);  // each particle on its closed form
+        CHECK(e.odeint == Approx(e.gust).epsilon(1e-4));
     }
 }
 
