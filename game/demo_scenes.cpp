@@ -11,10 +11,15 @@
 namespace gust::game {
 namespace {
 
+/// "assets/scenes/smoke_flipbook.png" -> "smoke_flipbook.png".
+constexpr std::string_view file_name(std::string_view path) {
+    return path.substr(path.rfind('/') + 1);
+}
+
 /// "assets/scenes/fountain.toml" -> "fountain".
 constexpr std::string_view stem(std::string_view path) {
-    path.remove_prefix(path.rfind('/') + 1);
-    return path.substr(0, path.rfind('.'));
+    const std::string_view name = file_name(path);
+    return name.substr(0, name.rfind('.'));
 }
 
 constexpr auto kScenes = [] {
@@ -30,9 +35,7 @@ constexpr auto kScenes = [] {
 constexpr auto kFiles = [] {
     std::array<scene::SceneFile, embedded_files::kAll.size()> files{};
     for (std::size_t i = 0; i < files.size(); ++i) {
-        std::string_view name = embedded_files::kAll[i].path;
-        name.remove_prefix(name.rfind('/') + 1);
-        files[i] = {name, embedded_files::kAll[i].bytes};
+        files[i] = {file_name(embedded_files::kAll[i].path), embedded_files::kAll[i].bytes};
     }
     return files;
 }();

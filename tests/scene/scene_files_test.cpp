@@ -3,6 +3,7 @@
 #include <array>
 #include <catch2/catch.hpp>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "gust/scene_loader.h"
@@ -32,14 +33,19 @@ std::string errors_of(const scene::LoadResult& r) {
     return out;
 }
 
+/// kScene loaded with `files` as LoadOptions::files.
+scene::LoadResult load_with(std::span<const scene::SceneFile> files) {
+    scene::LoadOptions options;
+    options.files = files;
+    return scene::parse_scene(kScene, "demo:inline", options);
+}
+
 }  // namespace
 
 TEST_CASE("a scene's texture is taken from LoadOptions::files, by the name it is given",
           "[scene][texture]") {
     const scene::SceneFile files[] = {{"other.png", kNotPng}, {"puff.png", kPngHead}};
-    scene::LoadOptions options;
-    options.files = files;
-    const scene::LoadResult r = scene::parse_scene(kScene, "demo:inline", options);
+    const scene::LoadResult r = load_with(files);
     INFO(errors_of(r));
     REQUIRE(r);
     const scene::RenderDesc& look = r.scene->look;
@@ -52,9 +58,7 @@ TEST_CASE("a scene's texture is taken from LoadOptions::files, by the name it is
 TEST_CASE("a texture that LoadOptions::files lacks is an error at its value, naming the files",
           "[scene][texture][bad]") {
     const scene::SceneFile files[] = {{"smoke.png", kPngHead}, {"spark.png", kPngHead}};
-    scene::LoadOptions options;
-    options.files = files;
-    const scene::LoadResult r = scene::parse_scene(kScene, "demo:inline", options);
+    const scene::LoadResult r = load_with(files);
     REQUIRE_FALSE(r);
     REQUIRE(r.errors.size() == 1);
     CHECK(r.errors[0].to_string() ==
@@ -65,9 +69,7 @@ TEST_CASE("a texture that LoadOptions::files lacks is an error at its value, nam
 TEST_CASE("a texture in LoadOptions::files that is no PNG is the error a file's would be",
           "[scene][texture][bad]") {
     const scene::SceneFile files[] = {{"puff.png", kNotPng}};
-    scene::LoadOptions options;
-    options.files = files;
-    const scene::LoadResult r = scene::parse_scene(kScene, "demo:inline", options);
+    const scene::LoadResult r = load_with(files);
     REQUIRE_FALSE(r);
     REQUIRE(r.errors.size() == 1);
     CHECK(r.errors[0].location.line == 3);
@@ -78,9 +80,7 @@ TEST_CASE("a texture in LoadOptions::files that is no PNG is the error a file's 
 TEST_CASE("a texture file shorter than the PNG signature is no PNG", "[scene][texture][bad]") {
     const std::array<std::uint8_t, 4> head = {0x89, 'P', 'N', 'G'};
     const scene::SceneFile files[] = {{"puff.png", head}};
-    scene::LoadOptions options;
-    options.files = files;
-    const scene::LoadResult r = scene::parse_scene(kScene, "demo:inline", options);
+    const scene::LoadResult r = load_with(files);
     REQUIRE_FALSE(r);
     CHECK_THAT(r.errors.at(0).message, Catch::Contains("is not a PNG file"));
 }
