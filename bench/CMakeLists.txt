@@ -1,11 +1,15 @@
 # gust_bench: the benchmarks behind `gust bench` (docs/benchmarks.md). Physics only: it links
 # gust::physics and gust::scene (the stiffness warning it checks), never a GL package.
-# Boost.Odeint (Debian libboost-dev, header-only) adds the odeint:* methods; without it the
-# benchmarks run and say that the comparison is left out. GUST_BUILD_BENCH=ON makes it required.
+# Boost.Odeint (Debian libboost-dev, header-only) adds the odeint:* methods, and Eigen (Debian
+# libeigen3-dev, header-only) the eigen_* rows of `gust bench implicit`; without them the
+# benchmarks run and say that the comparison is left out. GUST_BUILD_BENCH=ON makes both
+# required.
 if(GUST_BUILD_BENCH)
   find_package(Boost 1.74 CONFIG REQUIRED)
+  find_package(Eigen3 3.3 CONFIG REQUIRED)
 else()
   find_package(Boost 1.74 CONFIG QUIET)
+  find_package(Eigen3 3.3 CONFIG QUIET)
 endif()
 
 # The hand-written references, compiled for each instruction set the kernels are
@@ -30,6 +34,7 @@ add_library(gust_bench STATIC
   csv_writer.cpp
   gnuplot.cpp
   handwritten_kernels.cpp
+  implicit_bench.cpp
   method_run.cpp
   odeint_methods.cpp
   stability_bench.cpp
@@ -47,4 +52,11 @@ if(Boost_FOUND)
   message(STATUS "gust bench: Boost.Odeint ${Boost_VERSION} found: odeint:* methods included")
 else()
   message(STATUS "gust bench: Boost.Odeint not found: the odeint:* comparison is left out")
+endif()
+if(Eigen3_FOUND)
+  target_link_libraries(gust_bench PRIVATE Eigen3::Eigen)
+  target_compile_definitions(gust_bench PRIVATE GUST_BENCH_EIGEN=1)
+  message(STATUS "gust bench: Eigen ${Eigen3_VERSION} found: the eigen_* rows of bench implicit included")
+else()
+  message(STATUS "gust bench: Eigen not found: the eigen_* rows of bench implicit are left out")
 endif()

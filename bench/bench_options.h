@@ -15,7 +15,8 @@ struct BenchOptions {
     /// Timed runs per measurement after one warm-up run; the median is reported. 0: the
     /// benchmark's default (7 for accuracy and throughput, 1 in quick mode).
     int repeats = 0;
-    /// Throughput particle counts; empty: 10k, 100k, 1M, 10M (1k and 10k in quick mode).
+    /// Throughput particle counts; empty: 10k, 100k, 1M, 10M (1k and 10k in quick mode). The
+    /// implicit benchmark's cloths (about these counts); empty: 400, 10k, 100k.
     std::vector<std::size_t> sizes;
     /// Throughput scenes (throughput_scenes()); empty: all of them.
     std::vector<std::string> scenes;

@@ -1,6 +1,6 @@
 // `gust bench`: the benchmarks of docs/benchmarks.md (DESIGN.md, "The command-line contract").
 //
-//   gust bench accuracy|stability|throughput --out DIR [--quick] [--repeats N]
+//   gust bench accuracy|stability|throughput|implicit --out DIR [--quick] [--repeats N]
 //              [--sizes N,N,...] [--scenes A,B,...] [--threads N,N,...] [--no-plots] [--quiet]
 //
 // Exit codes: 0 done; 1 an output file could not be written; 2 bad usage.
@@ -12,6 +12,7 @@
 #include "bench/accuracy_bench.h"
 #include "bench/accuracy_problem.h"
 #include "bench/bench_options.h"
+#include "bench/implicit_bench.h"
 #include "bench/stability_bench.h"
 #include "bench/throughput_bench.h"
 #include "game/commands.h"
@@ -32,9 +33,9 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
     auto command = std::make_shared<BenchCommand>();
     CLI::App* sub = app.add_subcommand(
         "bench", "Benchmarks: run time against error, stability limits, throughput (CSV + plots)");
-    sub->add_option("benchmark", command->which, "accuracy, stability or throughput")
+    sub->add_option("benchmark", command->which, "accuracy, stability, throughput or implicit")
         ->required()
-        ->check(CLI::IsMember({"accuracy", "stability", "throughput"}));
+        ->check(CLI::IsMember({"accuracy", "stability", "throughput", "implicit"}));
     sub->add_option("--out", command->options.out_dir, "Directory for the CSV files and plots")
         ->required();
     sub->add_flag("--quick", command->options.quick,
@@ -43,7 +44,8 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
                     "Timed runs per measurement after a warm-up (default 7; 1 with --quick)")
         ->check(CLI::Range(1, 1000));
     sub->add_option("--sizes", command->options.sizes,
-                    "Throughput particle counts (default 10000,100000,1000000,10000000)")
+                    "Throughput and implicit particle counts (default 10000,100000,1000000,"
+                    "10000000; implicit: 400,10000,100000, at most 1000000)")
         ->delimiter(',')
         ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
     sub->add_option("--scenes", command->options.scenes,
@@ -71,6 +73,8 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
                 return bench::run_accuracy(o);
             if (command->which == "stability")
                 return bench::run_stability(o);
+            if (command->which == "implicit")
+                return bench::run_implicit(o);
             return bench::run_throughput(o);
         };
     });

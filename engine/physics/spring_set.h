@@ -123,32 +123,58 @@ struct SpringSet {
     void accumulate(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
                     const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                     T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
+        scatter(
+            [&](std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); }, fx,
+            fy, fz);
+    }
+
+    /// The sums accumulate() adds into zeroed f, bit for bit, split between threads
+    /// (sum_split_of).
+    template <typename RunParts>
+    void sum_split(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
+                   const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
+                   T* __restrict fx, T* __restrict fy, T* __restrict fz, std::size_t n,
+                   RunParts&& run_parts) const {
+        sum_split_of(
+            [&](std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); }, fx,
+            fy, fz, n, run_parts);
+    }
+
+    /// Adds each spring's term on its a end, of(s, f) (false: none), into f[a], and its
+    /// negation into f[b] (kSameSign: f itself), spring by spring. The one order that
+    /// sum_split_of reproduces.
+    template <bool kSameSign = false, typename Of>
+    void scatter(Of&& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
         for (std::size_t s = 0; s < a.size(); ++s) {
             Vec3<T> f;
-            if (!force(s, px, py, pz, vx, vy, vz, f))
+            if (!of(s, f))
                 continue;
             const std::uint32_t i = a[s];
             const std::uint32_t j = b[s];
             fx[i] += f.x;
             fy[i] += f.y;
             fz[i] += f.z;
-            fx[j] -= f.x;
-            fy[j] -= f.y;
-            fz[j] -= f.z;
+            if constexpr (kSameSign) {
+                fx[j] += f.x;
+                fy[j] += f.y;
+                fz[j] += f.z;
+            } else {
+                fx[j] -= f.x;
+                fy[j] -= f.y;
+                fz[j] -= f.z;
+            }
         }
     }
 
-    /// The sums accumulate() adds into zeroed f, bit for bit, for the n slots of the store,
-    /// split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for between
+    /// The sums scatter<kSameSign>(of) adds into zeroed f, bit for bit, for the n slots of the
+    /// store, split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for between
     /// threads: a part scatters its inner springs, in spring order, into the slots of its run
     /// that are not on the border (whose springs are all inner ones: the scatter's additions
     /// in the scatter's order), then sums each border slot's springs, in spring order (the
     /// same additions again); the slots past every spring's get 0.
-    template <typename RunParts>
-    void sum_split(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
-                   const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
-                   T* __restrict fx, T* __restrict fy, T* __restrict fz, std::size_t n,
-                   RunParts&& run_parts) const {
+    template <bool kSameSign = false, typename Of, typename RunParts>
+    void sum_split_of(Of&& of, T* __restrict fx, T* __restrict fy, T* __restrict fz,
+                      std::size_t n, RunParts&& run_parts) const {
         const Split& sp = split;
         run_parts(sp.parts, [&](unsigned p) {
             const std::size_t first = std::min<std::size_t>(sp.slot_begin[p], n);
@@ -161,23 +187,27 @@ struct SpringSet {
             for (std::uint32_t k = sp.inner_begin[p]; k < sp.inner_begin[p + 1]; ++k) {
                 const std::uint32_t s = sp.inner[k];
                 Vec3<T> f;
-                if (!force(s, px, py, pz, vx, vy, vz, f))
+                if (!of(s, f))
                     continue;
                 const std::uint32_t i = a[s];
                 const std::uint32_t j = b[s];
                 if (!border[i])
                     fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
-                if (!border[j])
-                    fx[j] -= f.x, fy[j] -= f.y, fz[j] -= f.z;
+                if (!border[j]) {
+                    if constexpr (kSameSign)
+                        fx[j] += f.x, fy[j] += f.y, fz[j] += f.z;
+                    else
+                        fx[j] -= f.x, fy[j] -= f.y, fz[j] -= f.z;
+                }
             }
             for (std::uint32_t k = sp.border_begin[p]; k < sp.border_begin[p + 1]; ++k) {
                 const std::uint32_t i = sp.border[k];
                 for (std::uint32_t e = sp.ends_begin[k]; e < sp.ends_begin[k + 1]; ++e) {
                     const std::uint32_t s = sp.ends[e] & ~Split::kEndB;
                     Vec3<T> f;
-                    if (!force(s, px, py, pz, vx, vy, vz, f))
+                    if (!of(s, f))
                         continue;
-                    if (sp.ends[e] & Split::kEndB)
+                    if ((sp.ends[e] & Split::kEndB) && !kSameSign)
                         fx[i] -= f.x, fy[i] -= f.y, fz[i] -= f.z;
                     else
                         fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
@@ -201,11 +231,21 @@ struct SpringSet {
     }
 };
 
-/// One spring's Jacobian data at the step-start state, for implicit Euler.
+/// One spring's block of the implicit Euler system A = M - h D - h^2 K at the step start
+/// (world_implicit.cpp): S = iso I + along d d^T, added to A's blocks (a, a) and (b, b) and
+/// subtracted from (a, b) and (b, a). From -h^2 K_s and -h D_s, with alpha = k_s max(0, 1 - r/L):
+/// iso = h^2 alpha, along = h^2 (k_s - alpha) + h k_d.
 template <typename T>
-struct SpringJacobian {
-    Vec3<T> d;    // unit direction dx / L
-    T alpha = 0;  // k_s max(0, 1 - r/L), N/m
+struct SpringBlock {
+    Vec3<T> d;  // unit direction dx / L (0 for a spring of zero length, whose block is 0)
+    T iso = 0;
+    T along = 0;
+    Vec3<T> times(const Vec3<T>& u) const { return iso * u + (along * dot(d, u)) * d; }
+    /// The entry (r, c) of S, r and c in {0, 1, 2}.
+    T entry(int r, int c) const {
+        const T dd[3] = {d.x, d.y, d.z};
+        return (r == c ? iso : T(0)) + along * dd[r] * dd[c];
+    }
 };
 
 }  // namespace gust::detail

@@ -213,9 +213,7 @@ void World<T>::compile() {
     if (generic) {
         grow_all<T>(6 * cap, {&im.k1, &im.yt});
     } else if (integ == Integrator::ImplicitEuler) {
-        grow_all<T>(3 * cap,
-                    {&im.cg_r, &im.cg_z, &im.cg_p, &im.cg_q, &im.cg_x, &im.cg_b, &im.cg_diag});
-        grow_all<T>(cap, {&im.cg_damping});
+        // (the solver's arrays are sized with the springs, in compile_springs)
         if (plan_.planes || plan_.colliders)
             grow_all<T>(6 * cap, {&im.start});
     } else if (plan_.springs) {
@@ -292,7 +290,7 @@ void World<T>::compile_springs() {
     }
     sp.index_split(im.pool ? im.pool->size() : 1);
     if (plan_.integrator == Integrator::ImplicitEuler)
-        im.jacobians.resize(sp.size());
+        im.implicit.reserve(plan_.capacity, sp.size());
     im.springs_moved = false;
 }
 

@@ -15,6 +15,7 @@
 #include "engine/physics/collision.h"
 #include "engine/physics/force_set.h"
 #include "engine/physics/id_map.h"
+#include "engine/physics/implicit_solver.h"
 #include "engine/physics/particle_contacts.h"
 #include "engine/physics/spring_set.h"
 #include "gust/world.h"
@@ -161,9 +162,7 @@ struct World<T>::Impl {
     AlignedVector<T> sx, sy, sz;  // spring force of the fused kernels
     AlignedVector<T> hx, hy, hz;  // half-step velocities (Verlet with damped springs)
     AlignedVector<T> start;       // 6 * capacity: the step-start state (multi-pass + walls)
-    AlignedVector<T> cg_r, cg_z, cg_p, cg_q, cg_x, cg_b, cg_diag;  // implicit Euler: 3 * capacity
-    AlignedVector<T> cg_damping;                                   // implicit Euler: capacity
-    std::vector<detail::SpringJacobian<T>> jacobians;              // implicit Euler: per spring
+    detail::ImplicitScratch<T> implicit;  // implicit Euler (implicit_solver.h)
 };
 
 namespace detail {

@@ -6,10 +6,13 @@
 //   K_s = -k_s [ max(0, 1 - r/L) (I - d d^T) + d d^T ]   (d = dx/L),
 // whose transverse term is clamped at zero under compression so that A = M - hD - h^2K stays
 // symmetric positive definite (Choi and Ko, "Stable but responsive cloth", SIGGRAPH 2002).
-// A is solved by conjugate gradients with a Jacobi preconditioner; pinned particles are
-// filtered out of the system (their dv is zero). The magnetic force (skew-symmetric in v) and
-// the fields' position dependence are explicit, in f0. First order; A-stable, so any w h is
-// stable, and the step dissipates energy on springs and drag.
+// A is solved by conjugate gradients with a block-Jacobi preconditioner (implicit_solver.h),
+// from the last step's dv; pinned particles are filtered out of the system (their dv is
+// zero). The magnetic force (skew-symmetric in v) and the fields' position dependence are
+// explicit, in f0. First order; A-stable, so any w h is stable, and the step dissipates
+// energy on springs and drag.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -18,6 +21,19 @@
 namespace gust::detail {
 namespace {
 
+/// Particles an inner product's partial sum covers; the ranges of the threads are whole
+/// chunks, so the sums are the same on any number of threads.
+constexpr std::size_t kChunk = 1024;
+/// Below this many particles a solve runs on the calling thread: a CG iteration costs a few
+/// microseconds a thousand particles, about what a job on the pool costs (thread_pool.h).
+constexpr std::size_t kThreadsFrom = 8192;
+
+template <typename T>
+ThreadPool* pool_of(const ImplicitSystem<T>& sys) {
+    return sys.n >= kThreadsFrom ? sys.pool : nullptr;
+}
+
+/// A vector of 3 n over the particles, by particle.
 template <typename T>
 struct Vec3Array {
     T* x;
@@ -25,23 +41,275 @@ struct Vec3Array {
     T* z;
     Vec3<T> get(std::size_t i) const { return {x[i], y[i], z[i]}; }
     void set(std::size_t i, const Vec3<T>& v) const { x[i] = v.x, y[i] = v.y, z[i] = v.z; }
-    void add(std::size_t i, const Vec3<T>& v) const { x[i] += v.x, y[i] += v.y, z[i] += v.z; }
 };
 
 template <typename T>
-Vec3Array<T> slice(AlignedVector<T>& a, std::size_t n) {
-    return {a.data(), a.data() + n, a.data() + 2 * n};
+Vec3Array<T> view(T* a, std::size_t n) {
+    return {a, a + n, a + 2 * n};
 }
 
 template <typename T>
-T dot3(std::size_t n, const AlignedVector<T>& a, const AlignedVector<T>& b) {
-    double s = 0.0;  // accumulated in double: CG's inner products decide its convergence
-    for (std::size_t i = 0; i < 3 * n; ++i)
-        s += double(a[i]) * double(b[i]);
-    return T(s);
+Vec3Array<T> view(AlignedVector<T>& a, std::size_t n) {
+    return view(a.data(), n);
+}
+
+template <typename T>
+Vec3<T> get(const Components<T>& c, std::size_t i) {
+    return {c.x[i], c.y[i], c.z[i]};
+}
+
+/// Calls body(i) for every particle, in ranges of whole chunks on the pool, and returns the K
+/// sums of what it returns: each chunk's in particle order, then the chunks' in chunk order.
+template <std::size_t K, typename T, typename Body>
+std::array<double, K> chunked_sums(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc,
+                                   Body&& body) {
+    const std::size_t n = sys.n;
+    parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t c = begin / kChunk; c * kChunk < end; ++c) {
+            std::array<double, K> s{};
+            for (std::size_t i = c * kChunk; i < std::min(end, (c + 1) * kChunk); ++i) {
+                const std::array<double, K> t = body(i);
+                for (std::size_t k = 0; k < K; ++k)
+                    s[k] += t[k];
+            }
+            std::copy_n(s.begin(), K, sc.partial.begin() + K * c);
+        }
+    });
+    std::array<double, K> total{};
+    for (std::size_t c = 0; c * kChunk < n; ++c) {
+        for (std::size_t k = 0; k < K; ++k)
+            total[k] += sc.partial[K * c + k];
+    }
+    return total;
+}
+
+/// a . b in double: CG's inner products decide its convergence.
+template <typename T>
+double wide_dot(const Vec3<T>& a, const Vec3<T>& b) {
+    return double(a.x) * double(b.x) + double(a.y) * double(b.y) + double(a.z) * double(b.z);
+}
+
+/// Each spring's term of(s, f) on its a end summed into sc.sum, its negation (kSameSign: the
+/// term itself) on its b end: split between the threads when the springs are split for them,
+/// with the same bits either way (SpringSet::sum_split_of).
+template <bool kSameSign = false, typename T, typename Of>
+void spring_sum(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, Of&& of) {
+    const std::size_t n = sys.n;
+    const Vec3Array<T> sum = view(sc.sum, n);
+    const SpringSet<T>& sp = *sys.springs;
+    ThreadPool* pool = pool_of(sys);
+    if (pool != nullptr && sp.split.parts == pool->size()) {
+        sp.template sum_split_of<kSameSign>(
+            of, sum.x, sum.y, sum.z, n, [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });
+        return;
+    }
+    std::fill_n(sc.sum.data(), 3 * n, T(0));
+    sp.template scatter<kSameSign>(of, sum.x, sum.y, sum.z);
+}
+
+/// y = A u; returns u . y.
+template <typename T>
+double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u_data,
+                T* y_data) {
+    const std::size_t n = sys.n;
+    const Components<T> u{u_data, u_data + n, u_data + 2 * n};
+    const Vec3Array<T> y = view(y_data, n);
+    const SpringSet<T>& sp = *sys.springs;
+    spring_sum(sys, sc, [&](std::size_t s, Vec3<T>& f) {
+        f = sc.blocks[s].times(get(u, sp.a[s]) - get(u, sp.b[s]));
+        return true;
+    });
+    const Vec3Array<T> sum = view(sc.sum, n);
+    return chunked_sums<1>(sys, sc, [&](std::size_t i) {
+        const Vec3<T> ui = get(u, i);
+        const Vec3<T> yi =
+            sys.inv_mass[i] != T(0) ? sc.diagonal[i] * ui + sum.get(i) : Vec3<T>{};
+        y.set(i, yi);
+        return std::array<double, 1>{wide_dot(ui, yi)};
+    })[0];
+}
+
+/// z = P r, P the inverse diagonal blocks.
+template <typename T>
+Vec3<T> precondition(const ImplicitScratch<T>& sc, std::size_t n, std::size_t i,
+                     const Vec3<T>& r) {
+    const T* m = sc.inverse.data();
+    const T xx = m[i], yy = m[n + i], zz = m[2 * n + i];
+    const T xy = m[3 * n + i], xz = m[4 * n + i], yz = m[5 * n + i];
+    return {xx * r.x + xy * r.y + xz * r.z, xy * r.x + yy * r.y + yz * r.z,
+            xz * r.x + yz * r.y + zz * r.z};
 }
 
 }  // namespace
+
+template <typename T>
+void ImplicitScratch<T>::reserve(std::size_t capacity, std::size_t springs) {
+    for (AlignedVector<T>* a : {&dv, &b, &r, &z, &p, &q, &sum}) {
+        if (a->size() < 3 * capacity)
+            a->resize(3 * capacity, T(0));
+    }
+    if (inverse.size() < 6 * capacity)
+        inverse.resize(6 * capacity, T(0));
+    for (AlignedVector<T>* a : {&diagonal, &damping}) {
+        if (a->size() < capacity)
+            a->resize(capacity, T(0));
+    }
+    blocks.resize(springs);
+    partial.resize(std::max<std::size_t>(partial.size(), 2 * ((capacity + kChunk - 1) / kChunk)));
+}
+
+template <typename T>
+void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T> v0,
+                    Components<T> f0, ImplicitScratch<T>& sc) {
+    const std::size_t n = sys.n;
+    const T h = sys.h, hh = h * h;
+    const SpringSet<T>& sp = *sys.springs;
+
+    // The springs' blocks at x.
+    parallel_ranges(pool_of(sys), sp.size(), kChunk, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t s = begin; s < end; ++s) {
+            const Vec3<T> dx = get(x, sp.a[s]) - get(x, sp.b[s]);
+            const T len = length(dx);
+            if (len == T(0)) {
+                sc.blocks[s] = {};
+                continue;
+            }
+            const T alpha = sp.stiffness[s] * std::max(T(0), T(1) - sp.rest[s] / len);
+            sc.blocks[s] = {dx * (T(1) / len), hh * alpha,
+                            hh * (sp.stiffness[s] - alpha) + h * sp.damping[s]};
+        }
+    });
+
+    // b = h f0 + h^2 K v0, where h^2 K_s = -(iso I + (h^2 k_s - iso) d d^T).
+    spring_sum(sys, sc, [&](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = sc.blocks[s];
+        const Vec3<T> dv = get(v0, sp.a[s]) - get(v0, sp.b[s]);
+        f = -(k.iso * dv + ((hh * sp.stiffness[s] - k.iso) * dot(k.d, dv)) * k.d);
+        return true;
+    });
+    const Vec3Array<T> b = view(sc.b, n), sum = view(sc.sum, n);
+    parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            sc.diagonal[i] = sys.mass[i] + h * sys.damping[i];
+            b.set(i, sys.inv_mass[i] != T(0) ? h * get(f0, i) + sum.get(i) : Vec3<T>{});
+        }
+    });
+
+    // The preconditioner: each particle's diagonal block of A, m + h c plus its springs'
+    // blocks (the diagonal entries, then the others), inverted.
+    T* m = sc.inverse.data();
+    spring_sum<true>(sys, sc, [&](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = sc.blocks[s];
+        f = {k.entry(0, 0), k.entry(1, 1), k.entry(2, 2)};
+        return true;
+    });
+    std::copy_n(sc.sum.data(), 3 * n, m);
+    spring_sum<true>(sys, sc, [&](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = sc.blocks[s];
+        f = {k.entry(0, 1), k.entry(0, 2), k.entry(1, 2)};
+        return true;
+    });
+    std::copy_n(sc.sum.data(), 3 * n, m + 3 * n);
+    parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const T d = sc.diagonal[i];
+            const T a00 = d + m[i], a11 = d + m[n + i], a22 = d + m[2 * n + i];
+            const T a01 = m[3 * n + i], a02 = m[4 * n + i], a12 = m[5 * n + i];
+            // The adjugate over the determinant (A is symmetric positive definite: det > 0).
+            const T c00 = a11 * a22 - a12 * a12, c11 = a00 * a22 - a02 * a02,
+                    c22 = a00 * a11 - a01 * a01;
+            const T c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a11 * a02,
+                    c12 = a01 * a02 - a00 * a12;
+            const T det = a00 * c00 + a01 * c01 + a02 * c02;
+            if (sys.inv_mass[i] == T(0)) {
+                for (int k = 0; k < 6; ++k)
+                    m[k * n + i] = T(0);  // z = 0: a pinned particle's dv stays 0
+            } else if (det > T(0) && std::isfinite(det)) {
+                const T inv = T(1) / det;
+                m[i] = c00 * inv, m[n + i] = c11 * inv, m[2 * n + i] = c22 * inv;
+                m[3 * n + i] = c01 * inv, m[4 * n + i] = c02 * inv, m[5 * n + i] = c12 * inv;
+            } else {  // (rounding lost the determinant): the diagonal alone, Jacobi's
+                m[i] = T(1) / a00, m[n + i] = T(1) / a11, m[2 * n + i] = T(1) / a22;
+                m[3 * n + i] = m[4 * n + i] = m[5 * n + i] = T(0);
+            }
+        }
+    });
+}
+
+template <typename T>
+void apply_implicit(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u, T* y) {
+    multiply(sys, sc, u, y);
+}
+
+template <typename T>
+CgResult solve_implicit(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, double tolerance,
+                        int max_iterations) {
+    const std::size_t n = sys.n;
+    const Vec3Array<T> dv = view(sc.dv, n), b = view(sc.b, n), r = view(sc.r, n),
+                       z = view(sc.z, n), p = view(sc.p, n), q = view(sc.q, n);
+    ThreadPool* pool = pool_of(sys);
+    auto for_each = [&](auto&& fn) {
+        parallel_ranges(pool, n, kChunk, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i)
+                fn(i);
+        });
+    };
+    const double bb = chunked_sums<1>(sys, sc, [&](std::size_t i) {
+        if (sys.inv_mass[i] == T(0))
+            dv.set(i, Vec3<T>{});
+        return std::array<double, 1>{wide_dot(b.get(i), b.get(i))};
+    })[0];
+    if (!(bb > 0.0)) {  // b = 0 (or underflowed): dv = 0 solves it
+        std::fill_n(sc.dv.data(), 3 * n, T(0));
+        return {};
+    }
+
+    // r = b - A dv; a guess whose residual is not below b's is dropped for dv = 0.
+    multiply(sys, sc, sc.dv.data(), sc.q.data());
+    double rr = chunked_sums<1>(sys, sc, [&](std::size_t i) {
+        r.set(i, b.get(i) - q.get(i));
+        return std::array<double, 1>{wide_dot(r.get(i), r.get(i))};
+    })[0];
+    if (!(rr < bb)) {
+        std::fill_n(sc.dv.data(), 3 * n, T(0));
+        std::copy_n(sc.b.data(), 3 * n, sc.r.data());
+        rr = bb;
+    }
+    double rz = chunked_sums<1>(sys, sc, [&](std::size_t i) {
+        const Vec3<T> zi = precondition(sc, n, i, r.get(i));
+        z.set(i, zi);
+        p.set(i, zi);
+        return std::array<double, 1>{wide_dot(r.get(i), zi)};
+    })[0];
+
+    const double tol = std::max(tolerance, 8.0 * double(std::numeric_limits<T>::epsilon()));
+    const double target = tol * tol * bb;
+    CgResult result;
+    for (; result.iterations < max_iterations; ++result.iterations) {
+        // Converged; or r . P r underflowed (denormals are flushed), which also means
+        // converged, and would make beta 0 / 0.
+        if (rr <= target || !(rz > 0.0))
+            break;
+        const double pq = multiply(sys, sc, sc.p.data(), sc.q.data());
+        if (!(pq > 0.0))
+            break;
+        const T alpha = T(rz / pq);
+        const std::array<double, 2> sums = chunked_sums<2>(sys, sc, [&](std::size_t i) {
+            dv.set(i, dv.get(i) + alpha * p.get(i));
+            const Vec3<T> ri = r.get(i) - alpha * q.get(i);
+            const Vec3<T> zi = precondition(sc, n, i, ri);
+            r.set(i, ri);
+            z.set(i, zi);
+            return std::array<double, 2>{wide_dot(ri, zi), wide_dot(ri, ri)};
+        });
+        const T beta = T(sums[0] / rz);
+        rz = sums[0];
+        rr = sums[1];
+        for_each([&](std::size_t i) { p.set(i, z.get(i) + beta * p.get(i)); });
+    }
+    result.residual = std::sqrt(rr / bb);
+    return result;
+}
 
 template <typename T>
 void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
@@ -49,19 +317,25 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     const std::size_t n = s.count;
     const T h = T(settings.dt);
     const ForceSet<T>& fs = im.forces;
-    const SpringSet<T>& springs = im.springs;
+    ImplicitScratch<T>& sc = im.implicit;
 
     if (im.walls.any()) {
         copy_state<T>(state_of(s), 0, n, start_view<T>(im), 0);
+    }
+
+    // The first guess: the last step's dv, which f keeps as the step's mean acceleration
+    // (v1 - v0) / h in the slots [0, accel_valid); 0 for the particles set since.
+    const Vec3Array<T> dv = view(sc.dv, n);
+    for (std::size_t i = 0; i < n; ++i) {
+        dv.set(i, i < im.accel_valid ? h * Vec3<T>{s.fx[i], s.fy[i], s.fz[i]} : Vec3<T>{});
     }
 
     // f0 = f(x0, v0), into the force accumulators.
     std::fill_n(s.fx.data(), n, T(0));
     std::fill_n(s.fy.data(), n, T(0));
     std::fill_n(s.fz.data(), n, T(0));
-    springs.accumulate(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
-                       s.fx.data(), s.fy.data(), s.fz.data());
-    AlignedVector<T>& damping = im.cg_damping;
+    im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
+                          s.vz.data(), s.fx.data(), s.fy.data(), s.fz.data());
     dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
         for (std::size_t i = 0; i < n; ++i) {
             const Vec3<T> x{s.x[i], s.y[i], s.z[i]};
@@ -70,139 +344,49 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
             const Vec3<T> f =
                 total_force<G, D, M, F>(fs, x, v, s.mass[i], q, Vec3<T>{s.fx[i], s.fy[i], s.fz[i]});
             s.fx[i] = f.x, s.fy[i] = f.y, s.fz[i] = f.z;
-            damping[i] = linear_damping<D, F>(fs, s.mass[i]);
+            sc.damping[i] = linear_damping<D, F>(fs, s.mass[i]);
         }
     });
 
-    // Spring Jacobians at x0 (the scratch holds them for the whole solve).
-    std::vector<SpringJacobian<T>>& jac = im.jacobians;
-    for (std::size_t k = 0; k < springs.size(); ++k) {
-        const std::uint32_t i = springs.a[k], j = springs.b[k];
-        const Vec3<T> dx{s.x[i] - s.x[j], s.y[i] - s.y[j], s.z[i] - s.z[j]};
-        const T len = length(dx);
-        if (len == T(0)) {
-            jac[k] = {};
-            continue;
-        }
-        jac[k].d = dx * (T(1) / len);
-        jac[k].alpha = springs.stiffness[k] * std::max(T(0), T(1) - springs.rest[k] / len);
-    }
+    const ImplicitSystem<T> sys{n,           h,           s.mass.data(), s.inv_mass.data(),
+                                sc.damping.data(), &im.springs, im.pool.get()};
+    build_implicit(sys, Components<T>{s.x.data(), s.y.data(), s.z.data()},
+                   Components<T>{s.vx.data(), s.vy.data(), s.vz.data()},
+                   Components<T>{s.fx.data(), s.fy.data(), s.fz.data()}, sc);
+    solve_implicit(sys, sc, settings.cg_tolerance, settings.cg_max_iterations);
 
-    const Vec3Array<T> x_out = slice(im.cg_x, n), b = slice(im.cg_b, n), p = slice(im.cg_p, n),
-                       q = slice(im.cg_q, n);
-    const T hh = h * h;
-
-    // y = K u (elastic) and y = D_s u (spring damping), accumulated with weights: y += wk K u +
-    // wd D_s u, over the springs.
-    auto spring_product = [&](const Vec3Array<T>& u, const Vec3Array<T>& y, T wk, T wd) {
-        for (std::size_t k = 0; k < springs.size(); ++k) {
-            const std::uint32_t i = springs.a[k], j = springs.b[k];
-            const Vec3<T>& d = jac[k].d;
-            const Vec3<T> du = u.get(i) - u.get(j);
-            const T along = dot(d, du);
-            const Vec3<T> k_du =
-                -(jac[k].alpha * (du - along * d) + (springs.stiffness[k] * along) * d);
-            const Vec3<T> d_du = (-springs.damping[k] * along) * d;
-            const Vec3<T> out = wk * k_du + wd * d_du;
-            y.add(i, out);
-            y.add(j, -out);
-        }
-    };
-    auto free = [&](std::size_t i) { return s.inv_mass[i] != T(0); };
-
-    // Right-hand side b = h (f0 + h K v0), filtered.
-    const Vec3Array<T> v0{s.vx.data(), s.vy.data(), s.vz.data()};
-    for (std::size_t i = 0; i < n; ++i)
-        b.set(i, Vec3<T>{s.fx[i], s.fy[i], s.fz[i]});
-    spring_product(v0, b, h, T(0));
-    for (std::size_t i = 0; i < n; ++i)
-        b.set(i, free(i) ? h * b.get(i) : Vec3<T>{});
-
-    // A u = M u + h c u - h D_s u - h^2 K u, filtered.
-    auto apply = [&](const Vec3Array<T>& u, const Vec3Array<T>& y) {
-        for (std::size_t i = 0; i < n; ++i)
-            y.set(i, (s.mass[i] + h * damping[i]) * u.get(i));
-        spring_product(u, y, -hh, -h);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!free(i))
-                y.set(i, Vec3<T>{});
-        }
-    };
-
-    // Jacobi preconditioner: the diagonal of A (inverse kept in diag).
-    AlignedVector<T>& diag = im.cg_diag;
-    {
-        for (std::size_t i = 0; i < n; ++i) {
-            const T base = s.mass[i] + h * damping[i];
-            diag[i] = diag[n + i] = diag[2 * n + i] = base;
-        }
-        for (std::size_t k = 0; k < springs.size(); ++k) {
-            const Vec3<T>& d = jac[k].d;
-            const T ks = springs.stiffness[k], kd = springs.damping[k], al = jac[k].alpha;
-            const Vec3<T> dd{d.x * d.x, d.y * d.y, d.z * d.z};
-            const Vec3<T> add{hh * (al * (1 - dd.x) + ks * dd.x) + h * kd * dd.x,
-                              hh * (al * (1 - dd.y) + ks * dd.y) + h * kd * dd.y,
-                              hh * (al * (1 - dd.z) + ks * dd.z) + h * kd * dd.z};
-            for (std::uint32_t idx : {springs.a[k], springs.b[k]}) {
-                diag[idx] += add.x;
-                diag[n + idx] += add.y;
-                diag[2 * n + idx] += add.z;
-            }
-        }
-        for (std::size_t i = 0; i < 3 * n; ++i)
-            diag[i] = diag[i] > T(0) ? T(1) / diag[i] : T(0);
-    }
-
-    // Preconditioned conjugate gradients from dv = 0.
-    std::fill_n(im.cg_x.data(), 3 * n, T(0));
-    std::copy_n(im.cg_b.data(), 3 * n, im.cg_r.data());
-    for (std::size_t i = 0; i < 3 * n; ++i)
-        im.cg_z[i] = diag[i] * im.cg_r[i];
-    std::copy_n(im.cg_z.data(), 3 * n, im.cg_p.data());
-    T rz = dot3(n, im.cg_r, im.cg_z);
-    const T tol = std::max(T(settings.cg_tolerance), T(8) * std::numeric_limits<T>::epsilon());
-    const T target = tol * tol * dot3(n, im.cg_b, im.cg_b);
-    for (int it = 0; it < settings.cg_max_iterations; ++it) {
-        // Converged; or r . M^-1 r underflowed (denormals are flushed), which also means
-        // converged, and would make beta 0 / 0.
-        if (dot3(n, im.cg_r, im.cg_r) <= target || !(rz > T(0)))
-            break;
-        apply(p, q);
-        const T pq = dot3(n, im.cg_p, im.cg_q);
-        if (!(pq > T(0)))
-            break;
-        const T alpha = rz / pq;
-        for (std::size_t i = 0; i < 3 * n; ++i) {
-            im.cg_x[i] += alpha * im.cg_p[i];
-            im.cg_r[i] -= alpha * im.cg_q[i];
-            im.cg_z[i] = diag[i] * im.cg_r[i];
-        }
-        const T rz_new = dot3(n, im.cg_r, im.cg_z);
-        const T beta = rz_new / rz;
-        rz = rz_new;
-        for (std::size_t i = 0; i < 3 * n; ++i)
-            im.cg_p[i] = im.cg_z[i] + beta * im.cg_p[i];
-    }
-
+    const T inv_h = T(1) / h;
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec3<T> v1 = v0.get(i) + x_out.get(i);
+        const Vec3<T> d = dv.get(i);
+        const Vec3<T> v1 = Vec3<T>{s.vx[i], s.vy[i], s.vz[i]} + d;
         s.vx[i] = v1.x, s.vy[i] = v1.y, s.vz[i] = v1.z;
         s.x[i] += h * v1.x;
         s.y[i] += h * v1.y;
         s.z[i] += h * v1.z;
+        const Vec3<T> a = inv_h * d;
+        s.fx[i] = a.x, s.fy[i] = a.y, s.fz[i] = a.z;
     }
+    im.accel_valid = n;
 
     if (im.walls.any()) {
-        collide_range<T>(
-            im.walls, h, state_of(s), 0, n, start_view<T>(im),
-            [&](std::size_t i) { return !free(i); }, [](std::size_t) {}, im.impact_logs);
+        auto pinned = [&](std::size_t i) { return s.inv_mass[i] == T(0); };
+        collide_range<T>(im.walls, h, state_of(s), 0, n, start_view<T>(im), pinned,
+                         [](std::size_t) {}, im.impact_logs);
     }
-    im.accel_valid = 0;
 }
 
-template void integrate_implicit<float>(World<float>::Impl&, ParticleStore<float>&,
+#define GUST_IMPLICIT_INSTANTIATE(T)                                                           \
+    template struct ImplicitScratch<T>;                                                        \
+    template void build_implicit<T>(const ImplicitSystem<T>&, Components<T>, Components<T>,   \
+                                    Components<T>, ImplicitScratch<T>&);                       \
+    template void apply_implicit<T>(const ImplicitSystem<T>&, ImplicitScratch<T>&, const T*,  \
+                                    T*);                                                       \
+    template CgResult solve_implicit<T>(const ImplicitSystem<T>&, ImplicitScratch<T>&, double, \
+                                        int);                                                  \
+    template void integrate_implicit<T>(World<T>::Impl&, ParticleStore<T>&,                    \
                                         const WorldSettings&, double);
-template void integrate_implicit<double>(World<double>::Impl&, ParticleStore<double>&,
-                                         const WorldSettings&, double);
+GUST_IMPLICIT_INSTANTIATE(float)
+GUST_IMPLICIT_INSTANTIATE(double)
+#undef GUST_IMPLICIT_INSTANTIATE
 
 }  // namespace gust::detail

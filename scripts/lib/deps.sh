@@ -13,7 +13,7 @@ gust_packages_render=(
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
 )
 gust_packages_bench=(
-  libbenchmark-dev libboost-dev gnuplot-nox
+  libbenchmark-dev libboost-dev libeigen3-dev gnuplot-nox
 )
 
 gust_install_deps() {

@@ -15,8 +15,20 @@ if(TARGET gust)
             "-DARGS=bench;throughput;--quick;--sizes;500;--quiet;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_quick"
             -DFILE=${CMAKE_CURRENT_BINARY_DIR}/cli_quick/throughput.csv
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
-  set_tests_properties("gust bench rejects an unknown benchmark with exit code 2"
-    "gust bench throughput --quick writes throughput.csv" PROPERTIES LABELS bench)
-  gust_test_properties("gust bench rejects an unknown benchmark with exit code 2"
-    "gust bench throughput --quick writes throughput.csv")
+  add_test(NAME "gust bench implicit --quick writes implicit.csv"
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gust> -DEXPECT=0
+            "-DARGS=bench;implicit;--quick;--sizes;100;--quiet;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_implicit"
+            -DFILE=${CMAKE_CURRENT_BINARY_DIR}/cli_implicit/implicit.csv
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  add_test(NAME "gust bench implicit refuses a cloth of more than a million particles"
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gust> -DEXPECT=2
+            "-DARGS=bench;implicit;--sizes;1000001;--quiet;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_implicit_big"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  set(gust_bench_cli_tests
+    "gust bench rejects an unknown benchmark with exit code 2"
+    "gust bench throughput --quick writes throughput.csv"
+    "gust bench implicit --quick writes implicit.csv"
+    "gust bench implicit refuses a cloth of more than a million particles")
+  set_tests_properties(${gust_bench_cli_tests} PROPERTIES LABELS bench)
+  gust_test_properties(${gust_bench_cli_tests})
 endif()

@@ -16,6 +16,7 @@
 #include "bench/accuracy_problem.h"
 #include "bench/csv_writer.h"
 #include "bench/handwritten_kernels.h"
+#include "bench/implicit_bench.h"
 #include "bench/method_run.h"
 #include "bench/odeint_methods.h"
 #include "bench/stability_bench.h"
@@ -306,6 +307,55 @@ TEST_CASE("the throughput smoke run writes a row per scene and size", "[bench]")
     load(dir + "/throughput_reference.csv",
          {"scene", "n", "threads", "isa", "handwritten_ns_per_particle_step",
           "probe_ns_per_particle_step", "probe_gb_per_s"});
+}
+
+TEST_CASE("the implicit smoke run solves each cloth to the tolerance with every solver",
+          "[bench][implicit]") {
+    const std::string dir = scratch("implicit");
+    REQUIRE(run_implicit(quick(dir)) == kBenchOk);
+    const double tolerance = WorldSettings{}.cg_tolerance;
+    const auto rows =
+        load(dir + "/implicit.csv", {"n", "solver", "iterations", "residual", "ms_per_step"});
+    std::set<std::string> solvers{"gust", "gust_2_threads", "gust_cold"};
+    if (eigen_available())
+        solvers.insert({"eigen_cg", "eigen_cg_assembled"});
+    std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> at;
+    std::set<std::string> sizes;
+    for (const auto& r : rows) {
+        INFO(r.at("n") << " " << r.at("solver"));
+        CHECK(solvers.count(r.at("solver")) == 1);
+        sizes.insert(r.at("n"));
+        at[{r.at("n"), r.at("solver")}] = r;
+        // Recomputed from the solution: at the tolerance (CG's own residual is a recurrence).
+        CHECK(number(r.at("residual")) <= 1.05 * tolerance);
+        CHECK(number(r.at("iterations")) >= 1);
+        CHECK(number(r.at("ms_per_step")) > 0.0);
+    }
+    CHECK(sizes == std::set<std::string>{"400", "2500"});
+    CHECK(rows.size() == 2 * solvers.size());
+    for (const std::string& n : sizes) {
+        INFO(n);
+        // The same bits on two threads: the same iterations. The warm start saves some.
+        CHECK(at[{n, "gust_2_threads"}].at("iterations") == at[{n, "gust"}].at("iterations"));
+        CHECK(number(at[{n, "gust"}].at("iterations")) <
+              number(at[{n, "gust_cold"}].at("iterations")));
+    }
+
+    const auto tolerances = load(dir + "/implicit_tolerance.csv",
+                                 {"tolerance", "ms_per_step", "position_error_m",
+                                  "error_from_solve_m"});
+    REQUIRE(tolerances.size() == 8);
+    for (const auto& r : tolerances) {
+        INFO("tolerance " << r.at("tolerance"));
+        const double error = number(r.at("position_error_m"));
+        const double from_solve = number(r.at("error_from_solve_m"));
+        CHECK(error > 0.0);
+        if (number(r.at("tolerance")) == 1e-12)
+            CHECK(from_solve == 0.0);  // the same run
+        // At the default tolerance the solve adds a hundredth of the step's error or less.
+        if (number(r.at("tolerance")) == tolerance)
+            CHECK(from_solve <= 0.01 * error);
+    }
 }
 
 TEST_CASE("the hand-written grid finds every pair within reach and keeps the balls apart",

@@ -10,6 +10,7 @@ gust_add_test_executable(gust_physics_tests physics
   emitter_test.cpp
   events_test.cpp
   force_test.cpp
+  implicit_solver_test.cpp
   isa_test.cpp
   kernel_paths_test.cpp
   order_test.cpp

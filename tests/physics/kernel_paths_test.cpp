@@ -156,9 +156,9 @@ TEMPLATE_TEST_CASE("a step split between threads gives the bits of one thread", 
                    float, double) {
     const FpTrapGuard traps;
     // 20 000 particles: above the size at which World starts splitting a step. Only the fused
-    // kernels split their passes (docs/physics.md, "Threads"); explicit Euler, midpoint, RK4 and
-    // implicit Euler run on the calling thread whatever the setting, so a comparison of theirs
-    // could not fail and is not made.
+    // kernels and implicit Euler split their passes (docs/physics.md, "Threads"); explicit
+    // Euler, midpoint and RK4 run on the calling thread whatever the setting, so a comparison
+    // of theirs could not fail and is not made. Implicit Euler needs springs: the cloth below.
     for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
         for (const auto& [name, forces] : force_sets()) {
             INFO(name_of(integ) << ", " << name);
@@ -206,7 +206,8 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
     }
     d.forces = {GravityDesc{}, DragDesc{0.002}};
     d.planes = {PlaneDesc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.3, 0.5}};
-    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris,
+                             Integrator::ImplicitEuler}) {
         INFO(name_of(integ));
         d.settings.integrator = integ;
         for (const unsigned threads : {2u, 3u}) {

@@ -304,7 +304,7 @@ struct WorldSettings {
     double contact_distance = 1e-6;  // m: |(x - p) . n| below this counts as touching a wall
     double contact_speed = 1e-3;     // m/s: |n . v| below this counts as resting on a wall
     int cg_max_iterations = 500;     // implicit Euler: conjugate-gradient iteration cap
-    double cg_tolerance = 1e-12;     // implicit Euler: relative residual at which CG stops
+    double cg_tolerance = 1e-5;      // implicit Euler: relative residual at which CG stops
 };
 
 /// Particles as spheres that collide with each other, and meet the planes and colliders at
