@@ -174,8 +174,9 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
                 sc.blocks[s] = {};
                 continue;
             }
-            const T alpha = sp.stiffness[s] * std::max(T(0), T(1) - sp.rest[s] / len);
-            sc.blocks[s] = {dx * (T(1) / len), hh * alpha,
+            const T inv_len = T(1) / len;
+            const T alpha = sp.stiffness[s] * std::max(T(0), T(1) - sp.rest[s] * inv_len);
+            sc.blocks[s] = {dx * inv_len, hh * alpha,
                             hh * (sp.stiffness[s] - alpha) + h * sp.damping[s]};
         }
     });
