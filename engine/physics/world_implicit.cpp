@@ -165,30 +165,70 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
     const T h = sys.h, hh = h * h;
     const SpringSet<T>& sp = *sys.springs;
 
-    // The springs' blocks at x.
-    parallel_ranges(pool_of(sys), sp.size(), kChunk, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t s = begin; s < end; ++s) {
-            const Vec3<T> dx = get(x, sp.a[s]) - get(x, sp.b[s]);
-            const T len = length(dx);
-            if (len == T(0)) {
-                sc.blocks[s] = {};
-                continue;
-            }
-            const T inv_len = T(1) / len;
-            const T alpha = sp.stiffness[s] * std::max(T(0), T(1) - sp.rest[s] * inv_len);
-            sc.blocks[s] = {dx * inv_len, hh * alpha,
-                            hh * (sp.stiffness[s] - alpha) + h * sp.damping[s]};
-        }
-    });
-
-    // b = h f0 + h^2 K v0, where h^2 K_s = -(iso I + (h^2 k_s - iso) d d^T).
-    spring_sum(sys, sc, [&](std::size_t s, Vec3<T>& f) {
+    // Per spring: its block at x; its term of b = h f0 + h^2 K v0, where
+    // h^2 K_s = -(iso I + (h^2 k_s - iso) d d^T); and its entries of the diagonal blocks.
+    const auto block_of = [&](std::size_t s) {
+        const Vec3<T> dx = get(x, sp.a[s]) - get(x, sp.b[s]);
+        const T len = length(dx);
+        if (len == T(0))
+            return SpringBlock<T>{};
+        const T inv_len = T(1) / len;
+        const T alpha = sp.stiffness[s] * std::max(T(0), T(1) - sp.rest[s] * inv_len);
+        return SpringBlock<T>{dx * inv_len, hh * alpha,
+                              hh * (sp.stiffness[s] - alpha) + h * sp.damping[s]};
+    };
+    const auto rhs_of = [&](std::size_t s, Vec3<T>& f) {
         const SpringBlock<T>& k = sc.blocks[s];
         const Vec3<T> dv = get(v0, sp.a[s]) - get(v0, sp.b[s]);
         f = -(k.iso * dv + ((hh * sp.stiffness[s] - k.iso) * dot(k.d, dv)) * k.d);
         return true;
-    });
-    const Vec3Array<T> b = view(sc.b, n), sum = view(sc.sum, n);
+    };
+    const auto diagonal_of = [&](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = sc.blocks[s];
+        f = {k.entry(0, 0), k.entry(1, 1), k.entry(2, 2)};
+        return true;
+    };
+    const auto off_diagonal_of = [&](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = sc.blocks[s];
+        f = {k.entry(0, 1), k.entry(0, 2), k.entry(1, 2)};
+        return true;
+    };
+    // The spring sums of the three terms into sc.sum (b's) and the preconditioner's arrays
+    // (its diagonal entries, then the others): on threads, sum by sum; on one, in one pass
+    // over the springs, which adds the same terms in the same order into each sum.
+    T* m = sc.inverse.data();
+    const Vec3Array<T> sum = view(sc.sum, n), diag = view(m, n), off = view(m + 3 * n, n);
+    if (pool_of(sys) != nullptr) {
+        parallel_ranges(pool_of(sys), sp.size(), kChunk, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t s = begin; s < end; ++s)
+                sc.blocks[s] = block_of(s);
+        });
+        spring_sum(sys, sc, rhs_of);
+        std::copy_n(sc.sum.data(), 3 * n, sc.q.data());  // (q is free until the solve)
+        spring_sum<true>(sys, sc, diagonal_of);
+        std::copy_n(sc.sum.data(), 3 * n, m);
+        spring_sum<true>(sys, sc, off_diagonal_of);
+        std::copy_n(sc.sum.data(), 3 * n, m + 3 * n);
+        std::copy_n(sc.q.data(), 3 * n, sc.sum.data());
+    } else {
+        std::fill_n(sc.sum.data(), 3 * n, T(0));
+        std::fill_n(m, 6 * n, T(0));
+        for (std::size_t s = 0; s < sp.size(); ++s) {
+            sc.blocks[s] = block_of(s);
+            const std::size_t i = sp.a[s], j = sp.b[s];
+            Vec3<T> f;
+            rhs_of(s, f);
+            sum.set(i, sum.get(i) + f);
+            sum.set(j, sum.get(j) - f);
+            diagonal_of(s, f);
+            diag.set(i, diag.get(i) + f);
+            diag.set(j, diag.get(j) + f);
+            off_diagonal_of(s, f);
+            off.set(i, off.get(i) + f);
+            off.set(j, off.get(j) + f);
+        }
+    }
+    const Vec3Array<T> b = view(sc.b, n);
     parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             sc.diagonal[i] = sys.mass[i] + h * sys.damping[i];
@@ -196,21 +236,8 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
         }
     });
 
-    // The preconditioner: each particle's diagonal block of A, m + h c plus its springs'
-    // blocks (the diagonal entries, then the others), inverted.
-    T* m = sc.inverse.data();
-    spring_sum<true>(sys, sc, [&](std::size_t s, Vec3<T>& f) {
-        const SpringBlock<T>& k = sc.blocks[s];
-        f = {k.entry(0, 0), k.entry(1, 1), k.entry(2, 2)};
-        return true;
-    });
-    std::copy_n(sc.sum.data(), 3 * n, m);
-    spring_sum<true>(sys, sc, [&](std::size_t s, Vec3<T>& f) {
-        const SpringBlock<T>& k = sc.blocks[s];
-        f = {k.entry(0, 1), k.entry(0, 2), k.entry(1, 2)};
-        return true;
-    });
-    std::copy_n(sc.sum.data(), 3 * n, m + 3 * n);
+    // The preconditioner: each particle's diagonal block of A, m + h c plus its springs',
+    // inverted.
     parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const T d = sc.diagonal[i];
