@@ -358,42 +358,55 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
         dv.set(i, i < im.accel_valid ? h * Vec3<T>{s.fx[i], s.fy[i], s.fz[i]} : Vec3<T>{});
     }
 
-    // f0 = f(x0, v0), into the force accumulators.
-    std::fill_n(s.fx.data(), n, T(0));
-    std::fill_n(s.fy.data(), n, T(0));
-    std::fill_n(s.fz.data(), n, T(0));
-    im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
-                          s.vz.data(), s.fx.data(), s.fy.data(), s.fz.data());
-    dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
-        for (std::size_t i = 0; i < n; ++i) {
-            const Vec3<T> x{s.x[i], s.y[i], s.z[i]};
-            const Vec3<T> v{s.vx[i], s.vy[i], s.vz[i]};
-            const T q = M ? s.charge[i] : T(0);
-            const Vec3<T> f =
-                total_force<G, D, M, F>(fs, x, v, s.mass[i], q, Vec3<T>{s.fx[i], s.fy[i], s.fz[i]});
-            s.fx[i] = f.x, s.fy[i] = f.y, s.fz[i] = f.z;
-            sc.damping[i] = linear_damping<D, F>(fs, s.mass[i]);
-        }
-    });
-
     const ImplicitSystem<T> sys{n,           h,           s.mass.data(), s.inv_mass.data(),
                                 sc.damping.data(), &im.springs, im.pool.get()};
+    ThreadPool* pool = pool_of(sys);
+
+    // f0 = f(x0, v0), into the force accumulators: the spring sum (split between the threads
+    // with the same bits, SpringSet::sum_split), then each particle's forces.
+    if (pool != nullptr && im.springs.split.parts == pool->size()) {
+        im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
+                             s.vz.data(), s.fx.data(), s.fy.data(), s.fz.data(), n,
+                             [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });
+    } else {
+        std::fill_n(s.fx.data(), n, T(0));
+        std::fill_n(s.fy.data(), n, T(0));
+        std::fill_n(s.fz.data(), n, T(0));
+        im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
+                              s.vz.data(), s.fx.data(), s.fy.data(), s.fz.data());
+    }
+    dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
+        parallel_ranges(pool, n, kChunk, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                const Vec3<T> x{s.x[i], s.y[i], s.z[i]};
+                const Vec3<T> v{s.vx[i], s.vy[i], s.vz[i]};
+                const T q = M ? s.charge[i] : T(0);
+                const Vec3<T> f = total_force<G, D, M, F>(fs, x, v, s.mass[i], q,
+                                                          Vec3<T>{s.fx[i], s.fy[i], s.fz[i]});
+                s.fx[i] = f.x, s.fy[i] = f.y, s.fz[i] = f.z;
+                sc.damping[i] = linear_damping<D, F>(fs, s.mass[i]);
+            }
+        });
+    });
+
     build_implicit(sys, Components<T>{s.x.data(), s.y.data(), s.z.data()},
                    Components<T>{s.vx.data(), s.vy.data(), s.vz.data()},
                    Components<T>{s.fx.data(), s.fy.data(), s.fz.data()}, sc);
     solve_implicit(sys, sc, settings.cg_tolerance, settings.cg_max_iterations);
 
     const T inv_h = T(1) / h;
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3<T> d = dv.get(i);
-        const Vec3<T> v1 = Vec3<T>{s.vx[i], s.vy[i], s.vz[i]} + d;
-        s.vx[i] = v1.x, s.vy[i] = v1.y, s.vz[i] = v1.z;
-        s.x[i] += h * v1.x;
-        s.y[i] += h * v1.y;
-        s.z[i] += h * v1.z;
-        const Vec3<T> a = inv_h * d;
-        s.fx[i] = a.x, s.fy[i] = a.y, s.fz[i] = a.z;
-    }
+    parallel_ranges(pool, n, kChunk, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const Vec3<T> d = dv.get(i);
+            const Vec3<T> v1 = Vec3<T>{s.vx[i], s.vy[i], s.vz[i]} + d;
+            s.vx[i] = v1.x, s.vy[i] = v1.y, s.vz[i] = v1.z;
+            s.x[i] += h * v1.x;
+            s.y[i] += h * v1.y;
+            s.z[i] += h * v1.z;
+            const Vec3<T> a = inv_h * d;
+            s.fx[i] = a.x, s.fy[i] = a.y, s.fz[i] = a.z;
+        }
+    });
     im.accel_valid = n;
 
     if (im.walls.any()) {
