@@ -46,17 +46,17 @@ target_include_directories(gust_bench PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
 target_link_libraries(gust_bench
   PUBLIC gust::physics
   PRIVATE gust::scene $<BUILD_INTERFACE:gust_flags>)
-if(Boost_FOUND)
-  target_link_libraries(gust_bench PRIVATE Boost::headers)
-  target_compile_definitions(gust_bench PRIVATE GUST_BENCH_ODEINT=1)
-  message(STATUS "gust bench: Boost.Odeint ${Boost_VERSION} found: odeint:* methods included")
-else()
-  message(STATUS "gust bench: Boost.Odeint not found: the odeint:* comparison is left out")
-endif()
-if(Eigen3_FOUND)
-  target_link_libraries(gust_bench PRIVATE Eigen3::Eigen)
-  target_compile_definitions(gust_bench PRIVATE GUST_BENCH_EIGEN=1)
-  message(STATUS "gust bench: Eigen ${Eigen3_VERSION} found: the eigen_* rows of bench implicit included")
-else()
-  message(STATUS "gust bench: Eigen not found: the eigen_* rows of bench implicit are left out")
-endif()
+# A peer library the benchmarks compare with: linked, and its define set to 1, when found.
+function(gust_bench_peer found target define name version rows)
+  if(found)
+    target_link_libraries(gust_bench PRIVATE ${target})
+    target_compile_definitions(gust_bench PRIVATE ${define}=1)
+    message(STATUS "gust bench: ${name} ${version} found: ${rows} included")
+  else()
+    message(STATUS "gust bench: ${name} not found: ${rows} left out")
+  endif()
+endfunction()
+gust_bench_peer("${Boost_FOUND}" Boost::headers GUST_BENCH_ODEINT Boost.Odeint "${Boost_VERSION}"
+  "the odeint:* methods of bench accuracy")
+gust_bench_peer("${Eigen3_FOUND}" Eigen3::Eigen GUST_BENCH_EIGEN Eigen "${Eigen3_VERSION}"
+  "the eigen_* rows of bench implicit")
