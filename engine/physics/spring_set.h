@@ -124,8 +124,10 @@ struct SpringSet {
                     const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                     T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
         scatter(
-            [&](std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); }, fx,
-            fy, fz);
+            [this, px, py, pz, vx, vy, vz](std::size_t s, Vec3<T>& f) {
+                return force(s, px, py, pz, vx, vy, vz, f);
+            },
+            fx, fy, fz);
     }
 
     /// The sums accumulate() adds into zeroed f, bit for bit, split between threads
@@ -136,18 +138,23 @@ struct SpringSet {
                    T* __restrict fx, T* __restrict fy, T* __restrict fz, std::size_t n,
                    RunParts&& run_parts) const {
         sum_split_of(
-            [&](std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); }, fx,
-            fy, fz, n, run_parts);
+            [this, px, py, pz, vx, vy, vz](std::size_t s, Vec3<T>& f) {
+                return force(s, px, py, pz, vx, vy, vz, f);
+            },
+            fx, fy, fz, n, run_parts);
     }
 
     /// Adds each spring's term on its a end, of(s, f) (false: none), into f[a], and its
     /// negation into f[b] (kSameSign: f itself), spring by spring. The one order that
-    /// sum_split_of reproduces.
+    /// sum_split_of reproduces. `of` should capture by value: it is copied into a local, so
+    /// that what it reads stays in registers across the stores to f (as in for_each_block,
+    /// world_fused.h); a capture by reference is reloaded after every store.
     template <bool kSameSign = false, typename Of>
-    void scatter(Of&& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
+    void scatter(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
+        const Of term = of;
         for (std::size_t s = 0; s < a.size(); ++s) {
             Vec3<T> f;
-            if (!of(s, f))
+            if (!term(s, f))
                 continue;
             const std::uint32_t i = a[s];
             const std::uint32_t j = b[s];
@@ -167,16 +174,17 @@ struct SpringSet {
     }
 
     /// The sums scatter<kSameSign>(of) adds into zeroed f, bit for bit, for the n slots of the
-    /// store, split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for between
-    /// threads: a part scatters its inner springs, in spring order, into the slots of its run
-    /// that are not on the border (whose springs are all inner ones: the scatter's additions
-    /// in the scatter's order), then sums each border slot's springs, in spring order (the
-    /// same additions again); the slots past every spring's get 0.
+    /// store, split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for
+    /// between threads: a part scatters its inner springs, in spring order, into the slots of
+    /// its run that are not on the border (whose springs are all inner ones: the scatter's
+    /// additions in the scatter's order), then sums each border slot's springs, in spring
+    /// order (the same additions again); the slots past every spring's get 0.
     template <bool kSameSign = false, typename Of, typename RunParts>
-    void sum_split_of(Of&& of, T* __restrict fx, T* __restrict fy, T* __restrict fz,
+    void sum_split_of(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz,
                       std::size_t n, RunParts&& run_parts) const {
         const Split& sp = split;
         run_parts(sp.parts, [&](unsigned p) {
+            const Of term = of;  // (scatter: in registers across the stores)
             const std::size_t first = std::min<std::size_t>(sp.slot_begin[p], n);
             const std::size_t last =
                 p + 1 == sp.parts ? n : std::min<std::size_t>(sp.slot_begin[p + 1], n);
@@ -187,7 +195,7 @@ struct SpringSet {
             for (std::uint32_t k = sp.inner_begin[p]; k < sp.inner_begin[p + 1]; ++k) {
                 const std::uint32_t s = sp.inner[k];
                 Vec3<T> f;
-                if (!of(s, f))
+                if (!term(s, f))
                     continue;
                 const std::uint32_t i = a[s];
                 const std::uint32_t j = b[s];
@@ -205,7 +213,7 @@ struct SpringSet {
                 for (std::uint32_t e = sp.ends_begin[k]; e < sp.ends_begin[k + 1]; ++e) {
                     const std::uint32_t s = sp.ends[e] & ~Split::kEndB;
                     Vec3<T> f;
-                    if (!of(s, f))
+                    if (!term(s, f))
                         continue;
                     if ((sp.ends[e] & Split::kEndB) && !kSameSign)
                         fx[i] -= f.x, fy[i] -= f.y, fz[i] -= f.z;

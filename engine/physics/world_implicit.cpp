@@ -115,8 +115,11 @@ double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u
     const Components<T> u{u_data, u_data + n, u_data + 2 * n};
     const Vec3Array<T> y = view(y_data, n);
     const SpringSet<T>& sp = *sys.springs;
-    spring_sum(sys, sc, [&](std::size_t s, Vec3<T>& f) {
-        f = sc.blocks[s].times(get(u, sp.a[s]) - get(u, sp.b[s]));
+    // (the terms capture by value: SpringSet::scatter)
+    const SpringBlock<T>* blocks = sc.blocks.data();
+    const std::uint32_t *a = sp.a.data(), *b = sp.b.data();
+    spring_sum(sys, sc, [blocks, a, b, u](std::size_t s, Vec3<T>& f) {
+        f = blocks[s].times(get(u, a[s]) - get(u, b[s]));
         return true;
     });
     const Vec3Array<T> sum = view(sc.sum, n);
@@ -177,19 +180,23 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
         return SpringBlock<T>{dx * inv_len, hh * alpha,
                               hh * (sp.stiffness[s] - alpha) + h * sp.damping[s]};
     };
-    const auto rhs_of = [&](std::size_t s, Vec3<T>& f) {
-        const SpringBlock<T>& k = sc.blocks[s];
-        const Vec3<T> dv = get(v0, sp.a[s]) - get(v0, sp.b[s]);
-        f = -(k.iso * dv + ((hh * sp.stiffness[s] - k.iso) * dot(k.d, dv)) * k.d);
+    // (the terms capture by value: SpringSet::scatter)
+    const SpringBlock<T>* blocks = sc.blocks.data();
+    const std::uint32_t *end_a = sp.a.data(), *end_b = sp.b.data();
+    const T* stiffness = sp.stiffness.data();
+    const auto rhs_of = [blocks, end_a, end_b, v0, hh, stiffness](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = blocks[s];
+        const Vec3<T> dv = get(v0, end_a[s]) - get(v0, end_b[s]);
+        f = -(k.iso * dv + ((hh * stiffness[s] - k.iso) * dot(k.d, dv)) * k.d);
         return true;
     };
-    const auto diagonal_of = [&](std::size_t s, Vec3<T>& f) {
-        const SpringBlock<T>& k = sc.blocks[s];
+    const auto diagonal_of = [blocks](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = blocks[s];
         f = {k.entry(0, 0), k.entry(1, 1), k.entry(2, 2)};
         return true;
     };
-    const auto off_diagonal_of = [&](std::size_t s, Vec3<T>& f) {
-        const SpringBlock<T>& k = sc.blocks[s];
+    const auto off_diagonal_of = [blocks](std::size_t s, Vec3<T>& f) {
+        const SpringBlock<T>& k = blocks[s];
         f = {k.entry(0, 1), k.entry(0, 2), k.entry(1, 2)};
         return true;
     };
