@@ -31,11 +31,11 @@ using detail::ImplicitScratch;
 using detail::ImplicitSystem;
 
 // The cloth demo's numbers (scripts/make_cloth_scene.py), on a grid of any side.
-constexpr double kSpacing = 2.4 / 19.0;  // m
-constexpr double kMass = 0.01;           // kg
+constexpr double kSpacing = 2.4 / 19.0;                              // m
+constexpr double kMass = 0.01;                                       // kg
 constexpr double kStructural = 800.0, kShear = 400.0, kBend = 80.0;  // N/m
-constexpr double kSpringDamping = 0.05;                             // N s/m
-constexpr double kDrag = 0.002;                                     // kg/s
+constexpr double kSpringDamping = 0.05;                              // N s/m
+constexpr double kDrag = 0.002;                                      // kg/s
 constexpr double kDt = 1.0 / 240.0;
 constexpr int kWarmUpSteps = 60;
 constexpr int kMaxIterations = 500;  // WorldSettings' default cap
@@ -137,8 +137,7 @@ void build(const World<double>& w, Subject& s, const ImplicitSystem<double>& sys
     const ParticleStore<double>& p = w.particles();
     detail::build_implicit(sys, Components<double>{p.x.data(), p.y.data(), p.z.data()},
                            Components<double>{p.vx.data(), p.vy.data(), p.vz.data()},
-                           Components<double>{s.f0x.data(), s.f0y.data(), s.f0z.data()},
-                           s.scratch);
+                           Components<double>{s.f0x.data(), s.f0y.data(), s.f0z.data()}, s.scratch);
 }
 
 /// ||b - A dv|| / ||b|| of a solution, with the system's own product.
@@ -223,10 +222,10 @@ SizeResult measure_size(std::size_t side, int repeats, double tolerance) {
             Stopwatch watch;
             std::vector<Eigen::Triplet<double>> triplets;
             triplets.reserve(3 * one.n + 36 * one.springs.size());
-            detail::for_each_entry(sys, one.scratch, [&](std::size_t row, std::size_t col,
-                                                         double v) {
-                triplets.emplace_back(Eigen::Index(row), Eigen::Index(col), v);
-            });
+            detail::for_each_entry(
+                sys, one.scratch, [&](std::size_t row, std::size_t col, double v) {
+                    triplets.emplace_back(Eigen::Index(row), Eigen::Index(col), v);
+                });
             Matrix a{Eigen::Index(dim), Eigen::Index(dim)};
             a.setFromTriplets(triplets.begin(), triplets.end());
             const double assembly = watch.seconds();
@@ -276,17 +275,19 @@ void measure(const BenchOptions& o, CsvWriter& solves, CsvWriter& tolerances) {
     const double tolerance = WorldSettings{}.cg_tolerance;
     const int repeats = o.repeats > 0 ? o.repeats : (o.quick ? 1 : 7);
     // Cloths of side x side: about 400, 10 000 and 100 000 particles (400 and 2 500 quick).
-    std::vector<std::size_t> sides = o.quick ? std::vector<std::size_t>{20, 50}
-                                             : std::vector<std::size_t>{20, 100, 316};
+    std::vector<std::size_t> sides =
+        o.quick ? std::vector<std::size_t>{20, 50} : std::vector<std::size_t>{20, 100, 316};
     if (!o.sizes.empty()) {
         sides.clear();
         for (std::size_t n : o.sizes)
-            sides.push_back(std::max<std::size_t>(3, std::size_t(std::llround(std::sqrt(double(n))))));
+            sides.push_back(
+                std::max<std::size_t>(3, std::size_t(std::llround(std::sqrt(double(n))))));
     }
     if (o.verbose)
-        std::printf("gust bench implicit: tolerance %g\n\n| n | solver | iterations | residual | "
-                    "ms/step |\n|---|---|---|---|---|\n",
-                    tolerance);
+        std::printf(
+            "gust bench implicit: tolerance %g\n\n| n | solver | iterations | residual | "
+            "ms/step |\n|---|---|---|---|---|\n",
+            tolerance);
     for (std::size_t side : sides) {
         // Fewer repeats for the large cloth: a repeat costs about a second there.
         const int r = side * side > 50000 ? std::min(repeats, 3) : repeats;
@@ -318,8 +319,9 @@ void measure(const BenchOptions& o, CsvWriter& solves, CsvWriter& tolerances) {
     const World<double> reference = run(kDt / fine, fine * steps, 1e-12, nullptr);
     const World<double> exact_solve = run(kDt, steps, 1e-12, nullptr);
     if (o.verbose)
-        std::printf("\n| tolerance | ms/step | position error (m) | error from the solve (m) |\n"
-                    "|---|---|---|---|\n");
+        std::printf(
+            "\n| tolerance | ms/step | position error (m) | error from the solve (m) |\n"
+            "|---|---|---|---|\n");
     for (double tol : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 1e-10, 1e-12}) {
         double ms = 0.0;
         const World<double> w = run(kDt, steps, tol, &ms);
@@ -364,7 +366,8 @@ int run_implicit(const BenchOptions& o) {
     }
 #if !GUST_BENCH_EIGEN
     if (o.verbose)
-        std::printf("gust bench implicit: Eigen not found at configure time: eigen_* rows left out\n");
+        std::printf(
+            "gust bench implicit: Eigen not found at configure time: eigen_* rows left out\n");
 #endif
     Stopwatch total;
     try {

@@ -35,13 +35,13 @@ struct Components {
 /// 3 n hold the x components of the n particles, then the y, then the z.
 template <typename T>
 struct ImplicitScratch {
-    AlignedVector<T> dv;           // 3 n: the solution; on entry to solve, the first guess
-    AlignedVector<T> b;            // 3 n: the right-hand side, 0 at pinned particles
-    AlignedVector<T> r, z, p, q;   // 3 n: residual, preconditioned residual, direction, A p
-    AlignedVector<T> sum;          // 3 n: a product's spring sum
-    AlignedVector<T> inverse;      // 6 n: the inverse diagonal blocks (xx yy zz xy xz yz)
-    AlignedVector<T> diagonal;     // n: m + h c
-    AlignedVector<T> damping;      // n: c, where World keeps it for ImplicitSystem::damping
+    AlignedVector<T> dv;                 // 3 n: the solution; on entry to solve, the first guess
+    AlignedVector<T> b;                  // 3 n: the right-hand side, 0 at pinned particles
+    AlignedVector<T> r, z, p, q;         // 3 n: residual, preconditioned residual, direction, A p
+    AlignedVector<T> sum;                // 3 n: a product's spring sum
+    AlignedVector<T> inverse;            // 6 n: the inverse diagonal blocks (xx yy zz xy xz yz)
+    AlignedVector<T> diagonal;           // n: m + h c
+    AlignedVector<T> damping;            // n: c, where World keeps it for ImplicitSystem::damping
     std::vector<SpringBlock<T>> blocks;  // per spring
     std::vector<double> partial;         // an inner product's per-chunk sums
 
@@ -52,11 +52,11 @@ struct ImplicitScratch {
 /// What a solve reads besides the scratch. No pointer is owned.
 template <typename T>
 struct ImplicitSystem {
-    std::size_t n = 0;            // particles
-    T h = 0;                      // the step, s
-    const T* mass = nullptr;      // kg, per particle
-    const T* inv_mass = nullptr;  // 1/kg, per particle; 0 marks a pinned particle
-    const T* damping = nullptr;   // kg/s, per particle: the linear damping c of D = -c I
+    std::size_t n = 0;                      // particles
+    T h = 0;                                // the step, s
+    const T* mass = nullptr;                // kg, per particle
+    const T* inv_mass = nullptr;            // 1/kg, per particle; 0 marks a pinned particle
+    const T* damping = nullptr;             // kg/s, per particle: the linear damping c of D = -c I
     const SpringSet<T>* springs = nullptr;  // its split must have the pool's size, or none
     ThreadPool* pool = nullptr;             // null: the calling thread alone
 };

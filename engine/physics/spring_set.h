@@ -123,11 +123,9 @@ struct SpringSet {
     void accumulate(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
                     const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                     T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
-        scatter(
-            [this, px, py, pz, vx, vy, vz](std::size_t s, Vec3<T>& f) {
-                return force(s, px, py, pz, vx, vy, vz, f);
-            },
-            fx, fy, fz);
+        scatter([this, px, py, pz, vx, vy, vz](
+                    std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); },
+                fx, fy, fz);
     }
 
     /// The sums accumulate() adds into zeroed f, bit for bit, split between threads
@@ -137,11 +135,9 @@ struct SpringSet {
                    const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                    T* __restrict fx, T* __restrict fy, T* __restrict fz, std::size_t n,
                    RunParts&& run_parts) const {
-        sum_split_of(
-            [this, px, py, pz, vx, vy, vz](std::size_t s, Vec3<T>& f) {
-                return force(s, px, py, pz, vx, vy, vz, f);
-            },
-            fx, fy, fz, n, run_parts);
+        sum_split_of([this, px, py, pz, vx, vy, vz](
+                         std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); },
+                     fx, fy, fz, n, run_parts);
     }
 
     /// Adds each spring's term on its a end, of(s, f) (false: none), into f[a], and its

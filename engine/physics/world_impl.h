@@ -159,9 +159,9 @@ struct World<T>::Impl {
 
     // Scratch, sized to capacity when built, only for the plans that use it.
     AlignedVector<T> k1, yt;  // generic integrators: 6 * capacity each (RK4's k sum, stage state)
-    AlignedVector<T> sx, sy, sz;  // spring force of the fused kernels
-    AlignedVector<T> hx, hy, hz;  // half-step velocities (Verlet with damped springs)
-    AlignedVector<T> start;       // 6 * capacity: the step-start state (multi-pass + walls)
+    AlignedVector<T> sx, sy, sz;          // spring force of the fused kernels
+    AlignedVector<T> hx, hy, hz;          // half-step velocities (Verlet with damped springs)
+    AlignedVector<T> start;               // 6 * capacity: the step-start state (multi-pass + walls)
     detail::ImplicitScratch<T> implicit;  // implicit Euler (implicit_solver.h)
 };
 

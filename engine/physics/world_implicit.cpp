@@ -109,8 +109,7 @@ void spring_sum(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, Of&& of) {
 
 /// y = A u; returns u . y.
 template <typename T>
-double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u_data,
-                T* y_data) {
+double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u_data, T* y_data) {
     const std::size_t n = sys.n;
     const Components<T> u{u_data, u_data + n, u_data + 2 * n};
     const Vec3Array<T> y = view(y_data, n);
@@ -125,8 +124,7 @@ double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u
     const Vec3Array<T> sum = view(sc.sum, n);
     return chunked_sums<1>(sys, sc, [&](std::size_t i) {
         const Vec3<T> ui = get(u, i);
-        const Vec3<T> yi =
-            sys.inv_mass[i] != T(0) ? sc.diagonal[i] * ui + sum.get(i) : Vec3<T>{};
+        const Vec3<T> yi = sys.inv_mass[i] != T(0) ? sc.diagonal[i] * ui + sum.get(i) : Vec3<T>{};
         y.set(i, yi);
         return std::array<double, 1>{wide_dot(ui, yi)};
     })[0];
@@ -134,8 +132,7 @@ double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u
 
 /// z = P r, P the inverse diagonal blocks.
 template <typename T>
-Vec3<T> precondition(const ImplicitScratch<T>& sc, std::size_t n, std::size_t i,
-                     const Vec3<T>& r) {
+Vec3<T> precondition(const ImplicitScratch<T>& sc, std::size_t n, std::size_t i, const Vec3<T>& r) {
     const T* m = sc.inverse.data();
     const T xx = m[i], yy = m[n + i], zz = m[2 * n + i];
     const T xy = m[3 * n + i], xz = m[4 * n + i], yz = m[5 * n + i];
@@ -280,8 +277,8 @@ template <typename T>
 CgResult solve_implicit(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, double tolerance,
                         int max_iterations) {
     const std::size_t n = sys.n;
-    const Vec3Array<T> dv = view(sc.dv, n), b = view(sc.b, n), r = view(sc.r, n),
-                       z = view(sc.z, n), p = view(sc.p, n), q = view(sc.q, n);
+    const Vec3Array<T> dv = view(sc.dv, n), b = view(sc.b, n), r = view(sc.r, n), z = view(sc.z, n),
+                       p = view(sc.p, n), q = view(sc.q, n);
     ThreadPool* pool = pool_of(sys);
     auto for_each = [&](auto&& fn) {
         parallel_ranges(pool, n, kChunk, [&](std::size_t begin, std::size_t end) {
@@ -365,8 +362,8 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
         dv.set(i, i < im.accel_valid ? h * Vec3<T>{s.fx[i], s.fy[i], s.fz[i]} : Vec3<T>{});
     }
 
-    const ImplicitSystem<T> sys{n,           h,           s.mass.data(), s.inv_mass.data(),
-                                sc.damping.data(), &im.springs, im.pool.get()};
+    const ImplicitSystem<T> sys{
+        n, h, s.mass.data(), s.inv_mass.data(), sc.damping.data(), &im.springs, im.pool.get()};
     ThreadPool* pool = pool_of(sys);
 
     // f0 = f(x0, v0), into the force accumulators: the spring sum (split between the threads
@@ -418,21 +415,21 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
 
     if (im.walls.any()) {
         auto pinned = [&](std::size_t i) { return s.inv_mass[i] == T(0); };
-        collide_range<T>(im.walls, h, state_of(s), 0, n, start_view<T>(im), pinned,
-                         [](std::size_t) {}, im.impact_logs);
+        collide_range<T>(
+            im.walls, h, state_of(s), 0, n, start_view<T>(im), pinned, [](std::size_t) {},
+            im.impact_logs);
     }
 }
 
-#define GUST_IMPLICIT_INSTANTIATE(T)                                                           \
-    template struct ImplicitScratch<T>;                                                        \
-    template void build_implicit<T>(const ImplicitSystem<T>&, Components<T>, Components<T>,   \
-                                    Components<T>, ImplicitScratch<T>&);                       \
-    template void apply_implicit<T>(const ImplicitSystem<T>&, ImplicitScratch<T>&, const T*,  \
-                                    T*);                                                       \
-    template CgResult solve_implicit<T>(const ImplicitSystem<T>&, ImplicitScratch<T>&, double, \
-                                        int);                                                  \
-    template void integrate_implicit<T>(World<T>::Impl&, ParticleStore<T>&,                    \
-                                        const WorldSettings&, double);
+#define GUST_IMPLICIT_INSTANTIATE(T)                                                              \
+    template struct ImplicitScratch<T>;                                                           \
+    template void build_implicit<T>(const ImplicitSystem<T>&, Components<T>, Components<T>,       \
+                                    Components<T>, ImplicitScratch<T>&);                          \
+    template void apply_implicit<T>(const ImplicitSystem<T>&, ImplicitScratch<T>&, const T*, T*); \
+    template CgResult solve_implicit<T>(const ImplicitSystem<T>&, ImplicitScratch<T>&, double,    \
+                                        int);                                                     \
+    template void integrate_implicit<T>(World<T>::Impl&, ParticleStore<T>&, const WorldSettings&, \
+                                        double);
 GUST_IMPLICIT_INSTANTIATE(float)
 GUST_IMPLICIT_INSTANTIATE(double)
 #undef GUST_IMPLICIT_INSTANTIATE

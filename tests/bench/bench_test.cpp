@@ -341,9 +341,9 @@ TEST_CASE("the implicit smoke run solves each cloth to the tolerance with every 
               number(at[{n, "gust_cold"}].at("iterations")));
     }
 
-    const auto tolerances = load(dir + "/implicit_tolerance.csv",
-                                 {"tolerance", "ms_per_step", "position_error_m",
-                                  "error_from_solve_m"});
+    const auto tolerances =
+        load(dir + "/implicit_tolerance.csv",
+             {"tolerance", "ms_per_step", "position_error_m", "error_from_solve_m"});
     REQUIRE(tolerances.size() == 8);
     for (const auto& r : tolerances) {
         INFO("tolerance " << r.at("tolerance"));
