@@ -61,7 +61,8 @@ WorldDesc cloth(std::size_t side, double dt, double tolerance) {
         }
     }
     const auto spring = [&](std::uint32_t a, std::uint32_t b, double k) {
-        d.springs.push_back({a, b, k, kSpringDamping, -1.0});
+        const double rest = length(d.particles[a].position - d.particles[b].position);
+        d.springs.push_back({a, b, k, kSpringDamping, rest});
     };
     for (std::size_t j = 0; j < side; ++j) {
         for (std::size_t i = 0; i < side; ++i) {
@@ -105,7 +106,7 @@ void compile(const WorldDesc& d, Subject& s, unsigned threads) {
         s.springs.b.push_back(sp.b);
         s.springs.stiffness.push_back(sp.stiffness);
         s.springs.damping.push_back(sp.damping);
-        s.springs.rest.push_back(length(d.particles[sp.a].position - d.particles[sp.b].position));
+        s.springs.rest.push_back(sp.rest_length);  // (given: cloth() sets every one)
     }
     s.springs.index_split(threads);
     s.damping.assign(s.n, kDrag);

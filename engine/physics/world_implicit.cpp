@@ -24,8 +24,10 @@ namespace {
 /// Particles an inner product's partial sum covers; the ranges of the threads are whole
 /// chunks, so the sums are the same on any number of threads.
 constexpr std::size_t kChunk = 1024;
-/// Below this many particles a solve runs on the calling thread: a CG iteration costs a few
-/// microseconds a thousand particles, about what a job on the pool costs (thread_pool.h).
+/// Below this many particles a step runs on the calling thread. A CG iteration costs about
+/// 33 us a thousand particles (docs/benchmarks.md, "The implicit solver") in four jobs on the
+/// pool, of 2 to 14 us each (thread_pool.h): from here the jobs cost at most a fifth of an
+/// iteration. Chosen so, not tuned.
 constexpr std::size_t kThreadsFrom = 8192;
 
 template <typename T>
