@@ -87,6 +87,12 @@ add_library(gust::physics ALIAS gust_physics)
 # such parameters at every definition (-Wpsabi) and a #pragma does not silence it.
 set_source_files_properties(curl_noise.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wno-psabi>")
+# The implicit solver's passes over the particles select by particle (a pinned particle's row
+# is 0): under GCC's default -ftrapping-math it will not compute both arms of such a select, and
+# keeps the loop scalar. -fno-trapping-math (Clang's default) gives up floating-point traps,
+# which gust never enables; the values of every operation are the same.
+set_source_files_properties(world_implicit.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-trapping-math>")
 set_target_properties(gust_physics PROPERTIES EXPORT_NAME physics)
 target_include_directories(gust_physics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gust_physics PUBLIC gust::core PRIVATE $<BUILD_INTERFACE:gust_flags>)

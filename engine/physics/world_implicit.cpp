@@ -60,21 +60,49 @@ Vec3<T> get(const Components<T>& c, std::size_t i) {
     return {c.x[i], c.y[i], c.z[i]};
 }
 
+/// The lanes of a chunk's inner product: its k-th particle's term adds into lane k % kLanes,
+/// and the lanes are added in one fixed order at the end (lane_sum). Eight doubles are one
+/// AVX-512 vector, two AVX2 or four SSE2 vectors: the loops vectorise with the same bits on
+/// every instruction set, where one running sum would keep them scalar.
+constexpr std::size_t kLanes = 8;
+static_assert(kChunk % kLanes == 0);
+
+/// The sum of t[0, count), lane by lane, then the lanes pairwise.
+double lane_sum(const double* t, std::size_t count) {
+    double lane[kLanes] = {};
+    std::size_t k = 0;
+    for (; k + kLanes <= count; k += kLanes) {
+        for (std::size_t l = 0; l < kLanes; ++l)
+            lane[l] += t[k + l];
+    }
+    for (std::size_t l = 0; k + l < count; ++l)
+        lane[l] += t[k + l];
+    return ((lane[0] + lane[1]) + (lane[2] + lane[3])) +
+           ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+}
+
 /// Calls body(i) for every particle, in ranges of whole chunks on the pool, and returns the K
-/// sums of what it returns: each chunk's in particle order, then the chunks' in chunk order.
+/// sums of what it returns: each chunk's by lane_sum, then the chunks' in chunk order. body
+/// reads and writes particle i's elements alone (the loop is vectorised on that promise), and
+/// should capture by value, so that its pointers stay in registers across its stores.
 template <std::size_t K, typename T, typename Body>
 std::array<double, K> chunked_sums(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc,
-                                   Body&& body) {
+                                   const Body& body) {
     const std::size_t n = sys.n;
     parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
+        const Body term = body;
+        alignas(64) double terms[K][kChunk];
         for (std::size_t c = begin / kChunk; c * kChunk < end; ++c) {
-            std::array<double, K> s{};
-            for (std::size_t i = c * kChunk; i < std::min(end, (c + 1) * kChunk); ++i) {
-                const std::array<double, K> t = body(i);
-                for (std::size_t k = 0; k < K; ++k)
-                    s[k] += t[k];
+            const std::size_t first = c * kChunk;
+            const std::size_t count = std::min(end, first + kChunk) - first;
+            GUST_IVDEP
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::array<double, K> t = term(first + k);
+                for (std::size_t j = 0; j < K; ++j)
+                    terms[j][k] = t[j];
             }
-            std::copy_n(s.begin(), K, sc.partial.begin() + K * c);
+            for (std::size_t j = 0; j < K; ++j)
+                sc.partial[K * c + j] = lane_sum(terms[j], count);
         }
     });
     std::array<double, K> total{};
@@ -85,10 +113,62 @@ std::array<double, K> chunked_sums(const ImplicitSystem<T>& sys, ImplicitScratch
     return total;
 }
 
+/// Calls body(i) for every particle, in ranges of whole chunks on the pool; body as for
+/// chunked_sums.
+template <typename T, typename Body>
+void for_each_particle(const ImplicitSystem<T>& sys, const Body& body) {
+    parallel_ranges(pool_of(sys), sys.n, kChunk, [&](std::size_t begin, std::size_t end) {
+        const Body term = body;
+        GUST_IVDEP
+        for (std::size_t i = begin; i < end; ++i)
+            term(i);
+    });
+}
+
+/// v where keep is true, else 0; by component, so that a loop of it vectorises (GCC keeps a
+/// select of whole vectors a branch).
+template <typename T>
+Vec3<T> kept(bool keep, const Vec3<T>& v) {
+    return {keep ? v.x : T(0), keep ? v.y : T(0), keep ? v.z : T(0)};
+}
+
 /// a . b in double: CG's inner products decide its convergence.
 template <typename T>
 double wide_dot(const Vec3<T>& a, const Vec3<T>& b) {
     return double(a.x) * double(b.x) + double(a.y) * double(b.y) + double(a.z) * double(b.z);
+}
+
+/// The sums SpringSet::scatter<kSameSign>(of) adds into f, bit for bit, with the sum of a
+/// spring's a end held in registers while the next springs share that end (as the cloth's
+/// springs do, five in six): the same additions in the same order, less the store and reload
+/// through memory that bound the scatter (it is 8-10% faster on the cloth). A spring's b end is
+/// never its a end (World refuses such a spring), so no b end is the one held.
+template <bool kSameSign, typename T, typename Of>
+void scatter_by_runs(const SpringSet<T>& sp, const Of& of, T* __restrict fx, T* __restrict fy,
+                     T* __restrict fz) {
+    const Of term = of;  // (in registers across the stores: SpringSet::scatter)
+    const std::uint32_t *end_a = sp.a.data(), *end_b = sp.b.data();
+    if (sp.size() == 0)
+        return;
+    std::uint32_t held = end_a[0];
+    Vec3<T> sum{fx[held], fy[held], fz[held]};
+    for (std::size_t s = 0; s < sp.size(); ++s) {
+        const std::uint32_t i = end_a[s], j = end_b[s];
+        if (i != held) {
+            fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
+            held = i;
+            sum = {fx[i], fy[i], fz[i]};
+        }
+        Vec3<T> f;
+        if (!term(s, f))
+            continue;
+        sum = sum + f;
+        if constexpr (kSameSign)
+            fx[j] += f.x, fy[j] += f.y, fz[j] += f.z;
+        else
+            fx[j] -= f.x, fy[j] -= f.y, fz[j] -= f.z;
+    }
+    fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
 }
 
 /// Each spring's term of(s, f) on its a end summed into sc.sum, its negation (kSameSign: the
@@ -106,7 +186,7 @@ void spring_sum(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, Of&& of) {
         return;
     }
     std::fill_n(sc.sum.data(), 3 * n, T(0));
-    sp.template scatter<kSameSign>(of, sum.x, sum.y, sum.z);
+    scatter_by_runs<kSameSign>(sp, of, sum.x, sum.y, sum.z);
 }
 
 /// y = A u; returns u . y.
@@ -124,18 +204,18 @@ double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u
         return true;
     });
     const Vec3Array<T> sum = view(sc.sum, n);
-    return chunked_sums<1>(sys, sc, [&](std::size_t i) {
+    const T *inv_mass = sys.inv_mass, *diagonal = sc.diagonal.data();
+    return chunked_sums<1>(sys, sc, [u, y, sum, inv_mass, diagonal](std::size_t i) {
         const Vec3<T> ui = get(u, i);
-        const Vec3<T> yi = sys.inv_mass[i] != T(0) ? sc.diagonal[i] * ui + sum.get(i) : Vec3<T>{};
+        const Vec3<T> yi = kept(inv_mass[i] != T(0), diagonal[i] * ui + sum.get(i));
         y.set(i, yi);
         return std::array<double, 1>{wide_dot(ui, yi)};
     })[0];
 }
 
-/// z = P r, P the inverse diagonal blocks.
+/// z = P r, P the inverse diagonal blocks m (sc.inverse) of n particles.
 template <typename T>
-Vec3<T> precondition(const ImplicitScratch<T>& sc, std::size_t n, std::size_t i, const Vec3<T>& r) {
-    const T* m = sc.inverse.data();
+Vec3<T> precondition(const T* m, std::size_t n, std::size_t i, const Vec3<T>& r) {
     const T xx = m[i], yy = m[n + i], zz = m[2 * n + i];
     const T xy = m[3 * n + i], xz = m[4 * n + i], yz = m[5 * n + i];
     return {xx * r.x + xy * r.y + xz * r.z, xy * r.x + yy * r.y + yz * r.z,
@@ -169,20 +249,19 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
 
     // Per spring: its block at x; its term of b = h f0 + h^2 K v0, where
     // h^2 K_s = -(iso I + (h^2 k_s - iso) d d^T); and its entries of the diagonal blocks.
-    const auto block_of = [&](std::size_t s) {
-        const Vec3<T> dx = get(x, sp.a[s]) - get(x, sp.b[s]);
-        const T len = length(dx);
-        if (len == T(0))
-            return SpringBlock<T>{};
-        const T inv_len = T(1) / len;
-        const T alpha = sp.stiffness[s] * std::max(T(0), T(1) - sp.rest[s] * inv_len);
-        return SpringBlock<T>{dx * inv_len, hh * alpha,
-                              hh * (sp.stiffness[s] - alpha) + h * sp.damping[s]};
-    };
-    // (the terms capture by value: SpringSet::scatter)
-    const SpringBlock<T>* blocks = sc.blocks.data();
+    // (every term captures by value: SpringSet::scatter, chunked_sums)
     const std::uint32_t *end_a = sp.a.data(), *end_b = sp.b.data();
-    const T* stiffness = sp.stiffness.data();
+    const T *stiffness = sp.stiffness.data(), *rest = sp.rest.data(), *damping = sp.damping.data();
+    const auto block_of = [x, end_a, end_b, stiffness, rest, damping, h, hh](std::size_t s) {
+        const Vec3<T> dx = get(x, end_a[s]) - get(x, end_b[s]);
+        const T len = length(dx);
+        const T inv_len = T(1) / (len == T(0) ? T(1) : len);  // (no division by 0 to select away)
+        const T alpha = stiffness[s] * std::max(T(0), T(1) - rest[s] * inv_len);
+        const SpringBlock<T> k{dx * inv_len, hh * alpha,
+                               hh * (stiffness[s] - alpha) + h * damping[s]};
+        return len == T(0) ? SpringBlock<T>{} : k;
+    };
+    SpringBlock<T>* blocks = sc.blocks.data();
     const auto rhs_of = [blocks, end_a, end_b, v0, hh, stiffness](std::size_t s, Vec3<T>& f) {
         const SpringBlock<T>& k = blocks[s];
         const Vec3<T> dv = get(v0, end_a[s]) - get(v0, end_b[s]);
@@ -199,16 +278,18 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
         f = {k.entry(0, 1), k.entry(0, 2), k.entry(1, 2)};
         return true;
     };
-    // The spring sums of the three terms into sc.sum (b's) and the preconditioner's arrays
-    // (its diagonal entries, then the others): on threads, sum by sum; on one, in one pass
-    // over the springs, which adds the same terms in the same order into each sum.
+    // The blocks, each from its spring alone; then the spring sums of the three terms into
+    // sc.sum (b's) and the preconditioner's arrays (its diagonal entries, then the others):
+    // on threads, sum by sum; on one, in one pass over the springs, which adds the same terms
+    // in the same order into each sum.
+    parallel_ranges(pool_of(sys), sp.size(), kChunk, [&](std::size_t begin, std::size_t end) {
+        const auto block = block_of;
+        GUST_IVDEP
+        for (std::size_t s = begin; s < end; ++s)
+            blocks[s] = block(s);
+    });
     T* m = sc.inverse.data();
-    const Vec3Array<T> sum = view(sc.sum, n), diag = view(m, n), off = view(m + 3 * n, n);
     if (pool_of(sys) != nullptr) {
-        parallel_ranges(pool_of(sys), sp.size(), kChunk, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t s = begin; s < end; ++s)
-                sc.blocks[s] = block_of(s);
-        });
         spring_sum(sys, sc, rhs_of);
         std::copy_n(sc.sum.data(), 3 * n, sc.q.data());  // (q is free until the solve)
         spring_sum<true>(sys, sc, diagonal_of);
@@ -219,9 +300,9 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
     } else {
         std::fill_n(sc.sum.data(), 3 * n, T(0));
         std::fill_n(m, 6 * n, T(0));
+        const Vec3Array<T> sum = view(sc.sum, n), diag = view(m, n), off = view(m + 3 * n, n);
         for (std::size_t s = 0; s < sp.size(); ++s) {
-            sc.blocks[s] = block_of(s);
-            const std::size_t i = sp.a[s], j = sp.b[s];
+            const std::size_t i = end_a[s], j = end_b[s];
             Vec3<T> f;
             rhs_of(s, f);
             sum.set(i, sum.get(i) + f);
@@ -234,12 +315,11 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
             off.set(j, off.get(j) + f);
         }
     }
-    const Vec3Array<T> b = view(sc.b, n);
-    parallel_ranges(pool_of(sys), n, kChunk, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            sc.diagonal[i] = sys.mass[i] + h * sys.damping[i];
-            b.set(i, sys.inv_mass[i] != T(0) ? h * get(f0, i) + sum.get(i) : Vec3<T>{});
-        }
+    const T *mass = sys.mass, *inv_mass = sys.inv_mass, *linear = sys.damping;
+    for_each_particle(sys, [b = view(sc.b, n), sum = view(sc.sum, n), diagonal = sc.diagonal.data(),
+                            f0, mass, inv_mass, linear, h](std::size_t i) {
+        diagonal[i] = mass[i] + h * linear[i];
+        b.set(i, kept(inv_mass[i] != T(0), h * get(f0, i) + sum.get(i)));
     });
 
     // The preconditioner: each particle's diagonal block of A, m + h c plus its springs',
@@ -281,16 +361,11 @@ CgResult solve_implicit(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, do
     const std::size_t n = sys.n;
     const Vec3Array<T> dv = view(sc.dv, n), b = view(sc.b, n), r = view(sc.r, n), z = view(sc.z, n),
                        p = view(sc.p, n), q = view(sc.q, n);
-    ThreadPool* pool = pool_of(sys);
-    auto for_each = [&](auto&& fn) {
-        parallel_ranges(pool, n, kChunk, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i)
-                fn(i);
-        });
-    };
-    const double bb = chunked_sums<1>(sys, sc, [&](std::size_t i) {
-        if (sys.inv_mass[i] == T(0))
-            dv.set(i, Vec3<T>{});
+    const T* inv_mass = sys.inv_mass;
+    const T* m = sc.inverse.data();
+    // (each pass's body captures by value: chunked_sums)
+    const double bb = chunked_sums<1>(sys, sc, [dv, b, inv_mass](std::size_t i) {
+        dv.set(i, inv_mass[i] != T(0) ? dv.get(i) : Vec3<T>{});
         return std::array<double, 1>{wide_dot(b.get(i), b.get(i))};
     })[0];
     if (!(bb > 0.0)) {  // b = 0 (or underflowed): dv = 0 solves it
@@ -300,20 +375,22 @@ CgResult solve_implicit(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, do
 
     // r = b - A dv; a guess whose residual is not below b's is dropped for dv = 0.
     multiply(sys, sc, sc.dv.data(), sc.q.data());
-    double rr = chunked_sums<1>(sys, sc, [&](std::size_t i) {
-        r.set(i, b.get(i) - q.get(i));
-        return std::array<double, 1>{wide_dot(r.get(i), r.get(i))};
+    double rr = chunked_sums<1>(sys, sc, [b, q, r](std::size_t i) {
+        const Vec3<T> ri = b.get(i) - q.get(i);
+        r.set(i, ri);
+        return std::array<double, 1>{wide_dot(ri, ri)};
     })[0];
     if (!(rr < bb)) {
         std::fill_n(sc.dv.data(), 3 * n, T(0));
         std::copy_n(sc.b.data(), 3 * n, sc.r.data());
         rr = bb;
     }
-    double rz = chunked_sums<1>(sys, sc, [&](std::size_t i) {
-        const Vec3<T> zi = precondition(sc, n, i, r.get(i));
+    double rz = chunked_sums<1>(sys, sc, [r, z, p, m, n](std::size_t i) {
+        const Vec3<T> ri = r.get(i);
+        const Vec3<T> zi = precondition(m, n, i, ri);
         z.set(i, zi);
         p.set(i, zi);
-        return std::array<double, 1>{wide_dot(r.get(i), zi)};
+        return std::array<double, 1>{wide_dot(ri, zi)};
     })[0];
 
     const double tol = std::max(tolerance, 8.0 * double(std::numeric_limits<T>::epsilon()));
@@ -328,18 +405,20 @@ CgResult solve_implicit(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, do
         if (!(pq > 0.0))
             break;
         const T alpha = T(rz / pq);
-        const std::array<double, 2> sums = chunked_sums<2>(sys, sc, [&](std::size_t i) {
-            dv.set(i, dv.get(i) + alpha * p.get(i));
-            const Vec3<T> ri = r.get(i) - alpha * q.get(i);
-            const Vec3<T> zi = precondition(sc, n, i, ri);
-            r.set(i, ri);
-            z.set(i, zi);
-            return std::array<double, 2>{wide_dot(ri, zi), wide_dot(ri, ri)};
-        });
+        const std::array<double, 2> sums =
+            chunked_sums<2>(sys, sc, [dv, p, q, r, z, m, n, alpha](std::size_t i) {
+                dv.set(i, dv.get(i) + alpha * p.get(i));
+                const Vec3<T> ri = r.get(i) - alpha * q.get(i);
+                const Vec3<T> zi = precondition(m, n, i, ri);
+                r.set(i, ri);
+                z.set(i, zi);
+                return std::array<double, 2>{wide_dot(ri, zi), wide_dot(ri, ri)};
+            });
         const T beta = T(sums[0] / rz);
         rz = sums[0];
         rr = sums[1];
-        for_each([&](std::size_t i) { p.set(i, z.get(i) + beta * p.get(i)); });
+        for_each_particle(sys,
+                          [p, z, beta](std::size_t i) { p.set(i, z.get(i) + beta * p.get(i)); });
     }
     result.residual = std::sqrt(rr / bb);
     return result;
