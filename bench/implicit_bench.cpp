@@ -189,6 +189,7 @@ SizeResult measure_size(std::size_t side, int repeats, double tolerance) {
     SizeResult out;
     out.n = one.n;
     std::vector<double> guess(3 * one.n, 0.0);  // the last repeat's solution (0 at first)
+    std::vector<double> next_guess;
     // The first repeat warms the caches and the guess; it is not kept.
     for (int r = -1; r < repeats; ++r) {
         const bool kept = r >= 0;
@@ -210,6 +211,8 @@ SizeResult measure_size(std::size_t side, int repeats, double tolerance) {
             const std::vector<double> dv(s.scratch.dv.begin(), s.scratch.dv.begin() + 3 * s.n);
             if (kept)
                 out.row(name).add(seconds, cg.iterations, residual(sys, s.scratch, dv));
+            if (std::string(name) == "gust")
+                next_guess = dv;  // (World's next first guess: this step's solution)
         }
 #if GUST_BENCH_EIGEN
         {
@@ -218,7 +221,7 @@ SizeResult measure_size(std::size_t side, int repeats, double tolerance) {
             set_forces(world, one);
             build(world, one, sys);
             const std::size_t dim = 3 * one.n;
-            Eigen::Map<const Eigen::VectorXd> b(one.scratch.b.data(), Eigen::Index(dim));
+            const Eigen::Map<const Eigen::VectorXd> b(one.scratch.b.data(), Eigen::Index(dim));
             const Eigen::Map<const Eigen::VectorXd> x0(guess.data(), Eigen::Index(dim));
             Stopwatch watch;
             std::vector<Eigen::Triplet<double>> triplets;
@@ -245,15 +248,8 @@ SizeResult measure_size(std::size_t side, int repeats, double tolerance) {
             }
         }
 #endif
-        // The next repeat: the world's next step, its solution the guess, as in World.
-        {
-            const ImplicitSystem<double> sys = system_of(world, one, nullptr);
-            set_forces(world, one);
-            build(world, one, sys);
-            std::copy(guess.begin(), guess.end(), one.scratch.dv.begin());
-            detail::solve_implicit(sys, one.scratch, tolerance, kMaxIterations);
-            std::copy_n(one.scratch.dv.begin(), 3 * one.n, guess.begin());
-        }
+        // The next repeat: the world's next step, from this one's solution, as in World.
+        guess = next_guess;
         step(world);
     }
     return out;
