@@ -25,9 +25,9 @@ namespace {
 /// chunks, so the sums are the same on any number of threads.
 constexpr std::size_t kChunk = 1024;
 /// Below this many particles a step runs on the calling thread. A CG iteration costs about
-/// 33 us a thousand particles (docs/benchmarks.md, "The implicit solver") in four jobs on the
-/// pool, of 2 to 14 us each (thread_pool.h): from here the jobs cost at most a fifth of an
-/// iteration. Chosen so, not tuned.
+/// 25 us a thousand particles on one thread (docs/benchmarks.md, "The implicit solver") in four
+/// jobs on the pool, of 2 to 14 us each (thread_pool.h): from here the jobs cost at most about a
+/// fourth of an iteration (a fifth when this was chosen, at 33 us). Chosen so, not tuned.
 constexpr std::size_t kThreadsFrom = 8192;
 
 template <typename T>
