@@ -142,21 +142,34 @@ struct SpringSet {
 
     /// Adds each spring's term on its a end, of(s, f) (false: none), into f[a], and its
     /// negation into f[b] (kSameSign: f itself), spring by spring. The one order that
-    /// sum_split_of reproduces. `of` should capture by value: it is copied into a local, so
-    /// that what it reads stays in registers across the stores to f (as in for_each_block,
-    /// world_fused.h); a capture by reference is reloaded after every store.
+    /// sum_split_of reproduces. The sum of the a end is held in registers while the next
+    /// springs share that end (a cloth's springs are listed particle by particle: five in six
+    /// share it in the demo's): the same additions in the same order as one spring at a time,
+    /// less the store and reload through memory whose chain bounds the loop (8-10% faster on
+    /// the implicit solver's product, docs/benchmarks.md). A spring's b end is never its a end
+    /// (World refuses such a spring), so no b end is the sum held. `of` should capture by
+    /// value: it is copied into a local, so that what it reads stays in registers across the
+    /// stores to f (as in for_each_block, world_fused.h); a capture by reference is reloaded
+    /// after every store.
     template <bool kSameSign = false, typename Of>
     void scatter(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
         const Of term = of;
+        if (a.empty())
+            return;
+        std::uint32_t held = a[0];
+        Vec3<T> sum{fx[held], fy[held], fz[held]};
         for (std::size_t s = 0; s < a.size(); ++s) {
+            const std::uint32_t i = a[s];
+            const std::uint32_t j = b[s];
+            if (i != held) {
+                fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
+                held = i;
+                sum = {fx[i], fy[i], fz[i]};
+            }
             Vec3<T> f;
             if (!term(s, f))
                 continue;
-            const std::uint32_t i = a[s];
-            const std::uint32_t j = b[s];
-            fx[i] += f.x;
-            fy[i] += f.y;
-            fz[i] += f.z;
+            sum = sum + f;
             if constexpr (kSameSign) {
                 fx[j] += f.x;
                 fy[j] += f.y;
@@ -167,6 +180,7 @@ struct SpringSet {
                 fz[j] -= f.z;
             }
         }
+        fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
     }
 
     /// The sums scatter<kSameSign>(of) adds into zeroed f, bit for bit, for the n slots of the

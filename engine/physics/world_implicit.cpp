@@ -138,39 +138,6 @@ double wide_dot(const Vec3<T>& a, const Vec3<T>& b) {
     return double(a.x) * double(b.x) + double(a.y) * double(b.y) + double(a.z) * double(b.z);
 }
 
-/// The sums SpringSet::scatter<kSameSign>(of) adds into f, bit for bit, with the sum of a
-/// spring's a end held in registers while the next springs share that end (as the cloth's
-/// springs do, five in six): the same additions in the same order, less the store and reload
-/// through memory that bound the scatter (it is 8-10% faster on the cloth). A spring's b end is
-/// never its a end (World refuses such a spring), so no b end is the one held.
-template <bool kSameSign, typename T, typename Of>
-void scatter_by_runs(const SpringSet<T>& sp, const Of& of, T* __restrict fx, T* __restrict fy,
-                     T* __restrict fz) {
-    const Of term = of;  // (in registers across the stores: SpringSet::scatter)
-    const std::uint32_t *end_a = sp.a.data(), *end_b = sp.b.data();
-    if (sp.size() == 0)
-        return;
-    std::uint32_t held = end_a[0];
-    Vec3<T> sum{fx[held], fy[held], fz[held]};
-    for (std::size_t s = 0; s < sp.size(); ++s) {
-        const std::uint32_t i = end_a[s], j = end_b[s];
-        if (i != held) {
-            fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
-            held = i;
-            sum = {fx[i], fy[i], fz[i]};
-        }
-        Vec3<T> f;
-        if (!term(s, f))
-            continue;
-        sum = sum + f;
-        if constexpr (kSameSign)
-            fx[j] += f.x, fy[j] += f.y, fz[j] += f.z;
-        else
-            fx[j] -= f.x, fy[j] -= f.y, fz[j] -= f.z;
-    }
-    fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
-}
-
 /// Each spring's term of(s, f) on its a end summed into sc.sum, its negation (kSameSign: the
 /// term itself) on its b end: split between the threads when the springs are split for them,
 /// with the same bits either way (SpringSet::sum_split_of).
@@ -186,7 +153,7 @@ void spring_sum(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, Of&& of) {
         return;
     }
     std::fill_n(sc.sum.data(), 3 * n, T(0));
-    scatter_by_runs<kSameSign>(sp, of, sum.x, sum.y, sum.z);
+    sp.template scatter<kSameSign>(of, sum.x, sum.y, sum.z);
 }
 
 /// y = A u; returns u . y.
