@@ -76,6 +76,7 @@ add_library(gust_physics STATIC
   isa.cpp
   world_snapshot.cpp
   world_colliders.cpp
+  world_walls.cpp
   events.cpp
   world_validate.cpp
   ${gust_fused_units}

@@ -84,12 +84,11 @@ Arrays<T, Uniform> arrays_of(const typename World<T>::Impl& im, ParticleStore<T>
 /// The wall stage (collide_range, world_impl.h) for the particles [begin, end), from their
 /// step-start state s0 (indexed from begin); pinned particles never move.
 /// Its impacts go to the log of range `part` when the step records them.
-template <typename T, bool U, typename OnChange>
+template <typename T, bool U>
 void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::size_t begin,
-           std::size_t end, const StateView<const T>& s0, OnChange&& on_change, unsigned part) {
-    collide_range<T>(
-        im.walls, h, a.state(), begin, end, s0, [&](std::size_t i) { return a.pinned(i); },
-        on_change, im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
+           std::size_t end, const StateView<const T>& s0, IndexCallback on_change, unsigned part) {
+    collide_range<T>(im.walls, h, a.state(), begin, end, s0, U ? nullptr : a.inv_mass, on_change,
+                     im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
 }
 
 /// special_bits (world_impl.h) of a particle's state.
@@ -437,9 +436,9 @@ void save_start(typename World<T>::Impl& im, const Arrays<T, false>& a, std::siz
 }
 
 /// Walls of the multi-pass kernels, from the whole step-start state saved by save_start.
-template <typename T, typename OnChange>
+template <typename T>
 void walls_after_passes(typename World<T>::Impl& im, const Arrays<T, false>& a, std::size_t n, T h,
-                        OnChange&& on_change) {
+                        IndexCallback on_change) {
     const StateView<T> start = start_view<T>(im);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e, unsigned part) {
         walls<T>(im, a, h, b, e, start.from(b), on_change, part);
@@ -467,7 +466,7 @@ void symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, 
         }
     });
     if (im.walls.any())
-        walls_after_passes(im, a, n, h, kNoRefresh);
+        walls_after_passes(im, a, n, h, {});
 }
 
 // Verlet: kick and drift everyone, then the spring forces at x1, then the second half-kick
@@ -571,7 +570,7 @@ void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         }
     });
     if (im.walls.any())
-        walls_after_passes(im, a, n, h, kNoRefresh);
+        walls_after_passes(im, a, n, h, {});
 }
 
 /// One step of scheme I (symplectic Euler, Verlet or Boris): the kernel for the scene's terms,

@@ -116,10 +116,7 @@ void step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
             fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
         }
         if constexpr (Walls) {
-            collide_range<T>(
-                im.walls, h, y, b, e, start.view(),
-                [&](std::size_t i) { return inv_mass[i] == T(0); }, [](std::size_t) {},
-                im.impact_logs);
+            collide_range<T>(im.walls, h, y, b, e, start.view(), inv_mass, {}, im.impact_logs);
         }
     }
 }
@@ -217,9 +214,7 @@ void step_coupled(Impl<T>& im, ParticleStore<T>& s, T h) {
     }
     if constexpr (Walls) {
         // y1 is in im.yt, y0 still in the store: the walls take it from y0, then y1 goes in.
-        collide_range<T>(
-            im.walls, h, yt, 0, n, y, [&](std::size_t i) { return inv_mass[i] == T(0); },
-            [](std::size_t) {}, im.impact_logs);
+        collide_range<T>(im.walls, h, yt, 0, n, y, inv_mass, {}, im.impact_logs);
         for (int k = 0; k < 6; ++k)
             std::copy_n(yt.a[k], n, y.a[k]);
     }

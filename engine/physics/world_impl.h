@@ -245,101 +245,44 @@ struct BlockState {
     StateView<T> view() { return blocks(data.data(), N); }
 };
 
+/// A reference to a callable of one particle index, called through one pointer; empty when
+/// there is nothing to call. The wall stage is compiled once per scalar type (world_walls.cpp),
+/// not once per kernel, and calls back into the kernel that ran it through this, only for the
+/// rare particle a wall changed. It does not own the callable, which must outlive it.
+class IndexCallback {
+public:
+    IndexCallback() = default;
+    template <typename Fn>
+    requires(!std::is_same_v<std::remove_cvref_t<Fn>, IndexCallback>)
+        IndexCallback(const Fn& fn)  // NOLINT(google-explicit-constructor): a lambda passes as is
+        : object_(&fn),
+          call_([](const void* f, std::size_t i) { (*static_cast<const Fn*>(f))(i); }) {}
+
+    explicit operator bool() const { return call_ != nullptr; }
+    void operator()(std::size_t i) const { call_(object_, i); }
+
+private:
+    const void* object_ = nullptr;
+    void (*call_)(const void*, std::size_t) = nullptr;
+};
+
 /// The wall stage of every integrator: the particles [begin, end) of `now` (their end-of-step
-/// state, indexed by slot) against their step-start state `s0` (indexed from begin), skipping
-/// those for which skip(i) holds (the pinned ones). collide() changes a particle only if, for
-/// some wall, it starts in contact (d(x0) below the contact distance) or ends behind it
-/// (d(x1) < 0, measured to where a moving wall is at the end), or if a collider's may_touch()
-/// holds for its path; every other particle would come back unchanged. That test runs first,
-/// branch-free over sub-blocks for the planes, so it vectorises, and only the rare particle
-/// that passes it goes through collide(): the same bits as calling collide() on every
-/// particle. Each changed particle is passed to on_change(i), so a kernel can refresh its
-/// caches; its impacts go to `log` when there is one. Particles of radii of their own
-/// (walls.sized) are each collided with their own walls; the test is then made against the
-/// widest walls, with room for the rounding of the distances to the others.
-template <typename T, typename Skip, typename OnChange>
+/// state, indexed by slot) against their step-start state `s0` (indexed from begin). A particle
+/// whose inverse mass is 0 is pinned and skipped; inv_mass is null when none is. collide()
+/// changes a particle only if, for some wall, it starts in contact (d(x0) below the contact
+/// distance) or ends behind it (d(x1) < 0, measured to where a moving wall is at the end), or if
+/// a collider's may_touch() holds for its path; every other particle would come back unchanged.
+/// That test runs first, branch-free over sub-blocks for the planes, so it vectorises, and only
+/// the rare particle that passes it goes through collide(): the same bits as calling collide()
+/// on every particle. Each changed particle is passed to on_change(i), when it is not empty, so
+/// a kernel can refresh its caches; its impacts go to `log` when there is one. Particles of
+/// radii of their own (walls.sized) are each collided with their own walls; the test is then
+/// made against the widest walls, with room for the rounding of the distances to the others.
+/// Instantiated for float and double in world_walls.cpp, outside any kernel's instruction set.
+template <typename T>
 void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::size_t begin,
-                   std::size_t end, const StateView<const T>& s0, const Skip& skip,
-                   OnChange&& on_change, const ImpactLog<T>* log) {
-    using Mask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    constexpr std::size_t kSub = 128;
-    const Walls<T>& widest = walls.widest();
-    const ContactTolerances<T>& tol = walls.tol;
-    const bool shapes = !walls.colliders.only_faces();
-    const bool sized = !walls.sized.empty();
-    std::array<Mask, kSub> near;
-    for (std::size_t first = begin; first < end; first += kSub) {
-        const std::size_t len = std::min(kSub, end - first);
-        const std::size_t at = first - begin;  // index of `first` in s0
-        std::fill_n(near.begin(), len, Mask(0));
-        widest.for_each_plane([&](const Plane<T>& p) {
-            // d(x1) - speed h < 0 as d(x1) < speed h: the same test but where the subtraction
-            // would flush a tiny difference to zero, where it only lets one more particle by.
-            const T moved = p.speed * h;
-            if (sized) {
-                // A particle is no further from these than from its own walls but for the
-                // rounding of the two distances, within a contact distance.
-                for (std::size_t k = 0; k < len; ++k) {
-                    const Vec3<T> x1 = now.pos(first + k);
-                    const Vec3<T> x0 = s0.pos(at + k);
-                    const T band1 = contact_distance(p, x1, tol.distance);
-                    const T band0 = contact_distance(p, x0, tol.distance);
-                    near[k] |= Mask(signed_distance(p, x1) < moved + band1) |
-                               Mask(signed_distance(p, x0) < band0 + band0);
-                }
-                return;
-            }
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x1 = now.pos(first + k);
-                const Vec3<T> x0 = s0.pos(at + k);
-                near[k] |= Mask(signed_distance(p, x1) < moved) |
-                           Mask(signed_distance(p, x0) < contact_distance(p, x0, tol.distance));
-            }
-        });
-        if (shapes) {
-            for (std::size_t k = 0; k < len; ++k) {
-                if (near[k] != 0)
-                    continue;
-                const Vec3<T> x1 = now.pos(first + k);
-                const Vec3<T> x0 = s0.pos(at + k);
-                const Vec3<T> v0 = s0.vel(at + k);
-                // The parabola's sag |v1 - v0| h / 8, and the contact band with its rounding.
-                const T rounding = T(16) * std::numeric_limits<T>::epsilon() * (l1(x0) + l1(x1));
-                const T reach = (h / T(8)) * length(now.vel(first + k) - v0) + tol.distance +
-                                (sized ? T(2) * rounding : rounding);
-                widest.for_each_shape([&](const auto& c, ShapeRef) {
-                    if (near[k] == 0 && may_touch(c, x0, x1 - h * c.velocity, reach))
-                        near[k] = 1;
-                });
-            }
-        }
-        Mask any = 0;
-        for (std::size_t k = 0; k < len; ++k)
-            any |= near[k];
-        if (any == 0)
-            continue;  // the common case: nothing in this sub-block is at a wall
-        for (std::size_t k = 0; k < len; ++k) {
-            const std::size_t i = first + k;
-            if (near[k] == 0 || skip(i))
-                continue;
-            const std::size_t j = at + k;
-            Vec3<T> x = now.pos(i);
-            Vec3<T> v = now.vel(i);
-            const Vec3<T> x0 = s0.pos(j);
-            const Vec3<T> v0 = s0.vel(j);
-            const auto impact = [&](T t, const Vec3<T>& xc, const Vec3<T>& vb, const Vec3<T>& va,
-                                    const Plane<T>& p) {
-                if (log != nullptr)
-                    log->record(i, t, xc, vb, va, p);
-            };
-            if (collide(walls.of(i), h, x0, v0, x, v, T(0), impact)) {
-                now.set(i, x, v);
-                on_change(i);
-            }
-        }
-    }
-}
+                   std::size_t end, const StateView<const T>& s0, const T* inv_mass,
+                   IndexCallback on_change, const ImpactLog<T>* log);
 
 /// The step-start state of the kernels that keep one for the whole store (Impl::start).
 template <typename T>

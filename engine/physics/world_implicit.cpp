@@ -462,10 +462,8 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
     im.accel_valid = n;
 
     if (im.walls.any()) {
-        auto pinned = [&](std::size_t i) { return s.inv_mass[i] == T(0); };
-        collide_range<T>(
-            im.walls, h, state_of(s), 0, n, start_view<T>(im), pinned, [](std::size_t) {},
-            im.impact_logs);
+        collide_range<T>(im.walls, h, state_of(s), 0, n, start_view<T>(im), s.inv_mass.data(), {},
+                         im.impact_logs);
     }
 }
 
