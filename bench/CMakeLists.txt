@@ -26,6 +26,9 @@ foreach(isa IN LISTS GUST_KERNEL_UNIT_ISAS)
 ]])
   list(APPEND gust_handwritten_units ${unit})
 endforeach()
+# As the fused kernels are (engine/physics/CMakeLists.txt): the same loops vectorise on both sides.
+set_source_files_properties(${gust_handwritten_units} PROPERTIES
+  COMPILE_OPTIONS "$<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-trapping-math>")
 
 add_library(gust_bench STATIC
   ${gust_handwritten_units}

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "bench/handwritten_kernels.h"
+#include "engine/physics/positive_pow.h"
 
 #include "engine/physics/kernel_isa_begin.h"
 
@@ -33,7 +34,7 @@ inline void floor_bounce(float& y, float& vx, float& vy, float& vz, float restit
 inline Vec3<float> air(const TornadoField& f, float x, float y, float z) {
     (void)y;
     const float r2 = x * x + z * z;
-    const float w = f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
+    const float w = f.magnitude / detail::positive_pow(r2 + f.core2, f.half_tightness);
     // axis x r = (0, 1, 0) x (x, 0, z) = (z, 0, -x)
     const float lift = f.lift / (1.0f + r2 * f.inv_lift_radius2);
     const float in = f.inflow / std::sqrt(std::max(r2, f.core2));

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/physics/curl_noise.h"
+#include "engine/physics/positive_pow.h"
 #include "gust/vec3.h"
 #include "gust/world_desc.h"
 
@@ -122,39 +123,46 @@ struct Terms {
 /// carries the air out with the updraft along the funnel's wall: u_r = u_up R spread / core(h),
 /// so that a tracer keeps its R / core(h) as it rises and the column opens upwards.
 template <typename T>
-Vec3<T> funnel_velocity(const Field<T>& f, T h, const Vec3<T>& r, T r2) {
+[[gnu::always_inline]] inline Vec3<T> funnel_velocity(const Field<T>& f, T h, const Vec3<T>& r,
+                                                      T r2) {
     const T core = f.core + f.spread * std::max(h, T(0));
     const T core2 = core * core;
     const T widen = core / f.core;
-    const T w = f.half_tightness == T(0) ? f.magnitude
-                                         : f.magnitude / std::pow(r2 + core2, f.half_tightness);
+    const T w = f.magnitude / positive_pow(r2 + core2, f.half_tightness);
     Vec3<T> u = w * cross(f.axis, r);
     const T up = f.lift / (T(1) + r2 * f.inv_lift_radius2 / (widen * widen));
     u += up * f.axis;
     u += (up * f.spread / core) * r;
-    if (f.inflow != T(0))
-        u -= (f.inflow / (widen * std::sqrt(std::max(r2, core2)))) * r;
+    u -= (f.inflow / (widen * std::sqrt(std::max(r2, core2)))) * r;
     return u;
 }
 
-/// Air velocity of a field at x.
-template <typename T>
-Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
+/// Air velocity at x of a field of spread 0 (Funnel false) or not (true). Every term is
+/// evaluated whatever the field's parameters (a lift or inflow of 0 adds a zero, a tightness of
+/// 0 raises to the power 0, exactly 1), so that a loop over particles for one field has no
+/// branch on them, and vectorises (FieldPass, world_fused.h); a loop has one shape. Always
+/// inlined: only with its body in the loop does the loop vectorise.
+template <bool Funnel, typename T>
+[[gnu::always_inline]] inline Vec3<T> field_velocity_as(const Field<T>& f, const Vec3<T>& x) {
     const Vec3<T> d = x - f.center;
     const T h = dot(d, f.axis);        // the height above the centre
     const Vec3<T> r = d - h * f.axis;  // offset from the axis
     const T r2 = dot(r, r);
-    if (f.spread != T(0))
+    if constexpr (Funnel) {
         return funnel_velocity(f, h, r, r2);
-    // pow(s, 0) is exactly 1: a rigid swirl (tightness 0) skips the pow, with the same bits.
-    const T w = f.half_tightness == T(0) ? f.magnitude
-                                         : f.magnitude / std::pow(r2 + f.core2, f.half_tightness);
-    Vec3<T> u = w * cross(f.axis, r);
-    if (f.lift != T(0))
+    } else {
+        const T w = f.magnitude / positive_pow(r2 + f.core2, f.half_tightness);
+        Vec3<T> u = w * cross(f.axis, r);
         u += (f.lift / (T(1) + r2 * f.inv_lift_radius2)) * f.axis;
-    if (f.inflow != T(0))
         u -= (f.inflow / std::sqrt(std::max(r2, f.core2))) * r;
-    return u;
+        return u;
+    }
+}
+
+/// Air velocity of a field at x.
+template <typename T>
+inline Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
+    return f.spread != T(0) ? field_velocity_as<true>(f, x) : field_velocity_as<false>(f, x);
 }
 
 // The force laws take a ForceSet or a ForceView (FS): the same members, the same operations.
@@ -190,17 +198,27 @@ inline T linear_damping(const FS& fs, T m) {
     return c;
 }
 
-/// The whole per-particle force with the spring force fs already accumulated, N. The generic
-/// derivative and every fused kernel call this one function, so they agree to the bit.
-template <bool Gravity, bool Drag, bool Magnetic, bool Fields, typename FS, typename T>
-inline Vec3<T> total_force(const FS& fs, const Vec3<T>& x, const Vec3<T>& v, T m, T q,
-                           const Vec3<T>& f_spring) {
-    Vec3<T> f = f_spring + position_force<Gravity, Fields>(fs, x, m);
+/// total_force (below) with its position-dependent part f_pos = position_force(x) given: for
+/// the kernels that evaluate the fields over a block of particles first.
+template <bool Drag, bool Magnetic, bool Fields, typename FS, typename T>
+inline Vec3<T> total_force_at(const FS& fs, const Vec3<T>& f_pos, const Vec3<T>& v, T m, T q,
+                              const Vec3<T>& f_spring) {
+    Vec3<T> f = f_spring + f_pos;
     if constexpr (Drag || Fields)
         f -= linear_damping<Drag, Fields>(fs, m) * v;
     if constexpr (Magnetic)
         f += q * cross(v, fs.magnetic);
     return f;
+}
+
+/// The whole per-particle force with the spring force fs already accumulated, N. The generic
+/// derivative and every fused kernel call this one function (or total_force_at with the same
+/// position_force), so they agree to the bit.
+template <bool Gravity, bool Drag, bool Magnetic, bool Fields, typename FS, typename T>
+inline Vec3<T> total_force(const FS& fs, const Vec3<T>& x, const Vec3<T>& v, T m, T q,
+                           const Vec3<T>& f_spring) {
+    return total_force_at<Drag, Magnetic, Fields>(fs, position_force<Gravity, Fields>(fs, x, m), v,
+                                                  m, q, f_spring);
 }
 
 /// Solves a v + w x v = r for v (a > 0): the implicit half-kick with damping a and rotation w.

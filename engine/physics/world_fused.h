@@ -30,6 +30,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "engine/physics/world_impl.h"
 
@@ -137,18 +138,92 @@ Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
     return {im.sx[i], im.sy[i], im.sz[i]};
 }
 
+/// Three components of kBlock values: points or forces of a block's particles.
+template <typename T>
+struct BlockVectors {
+    std::array<T, kBlock> x, y, z;
+
+    Vec3<T> at(std::size_t k) const { return {x[k], y[k], z[k]}; }
+    void set(std::size_t k, const Vec3<T>& v) { x[k] = v.x, y[k] = v.y, z[k] = v.z; }
+};
+
+/// A kernel with fields (F) evaluates position_force<G, F> over each block first, at the point
+/// point(i) of each particle, force by force: a field's loop over the block has the field's
+/// parameters invariant and calls no library function (positive_pow, not std::pow), so it
+/// vectorises; called inside the particle update, position_force loops over the world's
+/// fields for each particle and keeps the update scalar. Each particle's sum is added in
+/// position_force's order (gravity, the fields, the turbulences, the attractors): the same bits.
+template <typename T, bool G, bool U, typename Point>
+struct FieldPass {
+    ForceView<T> fs;
+    Arrays<T, U> a;
+    Point point;
+
+    void operator()(std::size_t begin, std::size_t len, BlockVectors<T>& p,
+                    BlockVectors<T>& f) const {
+        const Arrays<T, U> arrays = a;
+        const Point at = point;
+        GUST_IVDEP
+        for (std::size_t k = 0; k < len; ++k) {
+            p.set(k, at(begin + k));
+            f.set(k, G ? Vec3<T>{} + arrays.m(begin + k) * fs.gravity : Vec3<T>{});
+        }
+        for (const Field<T>& field : fs.fields) {
+            const Field<T> fl = field;
+            const auto add = [&]<bool Funnel>() {
+                GUST_IVDEP
+                for (std::size_t k = 0; k < len; ++k) {
+                    const T mc = arrays.m(begin + k) * fl.coupling;
+                    f.set(k, f.at(k) + mc * field_velocity_as<Funnel>(fl, p.at(k)));
+                }
+            };
+            if (fl.spread != T(0))
+                add.template operator()<true>();
+            else
+                add.template operator()<false>();
+        }
+        for (const Turbulence<T>& t : fs.turbulence) {
+            for (std::size_t k = 0; k < len; ++k) {
+                const T mc = arrays.m(begin + k) * t.coupling;
+                f.set(k, f.at(k) + mc * turbulence_velocity(t, p.at(k)));
+            }
+        }
+        for (const Attractor<T>& at_c : fs.attractors) {
+            const Attractor<T> c = at_c;
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> d = c.center - p.at(k);
+                const T s = dot(d, d) + c.softening2;
+                f.set(k, f.at(k) + (arrays.m(begin + k) * c.strength / (s * std::sqrt(s))) * d);
+            }
+        }
+    }
+};
+
+template <typename T, bool G, bool U, typename Point>
+FieldPass<T, G, U, Point> field_pass(const ForceView<T>& fs, const Arrays<T, U>& a, Point point) {
+    return {fs, a, point};
+}
+
+/// for_each_block's stand-in for a FieldPass in the kernels without fields: update(i) alone.
+struct NoFieldPass {};
+
 /// The one pass of a kernel without springs, block by block, the blocks split between the
 /// pool's threads: x, v = update(i) for every particle (stored here and checked for finiteness
 /// while in registers), then the walls (on_wall(i) after a wall changed particle i, which is
 /// checked again). Returns true when every particle is finite, or when the world does not
 /// check (WorldSettings::check_finite false: the loop then has no check at all).
 ///
+/// With a FieldPass `fields`, the block's position forces are evaluated first, and the update
+/// is update(i, f_pos) with particle i's; with NoFieldPass it is update(i).
+///
 /// update and on_wall should capture by value (Arrays, ForceView, scalars): they are copied
 /// into locals here, so the compiler keeps their constants in registers instead of reloading
 /// them after every store to a particle array that might, for all it knows, overwrite them.
-template <typename T, bool U, typename Update, typename OnWall>
+template <typename T, bool U, typename Fields, typename Update, typename OnWall>
 bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& arrays, std::size_t n,
-                    T h, const Update& update, const OnWall& on_wall) {
+                    T h, const Fields& fields, const Update& update, const OnWall& on_wall) {
+    constexpr bool kFieldPass = !std::is_same_v<Fields, NoFieldPass>;
     const bool walls_on = im.walls.any();
     std::atomic<bool> finite{true};
     auto pass = [&]<bool Check>() {
@@ -163,14 +238,22 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                         bad_after_wall |= special(a.pos(i), a.vel(i));
                 };
                 BlockState<T, kBlock> start;
+                [[maybe_unused]] BlockVectors<T> points, forces;
                 for (std::size_t begin = first; begin < last; begin += kBlock) {
                     const std::size_t end = std::min(last, begin + kBlock);
                     if (walls_on)
-                        copy_state<T>(a.state(), begin, end, start.view(), 0);
+                        start.keep(a.state(), begin, end);
+                    if constexpr (kFieldPass)
+                        fields(begin, end - begin, points, forces);
                     // The arrays never alias: lets GCC vectorise despite the struct of pointers.
                     GUST_IVDEP
                     for (std::size_t i = begin; i < end; ++i) {
-                        const Moved<T> m = up(i);
+                        const Moved<T> m = [&] {
+                            if constexpr (kFieldPass)
+                                return up(i, forces.at(i - begin));
+                            else
+                                return up(i);
+                        }();
                         a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
                         a.vx[i] = m.vx, a.vy[i] = m.vy, a.vz[i] = m.vz;
                         if constexpr (Check) {
@@ -198,6 +281,22 @@ void for_ranges(const typename World<T>::Impl& im, std::size_t n, Fn&& fn) {
     parallel_ranges(pool_for<T>(im, n), n, kBlock, fn);
 }
 
+/// for_each_block for a kernel whose update(i, f_pos) takes position_force at point(i): with
+/// fields through a FieldPass; without, position_force is m g (or 0), which the update computes.
+template <typename T, bool G, bool F, bool U, typename Point, typename Update, typename OnWall>
+bool for_each_block_at(const typename World<T>::Impl& im, const Arrays<T, U>& a, std::size_t n, T h,
+                       const ForceView<T>& fs, const Point& point, const Update& update,
+                       const OnWall& on_wall) {
+    if constexpr (F) {
+        return for_each_block<T>(im, a, n, h, field_pass<T, G>(fs, a, point), update, on_wall);
+    } else {
+        return for_each_block<T>(
+            im, a, n, h, NoFieldPass{},
+            [=](std::size_t i) { return update(i, position_force<G, F>(fs, point(i), a.m(i))); },
+            on_wall);
+    }
+}
+
 constexpr auto kNoRefresh = [](std::size_t) {};
 
 // --- Symplectic Euler -------------------------------------------------------------------------
@@ -207,15 +306,14 @@ template <typename T, bool G, bool D, bool M, bool F, bool U>
 bool symplectic_euler(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, U> a = arrays_of<T, U>(im, s);
     const ForceView<T> fs = im.forces.view();
-    return for_each_block<T>(
-        im, a, s.count, h,
-        [=](std::size_t i) {
-            const Vec3<T> x = a.pos(i);
+    return for_each_block_at<T, G, F>(
+        im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i); },
+        [=](std::size_t i, const Vec3<T>& fp) {
             const Vec3<T> v = a.vel(i);
             const T q = M ? a.charge[i] : T(0);
-            const Vec3<T> f = total_force<G, D, M, F>(fs, x, v, a.m(i), q, Vec3<T>{});
+            const Vec3<T> f = total_force_at<D, M, F>(fs, fp, v, a.m(i), q, Vec3<T>{});
             const Vec3<T> v1 = v + h * (f * a.inv_m(i));
-            return Moved<T>(x + h * v1, v1);
+            return Moved<T>(a.pos(i) + h * v1, v1);
         },
         kNoRefresh);
 }
@@ -262,23 +360,28 @@ bool verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, U> a = arrays_of<T, U>(im, s);
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
-    return for_each_block<T>(
-        im, a, s.count, h,
-        [=](std::size_t i) {
-            const T inv_m = a.inv_m(i);
-            const T m = a.m(i);
+    // v* of particle i (a Vec3, not a pair with x1: GCC would not vectorise the loop).
+    const auto kick = [=](std::size_t i) {
+        Vec3<T> a0;
+        if constexpr (kCached) {
+            a0 = a.force(i);
+        } else {
             const T q = M ? a.charge[i] : T(0);
-            const T c = linear_damping<D, F>(fs, m);
-            Vec3<T> a0;
-            if constexpr (kCached)
-                a0 = a.force(i);
-            else
-                a0 = add_linear<D, M, F>(position_force<G, F>(fs, a.pos(i), m), c, a.vel(i), q,
-                                         fs.magnetic) *
-                     inv_m;
-            const Vec3<T> v_half = a.vel(i) + half_h * a0;
+            const T m = a.m(i);
+            a0 = add_linear<D, M, F>(position_force<G, F>(fs, a.pos(i), m),
+                                     linear_damping<D, F>(fs, m), a.vel(i), q, fs.magnetic) *
+                 a.inv_m(i);
+        }
+        return a.vel(i) + half_h * a0;
+    };
+    return for_each_block_at<T, G, F>(
+        im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i) + h * kick(i); },
+        [=](std::size_t i, const Vec3<T>& fp) {
+            const T inv_m = a.inv_m(i);
+            const T q = M ? a.charge[i] : T(0);
+            const T c = linear_damping<D, F>(fs, a.m(i));
+            const Vec3<T> v_half = kick(i);
             const Vec3<T> x1 = a.pos(i) + h * v_half;
-            const Vec3<T> fp = position_force<G, F>(fs, x1, m);
             const Vec3<T> v1 = implicit_half_kick<D, M, F>(half_h, inv_m, c, q, fs.magnetic,
                                                            v_half + (half_h * inv_m) * fp);
             if constexpr (kCached)
@@ -366,13 +469,11 @@ bool boris(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
     const BorisKicks<T, D, M, F, U> kick{a, fs, h, half_h};
-    return for_each_block<T>(
-        im, a, s.count, h,
-        [=](std::size_t i) {
-            const T m = a.m(i);
+    return for_each_block_at<T, G, F>(
+        im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i) + half_h * a.vel(i); },
+        [=](std::size_t i, const Vec3<T>& fp) {
             const Vec3<T> x_half = a.pos(i) + half_h * a.vel(i);
-            const Vec3<T> fp = position_force<G, F>(fs, x_half, m);
-            const T c = linear_damping<D, F>(fs, m);
+            const T c = linear_damping<D, F>(fs, a.m(i));
             const Vec3<T> v_plus = kick.first(i, fp, c);
             const Vec3<T> v1 = kick.second(i, v_plus, fp, c);
             return Moved<T>(x_half + half_h * v1, v1);
@@ -399,7 +500,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
     switch (integrator) {
         case Integrator::SymplecticEuler:
             return for_each_block<T>(
-                im, a, s.count, h,
+                im, a, s.count, h, NoFieldPass{},
                 [=](std::size_t i) {
                     const Vec3<T> v1 = a.vel(i) + hg;
                     return Moved<T>(a.pos(i) + h * v1, v1);
@@ -407,7 +508,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
                 kNoRefresh);
         case Integrator::Verlet:
             return for_each_block<T>(
-                im, a, s.count, h,
+                im, a, s.count, h, NoFieldPass{},
                 [=](std::size_t i) {
                     const Vec3<T> v_half = a.vel(i) + half_hg;
                     return Moved<T>(a.pos(i) + h * v_half, v_half + half_hg);
@@ -415,7 +516,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
                 kNoRefresh);
         default:  // Boris
             return for_each_block<T>(
-                im, a, s.count, h,
+                im, a, s.count, h, NoFieldPass{},
                 [=](std::size_t i) {
                     const Vec3<T> x_half = a.pos(i) + half_h * a.vel(i);
                     const Vec3<T> v1 = (a.vel(i) + half_hg) + half_hg;

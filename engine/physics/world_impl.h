@@ -243,6 +243,18 @@ template <typename T, std::size_t N>
 struct BlockState {
     std::array<T, 6 * N> data;
     StateView<T> view() { return blocks(data.data(), N); }
+
+    /// Copies particles [b, e), e - b <= N, of `from` in. A whole block is copied with a size
+    /// known when compiled, which the compiler inlines as vector moves; copy_state's six calls
+    /// of memmove cost 0.4 ns a particle-step (measured on the tornado under AVX-512).
+    void keep(const StateView<const T>& from, std::size_t b, std::size_t e) {
+        if (e - b != N) {
+            copy_state<T>(from, b, e, view(), 0);
+            return;
+        }
+        for (std::size_t k = 0; k < 6; ++k)
+            std::memcpy(data.data() + k * N, from.a[k] + b, N * sizeof(T));
+    }
 };
 
 /// A reference to a callable of one particle index, called through one pointer; empty when
@@ -278,7 +290,7 @@ private:
 /// a kernel can refresh its caches; its impacts go to `log` when there is one. Particles of
 /// radii of their own (walls.sized) are each collided with their own walls; the test is then
 /// made against the widest walls, with room for the rounding of the distances to the others.
-/// Instantiated for float and double in world_walls.cpp, outside any kernel's instruction set.
+/// Defined in world_walls.h for each instruction set; world_walls.cpp runs kernel_isa()'s.
 template <typename T>
 void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::size_t begin,
                    std::size_t end, const StateView<const T>& s0, const T* inv_mass,

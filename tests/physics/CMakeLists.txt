@@ -14,6 +14,7 @@ gust_add_test_executable(gust_physics_tests physics
   isa_test.cpp
   kernel_paths_test.cpp
   order_test.cpp
+  positive_pow_test.cpp
   recurrence_test.cpp
   runtime_test.cpp
   solver_loop_test.cpp
