@@ -56,7 +56,7 @@ struct Walls {
     }
     /// fn(plane) for the world's planes, then the colliders' planes.
     template <typename Fn>
-    void for_each_plane(Fn&& fn) const {
+    [[gnu::always_inline]] void for_each_plane(Fn&& fn) const {
         for (const Plane<T>& p : planes)
             fn(p);
         for (const Plane<T>& p : colliders.faces)

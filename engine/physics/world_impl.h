@@ -278,23 +278,95 @@ private:
     void (*call_)(const void*, std::size_t) = nullptr;
 };
 
-/// The wall stage of every integrator: the particles [begin, end) of `now` (their end-of-step
-/// state, indexed by slot) against their step-start state `s0` (indexed from begin). A particle
-/// whose inverse mass is 0 is pinned and skipped; inv_mass is null when none is. collide()
-/// changes a particle only if, for some wall, it starts in contact (d(x0) below the contact
-/// distance) or ends behind it (d(x1) < 0, measured to where a moving wall is at the end), or if
-/// a collider's may_touch() holds for its path; every other particle would come back unchanged.
-/// That test runs first, branch-free over sub-blocks for the planes, so it vectorises, and only
-/// the rare particle that passes it goes through collide(): the same bits as calling collide()
-/// on every particle. Each changed particle is passed to on_change(i), when it is not empty, so
-/// a kernel can refresh its caches; its impacts go to `log` when there is one. Particles of
-/// radii of their own (walls.sized) are each collided with their own walls; the test is then
-/// made against the widest walls, with room for the rounding of the distances to the others.
-/// Defined in world_walls.h for each instruction set; world_walls.cpp runs kernel_isa()'s.
+/// The wall stage's sub-blocks: a mask a particle, set where it may be at a wall.
 template <typename T>
-void collide_range(const Walls<T>& walls, T h, const StateView<T>& now, std::size_t begin,
-                   std::size_t end, const StateView<const T>& s0, const T* inv_mass,
-                   IndexCallback on_change, const ImpactLog<T>* log);
+using WallMask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+constexpr std::size_t kWallSub = 128;
+
+/// The wall stage's test against the planes for the particles [first, first + len), len <=
+/// kWallSub, of `now` (indexed by slot) from their step-start state s0 (indexed from first):
+/// near[k] is non-zero where particle first + k starts in contact with a plane (d(x0) below
+/// the contact distance) or ends behind it (d(x1) < 0, measured to where a moving plane is at
+/// the end). Branch-free over the sub-block, so it vectorises in the kernel it is inlined into.
+/// Particles of radii of their own (walls.sized) are tested against the widest walls, with
+/// room for the rounding of the distances to the others. Returns the or of near.
+template <typename T>
+[[gnu::always_inline]] inline WallMask<T> near_planes(const Walls<T>& walls, T h,
+                                                      const StateView<T>& now, std::size_t first,
+                                                      std::size_t len, const StateView<const T>& s0,
+                                                      WallMask<T>* near) {
+    using Mask = WallMask<T>;
+    const Walls<T>& widest = walls.widest();
+    const T distance = walls.tol.distance;
+    const bool sized = !walls.sized.empty();
+    std::fill_n(near, len, Mask(0));
+    widest.for_each_plane([&](const Plane<T>& p) __attribute__((always_inline)) {
+        // d(x1) - speed h < 0 as d(x1) < speed h: the same test but where the subtraction
+        // would flush a tiny difference to zero, where it only lets one more particle by.
+        const T moved = p.speed * h;
+        if (sized) {
+            // A particle is no further from these than from its own walls but for the
+            // rounding of the two distances, within a contact distance.
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x1 = now.pos(first + k);
+                const Vec3<T> x0 = s0.pos(k);
+                const T band1 = contact_distance(p, x1, distance);
+                const T band0 = contact_distance(p, x0, distance);
+                near[k] |= Mask(signed_distance(p, x1) < moved + band1) |
+                           Mask(signed_distance(p, x0) < band0 + band0);
+            }
+            return;
+        }
+        GUST_IVDEP
+        for (std::size_t k = 0; k < len; ++k) {
+            const Vec3<T> x1 = now.pos(first + k);
+            const Vec3<T> x0 = s0.pos(k);
+            near[k] |= Mask(signed_distance(p, x1) < moved) |
+                       Mask(signed_distance(p, x0) < contact_distance(p, x0, distance));
+        }
+    });
+    Mask any = 0;
+    for (std::size_t k = 0; k < len; ++k)
+        any |= near[k];
+    return any;
+}
+
+/// The rest of the wall stage for a sub-block that near_planes() tested (arguments as there):
+/// the colliders' test (a collider's may_touch() for the particle's path) for the particles
+/// no plane is near, then collide() for every particle that some test let by, skipping the
+/// pinned ones (inverse mass 0; inv_mass is null when none is). collide() changes only such a
+/// particle, so this gives the bits of calling it on every particle. Each changed particle is
+/// passed to on_change(i), when it is not empty, so a kernel can refresh its caches; its
+/// impacts go to `log` when there is one. Out of line, once per scalar type (world_walls.cpp):
+/// it is the rare path, and collide() and its colliders are most of the wall stage's code.
+template <typename T>
+void collide_near(const Walls<T>& walls, T h, const StateView<T>& now, std::size_t first,
+                  std::size_t len, const StateView<const T>& s0, WallMask<T>* near,
+                  const T* inv_mass, IndexCallback on_change, const ImpactLog<T>* log);
+
+/// The wall stage of every integrator: the particles [begin, end) of `now` (their end-of-step
+/// state, indexed by slot) against their step-start state `s0` (indexed from begin), by
+/// sub-blocks of kWallSub: near_planes(), and where it or a collider lets a particle by,
+/// collide_near(). A particle whose inverse mass is 0 is pinned and skipped; inv_mass is null
+/// when none is. Always inlined, near_planes() and the plane loop with it: defined outside the
+/// kernels' instruction-set regions (kernel_isa.h), GCC would otherwise call one baseline copy
+/// of it from every kernel, and the test every particle pays would run in SSE2, with a call a
+/// block (the fountain: 0.89 against 1.44 ns a particle-step under AVX-512).
+template <typename T>
+[[gnu::always_inline]] inline void collide_range(const Walls<T>& walls, T h,
+                                                 const StateView<T>& now, std::size_t begin,
+                                                 std::size_t end, const StateView<const T>& s0,
+                                                 const T* inv_mass, IndexCallback on_change,
+                                                 const ImpactLog<T>* log) {
+    const bool shapes = !walls.colliders.only_faces();
+    std::array<WallMask<T>, kWallSub> near;
+    for (std::size_t first = begin; first < end; first += kWallSub) {
+        const std::size_t len = std::min(kWallSub, end - first);
+        const StateView<const T> from = s0.from(first - begin);
+        if (near_planes(walls, h, now, first, len, from, near.data()) != 0 || shapes)
+            collide_near(walls, h, now, first, len, from, near.data(), inv_mass, on_change, log);
+    }
+}
 
 /// The step-start state of the kernels that keep one for the whole store (Impl::start).
 template <typename T>
