@@ -245,8 +245,8 @@ struct BlockState {
     StateView<T> view() { return blocks(data.data(), N); }
 
     /// Copies particles [b, e), e - b <= N, of `from` in. A whole block is copied with a size
-    /// known when compiled, which the compiler inlines as vector moves; copy_state's six calls
-    /// of memmove cost 0.4 ns a particle-step (measured on the tornado under AVX-512).
+    /// known when compiled, which the compiler inlines as vector moves, not copy_state's six
+    /// calls of memmove.
     void keep(const StateView<const T>& from, std::size_t b, std::size_t e) {
         if (e - b != N) {
             copy_state<T>(from, b, e, view(), 0);
@@ -258,9 +258,10 @@ struct BlockState {
 };
 
 /// A reference to a callable of one particle index, called through one pointer; empty when
-/// there is nothing to call. The wall stage is compiled once per scalar type (world_walls.cpp),
-/// not once per kernel, and calls back into the kernel that ran it through this, only for the
-/// rare particle a wall changed. It does not own the callable, which must outlive it.
+/// there is nothing to call. The wall stage's rare path (collide_near) is compiled once per
+/// scalar type (world_walls.cpp), not once per kernel, and calls back into the kernel that ran
+/// it through this, only for a particle a wall changed. It does not own the callable, which
+/// must outlive it.
 class IndexCallback {
 public:
     IndexCallback() = default;
