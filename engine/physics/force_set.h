@@ -117,52 +117,109 @@ struct Terms {
     bool fields = false;  // fields, turbulences or attractors
 };
 
-/// Air velocity of a funnel (a tornado with spread): the field below with its core widened to
-/// core + spread h at the height h above the centre (none below it), the updraft as wide in
-/// proportion, the inflow weakened in proportion (it is the ground's), and an outflow that
-/// carries the air out with the updraft along the funnel's wall: u_r = u_up R spread / core(h),
-/// so that a tracer keeps its R / core(h) as it rises and the column opens upwards.
+/// A field's frame at a point: the height h above the centre along the axis, the offset r from
+/// the axis, and r2 = |r|^2. About any axis, or (Upright) about +y, where the axis's zero
+/// components drop out of the products: the same values, but for the signs of zeros.
 template <typename T>
-[[gnu::always_inline]] inline Vec3<T> funnel_velocity(const Field<T>& f, T h, const Vec3<T>& r,
-                                                      T r2) {
-    const T core = f.core + f.spread * std::max(h, T(0));
-    const T core2 = core * core;
-    const T widen = core / f.core;
-    const T w = f.magnitude / positive_pow(r2 + core2, f.half_tightness);
-    Vec3<T> u = w * cross(f.axis, r);
-    const T up = f.lift / (T(1) + r2 * f.inv_lift_radius2 / (widen * widen));
-    u += up * f.axis;
-    u += (up * f.spread / core) * r;
-    u -= (f.inflow / (widen * std::sqrt(std::max(r2, core2)))) * r;
-    return u;
+struct AxisFrame {
+    T h;
+    Vec3<T> r;
+    T r2;
+};
+
+template <bool Upright, typename T>
+[[gnu::always_inline]] inline AxisFrame<T> axis_frame(const Field<T>& f, const Vec3<T>& x) {
+    const Vec3<T> d = x - f.center;
+    if constexpr (Upright) {
+        return {d.y, {d.x, T(0), d.z}, d.x * d.x + d.z * d.z};
+    } else {
+        const T h = dot(d, f.axis);
+        const Vec3<T> r = d - h * f.axis;
+        return {h, r, dot(r, r)};
+    }
 }
 
-/// Air velocity at x of a field of spread 0 (Funnel false) or not (true). Every term is
-/// evaluated whatever the field's parameters (a lift or inflow of 0 adds a zero, a tightness of
-/// 0 raises to the power 0, exactly 1), so that a loop over particles for one field has no
-/// branch on them, and vectorises (FieldPass, world_fused.h); a loop has one shape. Always
-/// inlined: only with its body in the loop does the loop vectorise.
+/// Whether a field's axis is +y, exactly: its loops take the upright frame.
+template <typename T>
+bool is_upright(const Field<T>& f) {
+    return f.axis.x == T(0) && f.axis.y == T(1) && f.axis.z == T(0);
+}
+
+/// The air of a field at a point, by its speeds in the field's frame:
+///   u = swirl (axis x r) + up axis + out r - in r
+/// (out, the funnel's outflow, only with Funnel).
+template <typename T>
+struct AirSpeeds {
+    T swirl, up, out, in;
+};
+
+/// The speeds of a field of spread 0 (Funnel false), a straight column: the swirl
+/// magnitude / (r^2 + core^2)^(tightness/2), the updraft lift / (1 + r^2 / lift_radius^2), the
+/// inflow inflow / max(r, core).
+///
+/// A funnel (a tornado with spread) is that field with its core widened to core + spread h at
+/// the height h above the centre (none below it), the updraft as wide in proportion, the inflow
+/// weakened in proportion (it is the ground's), and an outflow that carries the air out with
+/// the updraft along the funnel's wall: u_r = u_up R spread / core(h), so that a tracer keeps its
+/// R / core(h) as it rises and the column opens upwards.
+///
+/// Every term is evaluated whatever the field's parameters (a lift or inflow of 0 gives a zero,
+/// a tightness of 0 raises to the power 0, exactly 1), so that a loop over particles for one
+/// field has no branch on them, and vectorises (FieldPass, world_fused.h).
 template <bool Funnel, typename T>
-[[gnu::always_inline]] inline Vec3<T> field_velocity_as(const Field<T>& f, const Vec3<T>& x) {
-    const Vec3<T> d = x - f.center;
-    const T h = dot(d, f.axis);        // the height above the centre
-    const Vec3<T> r = d - h * f.axis;  // offset from the axis
-    const T r2 = dot(r, r);
+[[gnu::always_inline]] inline AirSpeeds<T> air_speeds(const Field<T>& f, T h, T r2) {
     if constexpr (Funnel) {
-        return funnel_velocity(f, h, r, r2);
+        const T core = f.core + f.spread * std::max(h, T(0));
+        const T core2 = core * core;
+        const T widen = core / f.core;
+        const T up = f.lift / (T(1) + r2 * f.inv_lift_radius2 / (widen * widen));
+        return {f.magnitude / positive_pow(r2 + core2, f.half_tightness), up, up * f.spread / core,
+                f.inflow / (widen * std::sqrt(std::max(r2, core2)))};
     } else {
-        const T w = f.magnitude / positive_pow(r2 + f.core2, f.half_tightness);
-        Vec3<T> u = w * cross(f.axis, r);
-        u += (f.lift / (T(1) + r2 * f.inv_lift_radius2)) * f.axis;
-        u -= (f.inflow / std::sqrt(std::max(r2, f.core2))) * r;
+        return {f.magnitude / positive_pow(r2 + f.core2, f.half_tightness),
+                f.lift / (T(1) + r2 * f.inv_lift_radius2), T(0),
+                f.inflow / std::sqrt(std::max(r2, f.core2))};
+    }
+}
+
+/// Air velocity at x of a field of one shape: a funnel or a column (Funnel), upright or not.
+/// Always inlined: only with its body in the loop does a loop over particles vectorise.
+template <bool Funnel, bool Upright, typename T>
+[[gnu::always_inline]] inline Vec3<T> field_velocity_as(const Field<T>& f, const Vec3<T>& x) {
+    const AxisFrame<T> at = axis_frame<Upright>(f, x);
+    const AirSpeeds<T> s = air_speeds<Funnel>(f, at.h, at.r2);
+    const Vec3<T>& r = at.r;
+    if constexpr (Upright) {
+        // axis x r = (r.z, 0, -r.x)
+        T ux = s.swirl * r.z, uz = -(s.swirl * r.x);
+        if constexpr (Funnel)
+            ux += s.out * r.x, uz += s.out * r.z;
+        return {ux - s.in * r.x, s.up, uz - s.in * r.z};
+    } else {
+        Vec3<T> u = s.swirl * cross(f.axis, r);
+        u += s.up * f.axis;
+        if constexpr (Funnel)
+            u += s.out * r;
+        u -= s.in * r;
         return u;
     }
+}
+
+/// fn.template operator()<Funnel, Upright>(): a field's shape, for the loop over particles.
+template <typename T, typename Fn>
+[[gnu::always_inline]] inline decltype(auto) with_field_shape(const Field<T>& f, Fn&& fn) {
+    const bool upright = is_upright(f);
+    if (f.spread != T(0))
+        return upright ? fn.template operator()<true, true>()
+                       : fn.template operator()<true, false>();
+    return upright ? fn.template operator()<false, true>() : fn.template operator()<false, false>();
 }
 
 /// Air velocity of a field at x.
 template <typename T>
 inline Vec3<T> field_velocity(const Field<T>& f, const Vec3<T>& x) {
-    return f.spread != T(0) ? field_velocity_as<true>(f, x) : field_velocity_as<false>(f, x);
+    return with_field_shape(
+        f, [&]<bool Funnel, bool Upright>() { return field_velocity_as<Funnel, Upright>(f, x); });
 }
 
 // The force laws take a ForceSet or a ForceView (FS): the same members, the same operations.

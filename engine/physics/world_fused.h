@@ -170,17 +170,13 @@ struct FieldPass {
         }
         for (const Field<T>& field : fs.fields) {
             const Field<T> fl = field;
-            const auto add = [&]<bool Funnel>() {
+            with_field_shape(fl, [&]<bool Funnel, bool Upright>() {
                 GUST_IVDEP
                 for (std::size_t k = 0; k < len; ++k) {
                     const T mc = arrays.m(begin + k) * fl.coupling;
-                    f.set(k, f.at(k) + mc * field_velocity_as<Funnel>(fl, p.at(k)));
+                    f.set(k, f.at(k) + mc * field_velocity_as<Funnel, Upright>(fl, p.at(k)));
                 }
-            };
-            if (fl.spread != T(0))
-                add.template operator()<true>();
-            else
-                add.template operator()<false>();
+            });
         }
         for (const Turbulence<T>& t : fs.turbulence) {
             for (std::size_t k = 0; k < len; ++k) {
@@ -214,8 +210,8 @@ struct NoFieldPass {};
 /// checked again). Returns true when every particle is finite, or when the world does not
 /// check (WorldSettings::check_finite false: the loop then has no check at all).
 ///
-/// With a FieldPass `fields`, the block's position forces are evaluated first, and the update
-/// is update(i, f_pos) with particle i's; with NoFieldPass it is update(i).
+/// With a FieldPass `fields`, the block's points and position forces are evaluated first, and
+/// the update is update(i, point, f_pos) with particle i's; with NoFieldPass it is update(i).
 ///
 /// update and on_wall should capture by value (Arrays, ForceView, scalars): they are copied
 /// into locals here, so the compiler keeps their constants in registers instead of reloading
@@ -250,7 +246,7 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     for (std::size_t i = begin; i < end; ++i) {
                         const Moved<T> m = [&] {
                             if constexpr (kFieldPass)
-                                return up(i, forces.at(i - begin));
+                                return up(i, points.at(i - begin), forces.at(i - begin));
                             else
                                 return up(i);
                         }();
@@ -281,8 +277,9 @@ void for_ranges(const typename World<T>::Impl& im, std::size_t n, Fn&& fn) {
     parallel_ranges(pool_for<T>(im, n), n, kBlock, fn);
 }
 
-/// for_each_block for a kernel whose update(i, f_pos) takes position_force at point(i): with
-/// fields through a FieldPass; without, position_force is m g (or 0), which the update computes.
+/// for_each_block for a kernel whose update(i, p, f_pos) takes particle i's point p = point(i),
+/// computed once, and position_force at it: with fields through a FieldPass; without,
+/// position_force is m g (or 0), which the update computes.
 template <typename T, bool G, bool F, bool U, typename Point, typename Update, typename OnWall>
 bool for_each_block_at(const typename World<T>::Impl& im, const Arrays<T, U>& a, std::size_t n, T h,
                        const ForceView<T>& fs, const Point& point, const Update& update,
@@ -292,7 +289,10 @@ bool for_each_block_at(const typename World<T>::Impl& im, const Arrays<T, U>& a,
     } else {
         return for_each_block<T>(
             im, a, n, h, NoFieldPass{},
-            [=](std::size_t i) { return update(i, position_force<G, F>(fs, point(i), a.m(i))); },
+            [=](std::size_t i) {
+                const Vec3<T> p = point(i);
+                return update(i, p, position_force<G, F>(fs, p, a.m(i)));
+            },
             on_wall);
     }
 }
@@ -308,12 +308,12 @@ bool symplectic_euler(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const ForceView<T> fs = im.forces.view();
     return for_each_block_at<T, G, F>(
         im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i); },
-        [=](std::size_t i, const Vec3<T>& fp) {
+        [=](std::size_t i, const Vec3<T>& x0, const Vec3<T>& fp) {
             const Vec3<T> v = a.vel(i);
             const T q = M ? a.charge[i] : T(0);
             const Vec3<T> f = total_force_at<D, M, F>(fs, fp, v, a.m(i), q, Vec3<T>{});
             const Vec3<T> v1 = v + h * (f * a.inv_m(i));
-            return Moved<T>(a.pos(i) + h * v1, v1);
+            return Moved<T>(x0 + h * v1, v1);
         },
         kNoRefresh);
 }
@@ -376,12 +376,11 @@ bool verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     };
     return for_each_block_at<T, G, F>(
         im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i) + h * kick(i); },
-        [=](std::size_t i, const Vec3<T>& fp) {
+        [=](std::size_t i, const Vec3<T>& x1, const Vec3<T>& fp) {
             const T inv_m = a.inv_m(i);
             const T q = M ? a.charge[i] : T(0);
             const T c = linear_damping<D, F>(fs, a.m(i));
             const Vec3<T> v_half = kick(i);
-            const Vec3<T> x1 = a.pos(i) + h * v_half;
             const Vec3<T> v1 = implicit_half_kick<D, M, F>(half_h, inv_m, c, q, fs.magnetic,
                                                            v_half + (half_h * inv_m) * fp);
             if constexpr (kCached)
@@ -471,8 +470,7 @@ bool boris(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const BorisKicks<T, D, M, F, U> kick{a, fs, h, half_h};
     return for_each_block_at<T, G, F>(
         im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i) + half_h * a.vel(i); },
-        [=](std::size_t i, const Vec3<T>& fp) {
-            const Vec3<T> x_half = a.pos(i) + half_h * a.vel(i);
+        [=](std::size_t i, const Vec3<T>& x_half, const Vec3<T>& fp) {
             const T c = linear_damping<D, F>(fs, a.m(i));
             const Vec3<T> v_plus = kick.first(i, fp, c);
             const Vec3<T> v1 = kick.second(i, v_plus, fp, c);

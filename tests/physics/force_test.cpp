@@ -1,7 +1,9 @@
 // The force laws, read back through the solver interface's derivative (f/m), and one implicit
 // Euler step checked against a dense solve of Baraff and Witkin's linear system.
 #include <cmath>
+#include <random>
 
+#include "engine/physics/force_set.h"
 #include "tests/physics/physics_test_support.h"
 
 namespace gust::test {
@@ -156,6 +158,73 @@ TEST_CASE("a funnel widens its core with height, and its air keeps R / core(h) a
     const double kept = std::hypot(p.x, p.z) / (0.5 + 0.25 * p.y);
     INFO("R = " << std::hypot(p.x, p.z) << " m at h = " << p.y << " m");
     CHECK(std::abs(kept - 1.0) < 0.02);
+}
+
+TEST_CASE("a field about any axis is the upright field turned, vortex and funnel alike",
+          "[forces]") {
+    const FpTrapGuard traps;
+    // R maps +y to +z, exactly: (x, y, z) -> (x, -z, y). A field about +z takes the general
+    // frame, one about +y the upright one (force_set.h); the two worlds are one turned.
+    const auto turn = [](const Vec3d& a) { return Vec3d{a.x, -a.z, a.y}; };
+    for (const double spread : {0.0, 0.25}) {
+        TornadoDesc t;
+        t.vortex = {{0.5, 0.2, -0.3}, {0, 1, 0}, 1.7, 1.3, 0.4, 1.2};
+        t.lift = 3.0;
+        t.lift_radius = 2.0;
+        t.inflow = 0.5;
+        t.spread = spread;
+        TornadoDesc turned = t;
+        turned.vortex.center = turn(t.vortex.center);
+        turned.vortex.axis = turn(t.vortex.axis);
+        for (const Vec3d x :
+             {Vec3d{1.5, 4.0, -2.0}, Vec3d{-0.7, -1.0, 0.1}, Vec3d{0.5, 3.0, -0.3}}) {
+            const Vec3d v{0.3, -0.2, 0.1};
+            WorldDesc upright = single(x, v, 1.0, 0.0),
+                      general = single(turn(x), turn(v), 1.0, 0.0);
+            upright.forces.push_back(t);
+            general.forces.push_back(turned);
+            World<double> a = World<double>::create(upright).value();
+            World<double> b = World<double>::create(general).value();
+            INFO("spread " << spread << ", x = (" << x.x << ", " << x.y << ", " << x.z << ")");
+            CHECK(near(acceleration(b, 0), turn(acceleration(a, 0)), 1e-14));
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("an upright field's frame gives the general frame's air, but for signs of zeros",
+                   "[forces]", float, double) {
+    using T = TestType;
+    const FpTrapGuard traps;
+    std::mt19937_64 rng(13);
+    std::uniform_real_distribution<double> coord(-6.0, 6.0), unit(0.0, 1.0);
+    for (int k = 0; k < 2000; ++k) {
+        detail::Field<T> f;
+        f.center = {T(coord(rng)), T(coord(rng)), T(coord(rng))};
+        f.axis = {0, 1, 0};
+        f.magnitude = T(10 * unit(rng));
+        f.half_tightness = T(unit(rng));
+        f.core = T(0.05 + unit(rng));
+        f.core2 = f.core * f.core;
+        f.lift = T(5 * unit(rng));
+        f.inv_lift_radius2 = T(1 / (0.1 + unit(rng)));
+        f.inflow = T(3 * unit(rng));
+        f.spread = k % 2 == 0 ? T(0) : T(unit(rng));
+        const Vec3<T> x{T(coord(rng)), T(coord(rng)), T(coord(rng))};
+        // x = centre: r = 0, h = 0; on the axis: r = 0.
+        const Vec3<T> at = k % 50 == 0   ? f.center
+                           : k % 50 == 1 ? Vec3<T>{f.center.x, x.y, f.center.z}
+                                         : x;
+        const auto compare = [&]<bool Funnel>() {
+            const Vec3<T> up = detail::field_velocity_as<Funnel, true>(f, at);
+            const Vec3<T> any = detail::field_velocity_as<Funnel, false>(f, at);
+            // == : the same values, a zero of either sign equal to the other.
+            CHECK((up.x == any.x && up.y == any.y && up.z == any.z));
+        };
+        if (f.spread != T(0))
+            compare.template operator()<true>();
+        else
+            compare.template operator()<false>();
+    }
 }
 
 TEST_CASE("the damped spring follows the course notes' force law", "[forces]") {
