@@ -40,7 +40,10 @@ struct SpringSet {
     std::size_t size() const { return a.size(); }
 
     /// Spring s's force on its a end at positions p and velocities v into f, or false for a
-    /// spring of zero length, which has no direction and exerts no force.
+    /// spring of zero length, which has no direction and exerts no force. Without Damped (for
+    /// a set with no damped spring) the damping term is left out and v is not read: k_d = 0
+    /// times a finite number is a zero, which adds nothing but the sign of a zero sum.
+    template <bool Damped = true>
     bool force(std::size_t s, const T* px, const T* py, const T* pz, const T* vx, const T* vy,
                const T* vz, Vec3<T>& f) const {
         const std::uint32_t i = a[s];
@@ -49,11 +52,29 @@ struct SpringSet {
         const T len = length(dx);
         if (len == T(0))
             return false;
-        const Vec3<T> dv{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]};
         const T inv_len = T(1) / len;
-        const T magnitude = stiffness[s] * (len - rest[s]) + damping[s] * dot(dv, dx) * inv_len;
+        T magnitude = stiffness[s] * (len - rest[s]);
+        if constexpr (Damped) {
+            const Vec3<T> dv{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]};
+            magnitude = magnitude + damping[s] * dot(dv, dx) * inv_len;
+        }
         f = (-magnitude * inv_len) * dx;
         return true;
+    }
+
+    /// fn(term) with term(s, f) = force<Damped>(s, p, v, f), Damped as the set is.
+    template <typename Fn>
+    void with_force_term(const T* px, const T* py, const T* pz, const T* vx, const T* vy,
+                         const T* vz, Fn&& fn) const {
+        const auto term = [&]<bool Damped>() {
+            fn([this, px, py, pz, vx, vy, vz](std::size_t s, Vec3<T>& f) {
+                return force<Damped>(s, px, py, pz, vx, vy, vz, f);
+            });
+        };
+        if (damped)
+            term.template operator()<true>();
+        else
+            term.template operator()<false>();
     }
 
     /// Splits the sum into `parts` runs of slots (parts < 2: no split). Run again whenever
@@ -123,9 +144,8 @@ struct SpringSet {
     void accumulate(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
                     const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                     T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
-        scatter([this, px, py, pz, vx, vy, vz](
-                    std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); },
-                fx, fy, fz);
+        with_force_term(px, py, pz, vx, vy, vz,
+                        [&](const auto& term) { scatter(term, fx, fy, fz); });
     }
 
     /// The sums accumulate() adds into zeroed f, bit for bit, split between threads
@@ -135,9 +155,8 @@ struct SpringSet {
                    const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
                    T* __restrict fx, T* __restrict fy, T* __restrict fz, std::size_t n,
                    RunParts&& run_parts) const {
-        sum_split_of([this, px, py, pz, vx, vy, vz](
-                         std::size_t s, Vec3<T>& f) { return force(s, px, py, pz, vx, vy, vz, f); },
-                     fx, fy, fz, n, run_parts);
+        with_force_term(px, py, pz, vx, vy, vz,
+                        [&](const auto& term) { sum_split_of(term, fx, fy, fz, n, run_parts); });
     }
 
     /// Adds each spring's term on its a end, of(s, f) (false: none), into f[a], and its

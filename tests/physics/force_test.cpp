@@ -1,9 +1,11 @@
 // The force laws, read back through the solver interface's derivative (f/m), and one implicit
 // Euler step checked against a dense solve of Baraff and Witkin's linear system.
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "engine/physics/force_set.h"
+#include "engine/physics/spring_set.h"
 #include "tests/physics/physics_test_support.h"
 
 namespace gust::test {
@@ -244,6 +246,50 @@ TEST_CASE("the damped spring follows the course notes' force law", "[forces]") {
     world.derivative(dydt);
     CHECK(near({dydt[6], dydt[8], dydt[10]}, (1.0 / 0.5) * fa, 1e-14));
     CHECK(near({dydt[7], dydt[9], dydt[11]}, (-1.0 / 2.0) * fa, 1e-14));
+}
+
+TEMPLATE_TEST_CASE("a set of undamped springs skips the damping term with the same bits",
+                   "[forces]", float, double) {
+    using T = TestType;
+    const FpTrapGuard traps;
+    // Ten particles, springs between them: the force of each, without the damping term and
+    // without reading the velocities, against the full law with k_d = 0.
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> coord(-2.0, 2.0), positive(0.1, 50.0);
+    std::vector<T> p[3], v[3];
+    for (int c = 0; c < 3; ++c) {
+        for (int k = 0; k < 10; ++k) {
+            p[c].push_back(T(coord(rng)));
+            v[c].push_back(T(coord(rng)));
+        }
+    }
+    detail::SpringSet<T> set;
+    for (std::uint32_t i = 0; i < 10; ++i) {
+        for (std::uint32_t j = i + 1; j < 10; j += 3) {
+            set.a.push_back(i), set.b.push_back(j);
+            set.stiffness.push_back(T(positive(rng)));
+            set.damping.push_back(T(0));
+            set.rest.push_back(T(positive(rng) / 25.0));
+        }
+    }
+    for (std::size_t s = 0; s < set.size(); ++s) {
+        Vec3<T> full, undamped;
+        REQUIRE(set.template force<true>(s, p[0].data(), p[1].data(), p[2].data(), v[0].data(),
+                                         v[1].data(), v[2].data(), full));
+        REQUIRE(set.template force<false>(s, p[0].data(), p[1].data(), p[2].data(), nullptr,
+                                          nullptr, nullptr, undamped));
+        CHECK(std::memcmp(&full, &undamped, sizeof full) == 0);
+    }
+    // The sum over the set takes the undamped term where no spring is damped: the same bits
+    // as the damped term's sum, and the velocities are not read.
+    std::vector<T> f0(10), f1(10), f2(10), g0(10), g1(10), g2(10);
+    set.damped = true;
+    set.accumulate(p[0].data(), p[1].data(), p[2].data(), v[0].data(), v[1].data(), v[2].data(),
+                   f0.data(), f1.data(), f2.data());
+    set.damped = false;
+    set.accumulate(p[0].data(), p[1].data(), p[2].data(), nullptr, nullptr, nullptr, g0.data(),
+                   g1.data(), g2.data());
+    CHECK((f0 == g0 && f1 == g1 && f2 == g2));
 }
 
 namespace {
