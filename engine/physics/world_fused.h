@@ -92,12 +92,31 @@ void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::s
                      im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
 }
 
-/// special_bits (world_impl.h) of a particle's state.
+/// special_bits (world_impl.h) of a vector's components, and of a particle's state.
+template <typename T>
+inline auto special(const Vec3<T>& v) {
+    return special_bits(v.x) | special_bits(v.y) | special_bits(v.z);
+}
 template <typename T>
 inline auto special(const Vec3<T>& x, const Vec3<T>& v) {
-    return special_bits(x.x) | special_bits(x.y) | special_bits(x.z) | special_bits(v.x) |
-           special_bits(v.y) | special_bits(v.z);
+    return special(x) | special(v);
 }
+
+/// The finiteness check of the kernels in passes (with springs): each range ors the
+/// special_bits of the positions and velocities it stored, in the pass where they are final
+/// (and a wall's changes, after), and adds the or here; the step is finite when none saw an
+/// infinite or NaN value. What the kernel returns (integrate_fused), as for_each_block does.
+template <typename T>
+struct FiniteCheck {
+    using Bits = decltype(special_bits(T(0)));
+    std::atomic<bool> ok{true};
+
+    void add(Bits seen) {
+        if (!none_special(seen))
+            ok.store(false, std::memory_order_relaxed);
+    }
+    bool finite() const { return ok.load(std::memory_order_relaxed); }
+};
 
 /// A particle's state at the end of its update. Scalars, not two Vec3: GCC does not split a
 /// struct of structs into registers, and would not vectorise the loop.
@@ -319,7 +338,7 @@ bool symplectic_euler(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
 }
 
 template <typename T, bool G, bool D, bool M, bool F>
-void symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h);
+bool symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h);
 
 // --- Velocity Verlet --------------------------------------------------------------------------
 // v* = v0 + (h/2) a0;  x1 = x0 + h v*;  v1 = v* + (h/2) a(x1, v1).
@@ -545,14 +564,16 @@ void walls_after_passes(typename World<T>::Impl& im, const Arrays<T, false>& a, 
 }
 
 template <typename T, bool G, bool D, bool M, bool F>
-void symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
+bool symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, false> a = arrays_of<T, false>(im, s);
     const std::size_t n = s.count;
     const ForceView<T> fs = im.forces.view();
+    FiniteCheck<T> check;
     spring_forces<T>(im, s, a.vx, a.vy, a.vz);
     if (im.walls.any())
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
+        typename FiniteCheck<T>::Bits seen = 0;
         GUST_IVDEP
         for (std::size_t i = b; i < e; ++i) {
             const Vec3<T> x = a.pos(i);
@@ -560,32 +581,43 @@ void symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, 
             const T q = M ? a.charge[i] : T(0);
             const Vec3<T> f = total_force<G, D, M, F>(fs, x, v, a.mass[i], q, spring_at<T>(im, i));
             const Vec3<T> v1 = v + h * (f * a.inv_mass[i]);
+            const Vec3<T> x1 = x + h * v1;
             a.set_vel(i, v1);
-            a.set_pos(i, x + h * v1);
+            a.set_pos(i, x1);
+            seen |= special(x1, v1);
         }
+        check.add(seen);
     });
-    if (im.walls.any())
-        walls_after_passes(im, a, n, h, {});
+    if (im.walls.any()) {
+        walls_after_passes(im, a, n, h,
+                           [&](std::size_t i) { check.add(special(a.pos(i), a.vel(i))); });
+    }
+    return check.finite();
 }
 
 // Verlet: kick and drift everyone, then the spring forces at x1, then the second half-kick
 // (twice with damped springs: the damping is evaluated at v*, then at v1').
 template <typename T, bool G, bool D, bool M, bool F>
-void verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
+bool verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     refresh_acceleration<T, G, D, M, F>(im, s);
     const Arrays<T, false> a = arrays_of<T, false>(im, s);
     const std::size_t n = s.count;
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
+    FiniteCheck<T> check;
     if (im.walls.any())
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
+        typename FiniteCheck<T>::Bits seen = 0;
         GUST_IVDEP
         for (std::size_t i = b; i < e; ++i) {
             const Vec3<T> v_half = a.vel(i) + half_h * a.force(i);
+            const Vec3<T> x1 = a.pos(i) + h * v_half;
             a.set_vel(i, v_half);
-            a.set_pos(i, a.pos(i) + h * v_half);
+            a.set_pos(i, x1);
+            seen |= special(x1);
         }
+        check.add(seen);
     });
     auto second_half = [&](std::size_t i) {
         const T inv_m = a.inv_mass[i];
@@ -608,11 +640,14 @@ void verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         spring_forces<T>(im, s, im.hx.data(), im.hy.data(), im.hz.data());
     }
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
+        typename FiniteCheck<T>::Bits seen = 0;
         for (std::size_t i = b; i < e; ++i) {
             const auto [v1, acc] = second_half(i);
             a.set_vel(i, v1);
             a.set_force(i, acc);
+            seen |= special(v1);
         }
+        check.add(seen);
     });
     if (im.walls.any()) {
         walls_after_passes(im, a, n, h, [&](std::size_t i) {
@@ -620,14 +655,16 @@ void verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             const Vec3<T> f =
                 total_force<G, D, M, F>(fs, a.pos(i), a.vel(i), a.mass[i], q, spring_at<T>(im, i));
             a.set_force(i, f * a.inv_mass[i]);
+            check.add(special(a.pos(i), a.vel(i)));
         });
     }
+    return check.finite();
 }
 
 // Boris: half drift, spring forces at x*, the kick (the damping of the second half is
 // evaluated at an explicit predictor of v1, which keeps the step second order).
 template <typename T, bool G, bool D, bool M, bool F>
-void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
+bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, false> a = arrays_of<T, false>(im, s);
     const std::size_t n = s.count;
     const ForceView<T> fs = im.forces.view();
@@ -658,18 +695,26 @@ void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     });
     if (im.springs.damped)
         spring_forces<T>(im, s, im.hx.data(), im.hy.data(), im.hz.data());
+    FiniteCheck<T> check;
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
+        typename FiniteCheck<T>::Bits seen = 0;
         for (std::size_t i = b; i < e; ++i) {
             const T m = a.mass[i];
             const Vec3<T> fp = spring_at<T>(im, i) + position_force<G, F>(fs, a.pos(i), m);
             const T c = linear_damping<D, F>(fs, m);
             const Vec3<T> v1 = kick.second(i, a.vel(i), fp, c);
+            const Vec3<T> x1 = a.pos(i) + half_h * v1;
             a.set_vel(i, v1);
-            a.set_pos(i, a.pos(i) + half_h * v1);
+            a.set_pos(i, x1);
+            seen |= special(x1, v1);
         }
+        check.add(seen);
     });
-    if (im.walls.any())
-        walls_after_passes(im, a, n, h, {});
+    if (im.walls.any()) {
+        walls_after_passes(im, a, n, h,
+                           [&](std::size_t i) { check.add(special(a.pos(i), a.vel(i))); });
+    }
+    return check.finite();
 }
 
 /// One step of scheme I (symplectic Euler, Verlet or Boris): the kernel for the scene's terms,
@@ -677,15 +722,14 @@ void boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
 template <Integrator I, typename T>
 bool fused_scheme(typename World<T>::Impl& im, ParticleStore<T>& store, T dt) {
     if (im.springs.size() > 0) {
-        dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
+        return dispatch_terms(im.terms, [&]<bool G, bool D, bool M, bool F>() {
             if constexpr (I == Integrator::SymplecticEuler)
-                symplectic_euler_springs<T, G, D, M, F>(im, store, dt);
+                return symplectic_euler_springs<T, G, D, M, F>(im, store, dt);
             else if constexpr (I == Integrator::Verlet)
-                verlet_springs<T, G, D, M, F>(im, store, dt);
+                return verlet_springs<T, G, D, M, F>(im, store, dt);
             else
-                boris_springs<T, G, D, M, F>(im, store, dt);
+                return boris_springs<T, G, D, M, F>(im, store, dt);
         });
-        return false;  // World::step validates
     }
     if (im.constant_kernel)
         return constant_acceleration<T>(im, store, I, dt);

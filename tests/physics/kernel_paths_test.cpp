@@ -256,4 +256,44 @@ TEST_CASE("the kernels without springs find a non-finite state as they write it"
     }
 }
 
+TEST_CASE("the kernels with springs find a non-finite state as they write it",
+          "[diagnostics][kernel]") {
+    // As above, with a spring: particle 0 at x = 3.4e38 m flies at 3e38 m/s on a spring to
+    // particle 1, and each scheme's passes find the overflow (World::step then runs no pass of
+    // its own). Verlet finishes the positions in its first pass and the velocities in its
+    // last: at 3.395e38 m/s under an acceleration of 3e38 m/s^2 the half-kicked velocity and
+    // the position stay finite, and the velocity overflows in the second half-kick.
+    struct Case {
+        Integrator integrator;
+        const char* quantity;
+        Vec3d x, v;
+        double acceleration;
+    };
+    const Vec3d far{3.4e38, 0.5, 0.0}, fast{3e38, 0.0, 0.0};
+    for (const Case& c :
+         {Case{Integrator::SymplecticEuler, "position.x", far, fast, 0.0},
+          Case{Integrator::Verlet, "position.x", far, fast, 0.0},
+          Case{Integrator::Boris, "position.x", far, fast, 0.0},
+          Case{Integrator::Verlet, "velocity.x", {0.5, 0.5, 0.0}, {3.395e38, 0.0, 0.0}, 3e38}}) {
+        for (unsigned threads : {1u, 2u}) {
+            INFO(name_of(c.integrator) << ", " << c.quantity << ", " << threads << " threads");
+            WorldDesc d = crowd(20000, c.integrator);
+            d.forces = {GravityDesc{}};
+            if (c.acceleration != 0.0)
+                d.forces.push_back(GravityDesc{{c.acceleration, 0.0, 0.0}});
+            d.planes.clear();
+            d.settings.threads = threads;
+            d.settings.max_particles += 2;
+            d.particles.push_back({c.x, c.v, 0.002, 0.0, false});
+            d.particles.push_back({{0.5, 0.6, 0.0}, {}, 0.002, 0.0, false});
+            d.springs.push_back({0, 1, 50.0, 0.0, 0.1});
+            World<float> world = World<float>::create(d).value();
+            REQUIRE(world.step() == StepStatus::NonFinite);
+            CHECK(world.failure().step == 1);
+            CHECK(world.failure().particle_id == 0);
+            CHECK(world.failure().quantity == c.quantity);
+        }
+    }
+}
+
 }  // namespace gust::test
