@@ -563,6 +563,18 @@ void walls_after_passes(typename World<T>::Impl& im, const Arrays<T, false>& a, 
     });
 }
 
+/// walls_after_passes, each particle a wall changed checked again, and then what a kernel in
+/// passes returns: whether `check` found every particle finite.
+template <typename T>
+bool walls_checked(typename World<T>::Impl& im, const Arrays<T, false>& a, std::size_t n, T h,
+                   FiniteCheck<T>& check) {
+    if (im.walls.any()) {
+        walls_after_passes(im, a, n, h,
+                           [&](std::size_t i) { check.add(special(a.pos(i), a.vel(i))); });
+    }
+    return check.finite();
+}
+
 template <typename T, bool G, bool D, bool M, bool F>
 bool symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, false> a = arrays_of<T, false>(im, s);
@@ -588,11 +600,7 @@ bool symplectic_euler_springs(typename World<T>::Impl& im, ParticleStore<T>& s, 
         }
         check.add(seen);
     });
-    if (im.walls.any()) {
-        walls_after_passes(im, a, n, h,
-                           [&](std::size_t i) { check.add(special(a.pos(i), a.vel(i))); });
-    }
-    return check.finite();
+    return walls_checked(im, a, n, h, check);
 }
 
 // Verlet: kick and drift everyone, then the spring forces at x1, then the second half-kick
@@ -710,11 +718,7 @@ bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         }
         check.add(seen);
     });
-    if (im.walls.any()) {
-        walls_after_passes(im, a, n, h,
-                           [&](std::size_t i) { check.add(special(a.pos(i), a.vel(i))); });
-    }
-    return check.finite();
+    return walls_checked(im, a, n, h, check);
 }
 
 /// One step of scheme I (symplectic Euler, Verlet or Boris): the kernel for the scene's terms,
