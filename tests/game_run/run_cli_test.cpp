@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "engine/render/frame_writer.h"
 #include "engine/render/png_io.h"
 #include "tests/support/process.h"
 #include "tests/support/skip.h"
@@ -429,7 +430,12 @@ TEST_CASE("run into a full disk exits 1 naming the frame and the cause, and leav
                         "): cannot write: No space left on device\n") == at);
     const int frames = check_whole_frames(out, 320);  // and no temporary
     CHECK(frames >= 3);
-    CHECK(frames <= frame + 1);  // at most the frame beside the failed one after it
+    // After the failure the queued frames are dropped, so the frames after the failed one that
+    // are on disk are those the writers had already taken: at most the frames that can be in
+    // flight (the queue and the writer threads). They can be whole: the failed frame's removed
+    // temporary frees room for them (CI once left 15 frames beside a failed frame 13).
+    const gust::render::FrameWriterSettings writer;
+    CHECK(frames <= frame + writer.threads + int(writer.queue_capacity));
     // It stopped rendering soon after (the fountain takes 8 steps a frame at 30 fps): a few
     // frames in flight and queued, not the 1000 asked for.
     const std::string json = gust::test::read_text(stats.string());
