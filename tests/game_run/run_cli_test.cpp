@@ -430,10 +430,11 @@ TEST_CASE("run into a full disk exits 1 naming the frame and the cause, and leav
                         "): cannot write: No space left on device\n") == at);
     const int frames = check_whole_frames(out, 320);  // and no temporary
     CHECK(frames >= 3);
-    // After the failure the queued frames are dropped, so the frames after the failed one that
-    // are on disk are those the writers had already taken: at most the frames that can be in
-    // flight (the queue and the writer threads). They can be whole: the failed frame's removed
-    // temporary frees room for them (CI once left 15 frames beside a failed frame 13).
+    // After the failure the queued frames are dropped: the frames after the failed one that are
+    // on disk are those the other writer took before the failure was recorded, and they can be
+    // whole, as the failed frame's removed temporary frees room (CI once left 15 frames beside
+    // a failed frame 13). How many is a matter of timing; the bound is what can be in flight at
+    // once, the queue and the writer threads.
     const gust::render::FrameWriterSettings writer;
     CHECK(frames <= frame + writer.threads + int(writer.queue_capacity));
     // It stopped rendering soon after (the fountain takes 8 steps a frame at 30 fps): a few
