@@ -280,8 +280,8 @@ TEMPLATE_TEST_CASE("a set of undamped springs skips the damping term with the sa
                                           nullptr, nullptr, undamped));
         CHECK(std::memcmp(&full, &undamped, sizeof full) == 0);
     }
-    // The sum over the set takes the undamped term where no spring is damped: the same bits
-    // as the damped term's sum, and the velocities are not read.
+    // The sum over the set takes the undamped term where no spring is damped: the same sums
+    // (==) as with the damped term, and the velocities are not read.
     std::vector<T> f0(10), f1(10), f2(10), g0(10), g1(10), g2(10);
     set.damped = true;
     set.accumulate(p[0].data(), p[1].data(), p[2].data(), v[0].data(), v[1].data(), v[2].data(),

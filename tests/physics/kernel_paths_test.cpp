@@ -259,10 +259,11 @@ TEST_CASE("the kernels without springs find a non-finite state as they write it"
 TEST_CASE("the kernels with springs find a non-finite state as they write it",
           "[diagnostics][kernel]") {
     // As above, with a spring: particle 0 at x = 3.4e38 m flies at 3e38 m/s on a spring to
-    // particle 1, and each scheme's passes find the overflow (World::step then runs no pass of
-    // its own). Verlet finishes the positions in its first pass and the velocities in its
-    // last: at 3.395e38 m/s under an acceleration of 3e38 m/s^2 the half-kicked velocity and
-    // the position stay finite, and the velocity overflows in the second half-kick.
+    // particle 1. Each scheme's passes must see the overflow: a kernel that reported the step
+    // finite would have World::step skip its own Validate pass, and the step would pass. Verlet
+    // finishes the positions in its first pass and the velocities in its last: at 3.395e38 m/s
+    // under an acceleration of 3e38 m/s^2 the half-kicked velocity and the position stay finite,
+    // and the velocity overflows in the second half-kick.
     struct Case {
         Integrator integrator;
         const char* quantity;
