@@ -102,11 +102,8 @@ struct Subject {
 void compile(const WorldDesc& d, Subject& s, unsigned threads) {
     s.n = d.particles.size();
     for (const SpringDesc& sp : d.springs) {
-        s.springs.a.push_back(sp.a);
-        s.springs.b.push_back(sp.b);
-        s.springs.stiffness.push_back(sp.stiffness);
-        s.springs.damping.push_back(sp.damping);
-        s.springs.rest.push_back(sp.rest_length);  // (given: cloth() sets every one)
+        // (the rest length is given: cloth() sets every one)
+        s.springs.add(sp.a, sp.b, sp.stiffness, sp.damping, sp.rest_length);
     }
     s.springs.index_split(threads);
     s.damping.assign(s.n, kDrag);

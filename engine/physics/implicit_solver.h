@@ -97,7 +97,7 @@ void for_each_entry(const ImplicitSystem<T>& sys, const ImplicitScratch<T>& sc, 
     }
     const SpringSet<T>& sp = *sys.springs;
     for (std::size_t s = 0; s < sp.size(); ++s) {
-        const std::size_t a = sp.a[s], b = sp.b[s];
+        const std::size_t a = sp[s].a, b = sp[s].b;
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c) {
                 const T e = sc.blocks[s].entry(r, c);

@@ -1,4 +1,5 @@
-// Damped springs in structure-of-arrays form. Internal to gust::physics.
+// Damped springs: each spring's ends, stiffness and rest length in one record, its damping
+// beside. Internal to gust::physics.
 //
 // Force law (Witkin and Baraff, "Physically Based Modeling", course notes, Particle System
 // Dynamics, section 4.2 "Damped springs"), with dx = x_a - x_b, dv = v_a - v_b, L = |dx|:
@@ -16,12 +17,17 @@
 namespace gust::detail {
 
 template <typename T>
-struct SpringSet {
-    std::vector<std::uint32_t> a, b;  // storage slots (explicit particles never move slot)
-    std::vector<T> stiffness;         // N/m
-    std::vector<T> damping;           // N s/m
-    std::vector<T> rest;              // m
-    bool damped = false;              // some k_d != 0
+class SpringSet {
+public:
+    /// What an undamped spring's force reads, in one record (16 bytes in float). The force
+    /// loops stream one array and hold one pointer for it: with an array for each field,
+    /// the scatter's pointers outnumbered the registers, and what GCC spilled cost the cloth
+    /// 30% under AVX-512 (docs/benchmarks.md, "The springs in one record").
+    struct Spring {
+        std::uint32_t a, b;  // storage slots (explicit particles never move slot)
+        T stiffness;         // N/m
+        T rest;              // m
+    };
     /// The sum split between threads (index_split, sum_split): the slots [0, slots) in runs,
     /// one a part; a part's inner springs (both ends in its run) in spring order; its border
     /// slots (a spring to another run's), each with all its springs in spring order (kEndB
@@ -35,9 +41,24 @@ struct SpringSet {
         std::vector<std::uint32_t> ends_begin, ends;      // border + 1; springs | kEndB
         std::vector<std::uint8_t> on_border;              // per slot
     };
-    Split split;
 
-    std::size_t size() const { return a.size(); }
+    /// Appends a spring of stiffness k_s, damping k_d and rest length r. Its b end is never
+    /// its a end (World refuses such a spring): scatter holds the a end's sum in registers.
+    void add(std::uint32_t a, std::uint32_t b, T stiffness, T damping, T rest) {
+        springs_.push_back({a, b, stiffness, rest});
+        damping_.push_back(damping);
+        damped_ = damped_ || damping != T(0);
+    }
+
+    std::size_t size() const { return springs_.size(); }
+    const Spring& operator[](std::size_t s) const { return springs_[s]; }
+    const Spring* data() const { return springs_.data(); }
+    /// The damping coefficients k_d, N s/m, one a spring.
+    const T* damping() const { return damping_.data(); }
+    /// Whether some spring has k_d != 0 (force<true> then; force<false> reads no velocity).
+    bool damped() const { return damped_; }
+    /// The split of index_split.
+    const Split& split() const { return split_; }
 
     /// Spring s's force on its a end at positions p and velocities v into f, or false for a
     /// spring of zero length, which has no direction and exerts no force. Without Damped (for
@@ -46,17 +67,18 @@ struct SpringSet {
     template <bool Damped = true>
     bool force(std::size_t s, const T* px, const T* py, const T* pz, const T* vx, const T* vy,
                const T* vz, Vec3<T>& f) const {
-        const std::uint32_t i = a[s];
-        const std::uint32_t j = b[s];
+        const Spring sp = springs_[s];
+        const std::uint32_t i = sp.a;
+        const std::uint32_t j = sp.b;
         const Vec3<T> dx{px[i] - px[j], py[i] - py[j], pz[i] - pz[j]};
         const T len = length(dx);
         if (len == T(0))
             return false;
         const T inv_len = T(1) / len;
-        T magnitude = stiffness[s] * (len - rest[s]);
+        T magnitude = sp.stiffness * (len - sp.rest);
         if constexpr (Damped) {
             const Vec3<T> dv{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]};
-            magnitude = magnitude + damping[s] * dot(dv, dx) * inv_len;
+            magnitude = magnitude + damping_[s] * dot(dv, dx) * inv_len;
         }
         f = (-magnitude * inv_len) * dx;
         return true;
@@ -71,7 +93,7 @@ struct SpringSet {
                 return force<Damped>(s, px, py, pz, vx, vy, vz, f);
             });
         };
-        if (damped)
+        if (damped_)
             term.template operator()<true>();
         else
             term.template operator()<false>();
@@ -80,13 +102,13 @@ struct SpringSet {
     /// Splits the sum into `parts` runs of slots (parts < 2: no split). Run again whenever
     /// the springs change.
     void index_split(unsigned parts) {
-        Split& sp = split;
+        Split& sp = split_;
         sp = {};
         if (parts < 2 || size() == 0 || size() >= Split::kEndB)
             return;  // (a spring's index must leave kEndB free)
         std::uint32_t slots = 0;
-        for (std::size_t s = 0; s < size(); ++s)
-            slots = std::max({slots, a[s] + 1, b[s] + 1});
+        for (const Spring& s : springs_)
+            slots = std::max({slots, s.a + 1, s.b + 1});
         sp.parts = parts;
         sp.slot_begin.resize(parts + 1);
         for (unsigned p = 0; p <= parts; ++p)
@@ -98,11 +120,12 @@ struct SpringSet {
         sp.on_border.assign(slots, 0);
         std::vector<std::vector<std::uint32_t>> inner(parts);
         for (std::size_t s = 0; s < size(); ++s) {
-            const unsigned pa = part_of(a[s]), pb = part_of(b[s]);
+            const Spring& e = springs_[s];
+            const unsigned pa = part_of(e.a), pb = part_of(e.b);
             if (pa == pb)
                 inner[pa].push_back(std::uint32_t(s));
             else
-                sp.on_border[a[s]] = sp.on_border[b[s]] = 1;
+                sp.on_border[e.a] = sp.on_border[e.b] = 1;
         }
         sp.inner_begin.assign(1, 0);
         sp.border_begin.assign(1, 0);
@@ -120,8 +143,8 @@ struct SpringSet {
         for (std::size_t k = 0; k < sp.border.size(); ++k)
             place[sp.border[k]] = std::uint32_t(k);
         sp.ends_begin.assign(sp.border.size() + 1, 0);
-        for (std::size_t s = 0; s < size(); ++s) {
-            for (const std::uint32_t end : {a[s], b[s]}) {
+        for (const Spring& e : springs_) {
+            for (const std::uint32_t end : {e.a, e.b}) {
                 if (sp.on_border[end])
                     ++sp.ends_begin[place[end] + 1];
             }
@@ -131,10 +154,11 @@ struct SpringSet {
         sp.ends.resize(sp.ends_begin.back());
         std::vector<std::uint32_t> next(sp.ends_begin.begin(), sp.ends_begin.end() - 1);
         for (std::size_t s = 0; s < size(); ++s) {
-            if (sp.on_border[a[s]])
-                sp.ends[next[place[a[s]]]++] = std::uint32_t(s);
-            if (sp.on_border[b[s]])
-                sp.ends[next[place[b[s]]]++] = std::uint32_t(s) | Split::kEndB;
+            const Spring& e = springs_[s];
+            if (sp.on_border[e.a])
+                sp.ends[next[place[e.a]]++] = std::uint32_t(s);
+            if (sp.on_border[e.b])
+                sp.ends[next[place[e.b]]++] = std::uint32_t(s) | Split::kEndB;
         }
     }
 
@@ -173,13 +197,15 @@ struct SpringSet {
     template <bool kSameSign = false, typename Of>
     void scatter(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
         const Of term = of;
-        if (a.empty())
+        const Spring* const springs = data();
+        const std::size_t count = springs_.size();
+        if (count == 0)
             return;
-        std::uint32_t held = a[0];
+        std::uint32_t held = springs[0].a;
         Vec3<T> sum{fx[held], fy[held], fz[held]};
-        for (std::size_t s = 0; s < a.size(); ++s) {
-            const std::uint32_t i = a[s];
-            const std::uint32_t j = b[s];
+        for (std::size_t s = 0; s < count; ++s) {
+            const std::uint32_t i = springs[s].a;
+            const std::uint32_t j = springs[s].b;
             if (i != held) {
                 fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
                 held = i;
@@ -211,7 +237,8 @@ struct SpringSet {
     template <bool kSameSign = false, typename Of, typename RunParts>
     void sum_split_of(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz,
                       std::size_t n, RunParts&& run_parts) const {
-        const Split& sp = split;
+        const Split& sp = split_;
+        const Spring* const springs = data();
         run_parts(sp.parts, [&](unsigned p) {
             const Of term = of;  // (scatter: in registers across the stores)
             const std::size_t first = std::min<std::size_t>(sp.slot_begin[p], n);
@@ -226,8 +253,8 @@ struct SpringSet {
                 Vec3<T> f;
                 if (!term(s, f))
                     continue;
-                const std::uint32_t i = a[s];
-                const std::uint32_t j = b[s];
+                const std::uint32_t i = springs[s].a;
+                const std::uint32_t j = springs[s].b;
                 if (!border[i])
                     fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
                 if (!border[j]) {
@@ -256,16 +283,20 @@ struct SpringSet {
     /// Spring potential energy sum k_s (L - r)^2 / 2, J.
     double potential(const T* px, const T* py, const T* pz) const {
         double e = 0.0;
-        for (std::size_t s = 0; s < a.size(); ++s) {
-            const std::uint32_t i = a[s];
-            const std::uint32_t j = b[s];
-            const Vec3<double> dx{double(px[i]) - px[j], double(py[i]) - py[j],
-                                  double(pz[i]) - pz[j]};
-            const double stretch = length(dx) - double(rest[s]);
-            e += 0.5 * double(stiffness[s]) * stretch * stretch;
+        for (const Spring& s : springs_) {
+            const Vec3<double> dx{double(px[s.a]) - px[s.b], double(py[s.a]) - py[s.b],
+                                  double(pz[s.a]) - pz[s.b]};
+            const double stretch = length(dx) - double(s.rest);
+            e += 0.5 * double(s.stiffness) * stretch * stretch;
         }
         return e;
     }
+
+private:
+    std::vector<Spring> springs_;
+    std::vector<T> damping_;  // N s/m, one a spring
+    bool damped_ = false;     // some k_d != 0
+    Split split_;
 };
 
 /// One spring's block of the implicit Euler system A = M - h D - h^2 K at the step start

@@ -278,15 +278,10 @@ void World<T>::compile_springs() {
         const auto b = im.id_map.find(d.b);
         if (!a || !b)
             continue;
-        sp.a.push_back(*a);
-        sp.b.push_back(*b);
-        sp.stiffness.push_back(T(d.stiffness));
-        sp.damping.push_back(T(d.damping));
         double rest = d.rest_length;
         if (rest < 0.0)
             rest = length(im.desc.particles[d.a].position - im.desc.particles[d.b].position);
-        sp.rest.push_back(T(rest));
-        sp.damped |= d.damping != 0.0;
+        sp.add(*a, *b, T(d.stiffness), T(d.damping), T(rest));
     }
     sp.index_split(im.pool ? im.pool->size() : 1);
     if (plan_.integrator == Integrator::ImplicitEuler)

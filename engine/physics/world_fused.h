@@ -139,7 +139,7 @@ void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const
                    const T* vz) {
     const std::size_t n = s.count;
     ThreadPool* pool = pool_for<T>(im, n);
-    if (pool != nullptr && im.springs.split.parts == pool->size()) {
+    if (pool != nullptr && im.springs.split().parts == pool->size()) {
         im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
                              im.sy.data(), im.sz.data(), n,
                              [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });
@@ -638,7 +638,7 @@ bool verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         return std::pair{v1, add_linear<D, M, F>(fp, c, v1, q, fs.magnetic) * inv_m};
     };
     spring_forces<T>(im, s, a.vx, a.vy, a.vz);
-    if (im.springs.damped) {
+    if (im.springs.damped()) {
         for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 const Vec3<T> v1 = second_half(i).first;
@@ -693,7 +693,7 @@ bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             const T c = linear_damping<D, F>(fs, m);
             const Vec3<T> v_plus = kick.first(i, fp, c);
             a.set_vel(i, v_plus);
-            if (im.springs.damped) {
+            if (im.springs.damped()) {
                 const Vec3<T> pred =
                     v_plus + (half_h * a.inv_mass[i]) *
                                  add_linear<D, false, F>(fp, c, v_plus, T(0), fs.magnetic);
@@ -701,7 +701,7 @@ bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             }
         }
     });
-    if (im.springs.damped)
+    if (im.springs.damped())
         spring_forces<T>(im, s, im.hx.data(), im.hy.data(), im.hz.data());
     FiniteCheck<T> check;
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {

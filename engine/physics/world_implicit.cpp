@@ -147,7 +147,7 @@ void spring_sum(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, Of&& of) {
     const Vec3Array<T> sum = view(sc.sum, n);
     const SpringSet<T>& sp = *sys.springs;
     ThreadPool* pool = pool_of(sys);
-    if (pool != nullptr && sp.split.parts == pool->size()) {
+    if (pool != nullptr && sp.split().parts == pool->size()) {
         sp.template sum_split_of<kSameSign>(
             of, sum.x, sum.y, sum.z, n, [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });
         return;
@@ -165,9 +165,9 @@ double multiply(const ImplicitSystem<T>& sys, ImplicitScratch<T>& sc, const T* u
     const SpringSet<T>& sp = *sys.springs;
     // (the terms capture by value: SpringSet::scatter)
     const SpringBlock<T>* blocks = sc.blocks.data();
-    const std::uint32_t *a = sp.a.data(), *b = sp.b.data();
-    spring_sum(sys, sc, [blocks, a, b, u](std::size_t s, Vec3<T>& f) {
-        f = blocks[s].times(get(u, a[s]) - get(u, b[s]));
+    const typename SpringSet<T>::Spring* springs = sp.data();
+    spring_sum(sys, sc, [blocks, springs, u](std::size_t s, Vec3<T>& f) {
+        f = blocks[s].times(get(u, springs[s].a) - get(u, springs[s].b));
         return true;
     });
     const Vec3Array<T> sum = view(sc.sum, n);
@@ -217,22 +217,22 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
     // Per spring: its block at x; its term of b = h f0 + h^2 K v0, where
     // h^2 K_s = -(iso I + (h^2 k_s - iso) d d^T); and its entries of the diagonal blocks.
     // (every term captures by value: SpringSet::scatter, chunked_sums)
-    const std::uint32_t *end_a = sp.a.data(), *end_b = sp.b.data();
-    const T *stiffness = sp.stiffness.data(), *rest = sp.rest.data(), *damping = sp.damping.data();
-    const auto block_of = [x, end_a, end_b, stiffness, rest, damping, h, hh](std::size_t s) {
-        const Vec3<T> dx = get(x, end_a[s]) - get(x, end_b[s]);
+    const typename SpringSet<T>::Spring* springs = sp.data();
+    const T* damping = sp.damping();
+    const auto block_of = [x, springs, damping, h, hh](std::size_t s) {
+        const auto [a, b, stiffness, rest] = springs[s];
+        const Vec3<T> dx = get(x, a) - get(x, b);
         const T len = length(dx);
         const T inv_len = T(1) / (len == T(0) ? T(1) : len);  // (no division by 0 to select away)
-        const T alpha = stiffness[s] * std::max(T(0), T(1) - rest[s] * inv_len);
-        const SpringBlock<T> k{dx * inv_len, hh * alpha,
-                               hh * (stiffness[s] - alpha) + h * damping[s]};
+        const T alpha = stiffness * std::max(T(0), T(1) - rest * inv_len);
+        const SpringBlock<T> k{dx * inv_len, hh * alpha, hh * (stiffness - alpha) + h * damping[s]};
         return len == T(0) ? SpringBlock<T>{} : k;
     };
     SpringBlock<T>* blocks = sc.blocks.data();
-    const auto rhs_of = [blocks, end_a, end_b, v0, hh, stiffness](std::size_t s, Vec3<T>& f) {
+    const auto rhs_of = [blocks, springs, v0, hh](std::size_t s, Vec3<T>& f) {
         const SpringBlock<T>& k = blocks[s];
-        const Vec3<T> dv = get(v0, end_a[s]) - get(v0, end_b[s]);
-        f = -(k.iso * dv + ((hh * stiffness[s] - k.iso) * dot(k.d, dv)) * k.d);
+        const Vec3<T> dv = get(v0, springs[s].a) - get(v0, springs[s].b);
+        f = -(k.iso * dv + ((hh * springs[s].stiffness - k.iso) * dot(k.d, dv)) * k.d);
         return true;
     };
     const auto diagonal_of = [blocks](std::size_t s, Vec3<T>& f) {
@@ -269,7 +269,7 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
         std::fill_n(m, 6 * n, T(0));
         const Vec3Array<T> sum = view(sc.sum, n), diag = view(m, n), off = view(m + 3 * n, n);
         for (std::size_t s = 0; s < sp.size(); ++s) {
-            const std::size_t i = end_a[s], j = end_b[s];
+            const std::size_t i = springs[s].a, j = springs[s].b;
             Vec3<T> f;
             rhs_of(s, f);
             sum.set(i, sum.get(i) + f);
@@ -416,7 +416,7 @@ void integrate_implicit(typename World<T>::Impl& im, ParticleStore<T>& s,
 
     // f0 = f(x0, v0), into the force accumulators: the spring sum (split between the threads
     // with the same bits, SpringSet::sum_split), then each particle's forces.
-    if (pool != nullptr && im.springs.split.parts == pool->size()) {
+    if (pool != nullptr && im.springs.split().parts == pool->size()) {
         im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(),
                              s.vz.data(), s.fx.data(), s.fy.data(), s.fz.data(), n,
                              [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });

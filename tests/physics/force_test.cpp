@@ -253,25 +253,28 @@ TEMPLATE_TEST_CASE("a set of undamped springs skips the damping term with the sa
     using T = TestType;
     const FpTrapGuard traps;
     // Ten particles, springs between them: the force of each, without the damping term and
-    // without reading the velocities, against the full law with k_d = 0.
+    // without reading the velocities, against the full law with k_d = 0. Two more particles
+    // carry a damped spring, in a second set, so that its sum takes the damped term.
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> coord(-2.0, 2.0), positive(0.1, 50.0);
     std::vector<T> p[3], v[3];
     for (int c = 0; c < 3; ++c) {
-        for (int k = 0; k < 10; ++k) {
+        for (int k = 0; k < 12; ++k) {
             p[c].push_back(T(coord(rng)));
             v[c].push_back(T(coord(rng)));
         }
     }
-    detail::SpringSet<T> set;
+    detail::SpringSet<T> set, with_damped;
     for (std::uint32_t i = 0; i < 10; ++i) {
         for (std::uint32_t j = i + 1; j < 10; j += 3) {
-            set.a.push_back(i), set.b.push_back(j);
-            set.stiffness.push_back(T(positive(rng)));
-            set.damping.push_back(T(0));
-            set.rest.push_back(T(positive(rng) / 25.0));
+            const T k = T(positive(rng)), rest = T(positive(rng) / 25.0);
+            set.add(i, j, k, T(0), rest);
+            with_damped.add(i, j, k, T(0), rest);
         }
     }
+    with_damped.add(10, 11, T(1), T(0.5), T(1));
+    REQUIRE(!set.damped());
+    REQUIRE(with_damped.damped());
     for (std::size_t s = 0; s < set.size(); ++s) {
         Vec3<T> full, undamped;
         REQUIRE(set.template force<true>(s, p[0].data(), p[1].data(), p[2].data(), v[0].data(),
@@ -281,14 +284,14 @@ TEMPLATE_TEST_CASE("a set of undamped springs skips the damping term with the sa
         CHECK(std::memcmp(&full, &undamped, sizeof full) == 0);
     }
     // The sum over the set takes the undamped term where no spring is damped: the same sums
-    // (==) as with the damped term, and the velocities are not read.
-    std::vector<T> f0(10), f1(10), f2(10), g0(10), g1(10), g2(10);
-    set.damped = true;
-    set.accumulate(p[0].data(), p[1].data(), p[2].data(), v[0].data(), v[1].data(), v[2].data(),
-                   f0.data(), f1.data(), f2.data());
-    set.damped = false;
+    // (==) on the ten particles as with the damped term, and the velocities are not read.
+    std::vector<T> f0(12), f1(12), f2(12), g0(12), g1(12), g2(12);
+    with_damped.accumulate(p[0].data(), p[1].data(), p[2].data(), v[0].data(), v[1].data(),
+                           v[2].data(), f0.data(), f1.data(), f2.data());
     set.accumulate(p[0].data(), p[1].data(), p[2].data(), nullptr, nullptr, nullptr, g0.data(),
                    g1.data(), g2.data());
+    for (auto* f : {&f0, &f1, &f2, &g0, &g1, &g2})
+        f->resize(10);
     CHECK((f0 == g0 && f1 == g1 && f2 == g2));
 }
 

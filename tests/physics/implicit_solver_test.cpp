@@ -44,11 +44,7 @@ struct Cloth {
             }
         }
         const auto spring = [&](std::size_t a, std::size_t b, double k, double rest) {
-            springs.a.push_back(std::uint32_t(a));
-            springs.b.push_back(std::uint32_t(b));
-            springs.stiffness.push_back(k);
-            springs.damping.push_back(0.05);
-            springs.rest.push_back(rest);
+            springs.add(std::uint32_t(a), std::uint32_t(b), k, 0.05, rest);
         };
         for (std::size_t j = 0; j < kSide; ++j) {
             for (std::size_t i = 0; i < kSide; ++i) {
