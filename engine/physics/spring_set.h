@@ -67,7 +67,7 @@ public:
     template <bool Damped = true>
     bool force(std::size_t s, const T* px, const T* py, const T* pz, const T* vx, const T* vy,
                const T* vz, Vec3<T>& f) const {
-        const Spring sp = springs_[s];
+        const Spring& sp = springs_[s];
         const std::uint32_t i = sp.a;
         const std::uint32_t j = sp.b;
         const Vec3<T> dx{px[i] - px[j], py[i] - py[j], pz[i] - pz[j]};
