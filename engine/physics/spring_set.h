@@ -239,7 +239,9 @@ public:
                       std::size_t n, RunParts&& run_parts) const {
         const Split& sp = split_;
         const Spring* const springs = data();
-        run_parts(sp.parts, [&](unsigned p) {
+        // Always inlined: into a lambda of the caller's that run_parts hands to the threads,
+        // the part takes the caller's instruction set (spring_forces, world_fused.h).
+        const auto part = [&](unsigned p) __attribute__((always_inline)) {
             const Of term = of;  // (scatter: in registers across the stores)
             const std::size_t first = std::min<std::size_t>(sp.slot_begin[p], n);
             const std::size_t last =
@@ -277,7 +279,8 @@ public:
                         fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
                 }
             }
-        });
+        };
+        run_parts(sp.parts, part);
     }
 
     /// Spring potential energy sum k_s (L - r)^2 / 2, J.

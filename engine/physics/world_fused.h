@@ -141,8 +141,11 @@ void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const
     ThreadPool* pool = pool_for<T>(im, n);
     if (pool != nullptr && im.springs.split().parts == pool->size()) {
         im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
-                             im.sy.data(), im.sz.data(), n,
-                             [&](unsigned parts, auto&& fn) { pool->run(parts, fn); });
+                             im.sy.data(), im.sz.data(), n, [&](unsigned parts, auto&& part) {
+                                 // (a lambda of this unit's, with part inlined: the sum in
+                                 // the kernel's instruction set, not the baseline's)
+                                 pool->run(parts, [&](unsigned p) { part(p); });
+                             });
         return;
     }
     std::fill_n(im.sx.data(), n, T(0));
