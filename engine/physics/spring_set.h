@@ -21,8 +21,10 @@ class SpringSet {
 public:
     /// What an undamped spring's force reads, in one record (16 bytes in float). The force
     /// loops stream one array and hold one pointer for it: with an array for each field,
-    /// the scatter's pointers outnumbered the registers, and what GCC spilled cost the cloth
-    /// 30% under AVX-512 (docs/benchmarks.md, "The springs in one record").
+    /// the scatter's pointers outnumbered the registers, and what GCC spilled made the cloth
+    /// 25-70% slower under AVX-512 than under AVX2 (docs/benchmarks.md, "The springs in one
+    /// record"). Read a record through a reference: copied, GCC loads its two parameters as
+    /// one integer and splits it into vector registers (RK4 on springs 15% slower).
     struct Spring {
         std::uint32_t a, b;  // storage slots (explicit particles never move slot)
         T stiffness;         // N/m

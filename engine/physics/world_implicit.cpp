@@ -220,7 +220,7 @@ void build_implicit(const ImplicitSystem<T>& sys, Components<T> x, Components<T>
     const typename SpringSet<T>::Spring* springs = sp.data();
     const T* damping = sp.damping();
     const auto block_of = [x, springs, damping, h, hh](std::size_t s) {
-        const auto [a, b, stiffness, rest] = springs[s];
+        const auto& [a, b, stiffness, rest] = springs[s];  // (not a copy: SpringSet::Spring)
         const Vec3<T> dx = get(x, a) - get(x, b);
         const T len = length(dx);
         const T inv_len = T(1) / (len == T(0) ? T(1) : len);  // (no division by 0 to select away)
