@@ -42,6 +42,7 @@ constexpr std::size_t kBlock = 128;
 /// Worlds with fewer particles step on the calling thread: a pool job costs 2-14 us (measured,
 /// docs/physics.md), the work of about this many particles in the cheapest kernel.
 constexpr std::size_t kParallelMin = 16384;
+static_assert(kBlock <= kWallSub, "a block's walls are tested as one sub-block");
 
 /// The particle arrays of a kernel. Uniform: every particle has mass m0, and the mass arrays
 /// are not read.
@@ -82,6 +83,12 @@ Arrays<T, Uniform> arrays_of(const typename World<T>::Impl& im, ParticleStore<T>
             im.mass0,          im.inv_mass0};
 }
 
+/// The impact log of range `part`; null when the step records no impacts.
+template <typename T>
+const ImpactLog<T>* impact_log(const typename World<T>::Impl& im, unsigned part) {
+    return im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr;
+}
+
 /// The wall stage (collide_range, world_impl.h) for the particles [begin, end), from their
 /// step-start state s0 (indexed from begin); pinned particles never move.
 /// Its impacts go to the log of range `part` when the step records them.
@@ -89,7 +96,7 @@ template <typename T, bool U>
 void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::size_t begin,
            std::size_t end, const StateView<const T>& s0, IndexCallback on_change, unsigned part) {
     collide_range<T>(im.walls, h, a.state(), begin, end, s0, U ? nullptr : a.inv_mass, on_change,
-                     im.impact_logs != nullptr ? &im.impact_logs[part] : nullptr);
+                     impact_log<T>(im, part));
 }
 
 /// special_bits (world_impl.h) of a vector's components, and of a particle's state.
@@ -243,6 +250,7 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     T h, const Fields& fields, const Update& update, const OnWall& on_wall) {
     constexpr bool kFieldPass = !std::is_same_v<Fields, NoFieldPass>;
     const bool walls_on = im.walls.any();
+    const Plane<T>* sole = im.walls.sole_plane();
     std::atomic<bool> finite{true};
     auto pass = [&]<bool Check>() {
         parallel_ranges(
@@ -257,15 +265,23 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                 };
                 BlockState<T, kBlock> start;
                 [[maybe_unused]] BlockVectors<T> points, forces;
-                for (std::size_t begin = first; begin < last; begin += kBlock) {
-                    const std::size_t end = std::min(last, begin + kBlock);
-                    if (walls_on)
-                        start.keep(a.state(), begin, end);
-                    if constexpr (kFieldPass)
-                        fields(begin, end - begin, points, forces);
-                    // The arrays never alias: lets GCC vectorise despite the struct of pointers.
+                // With one plane, the update loop keeps the step-start state and tests the
+                // plane while the particle is in registers (near_plane, as near_planes would):
+                // no copy of the block and no second pass over it.
+                const Plane<T> plane = sole != nullptr ? *sole : Plane<T>{};
+                const T moved = plane.speed * h, distance = im.walls.tol.distance;
+                std::array<WallMask<T>, kBlock> near;
+                // The block's update; with OnePlane, returns the or of near.
+                const auto update_block = [&]<bool OnePlane>(std::size_t begin, std::size_t end)
+                    __attribute__((always_inline)) {
+                    WallMask<T> any = 0;
+                    // The arrays never alias: lets GCC vectorise despite the struct of
+                    // pointers.
                     GUST_IVDEP
                     for (std::size_t i = begin; i < end; ++i) {
+                        [[maybe_unused]] const Vec3<T> x0 = a.pos(i);
+                        if constexpr (OnePlane)
+                            start.set(i - begin, x0, a.vel(i));
                         const Moved<T> m = [&] {
                             if constexpr (kFieldPass)
                                 return up(i, points.at(i - begin), forces.at(i - begin));
@@ -274,11 +290,32 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                         }();
                         a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
                         a.vx[i] = m.vx, a.vy[i] = m.vy, a.vz[i] = m.vz;
+                        if constexpr (OnePlane) {
+                            near[i - begin] =
+                                near_plane(plane, moved, distance, x0, {m.x, m.y, m.z});
+                            any |= near[i - begin];
+                        }
                         if constexpr (Check) {
                             bad |= special_bits(m.x) | special_bits(m.y) | special_bits(m.z) |
                                    special_bits(m.vx) | special_bits(m.vy) | special_bits(m.vz);
                         }
                     }
+                    return any;
+                };
+                for (std::size_t begin = first; begin < last; begin += kBlock) {
+                    const std::size_t end = std::min(last, begin + kBlock);
+                    if (walls_on && sole == nullptr)
+                        start.keep(a.state(), begin, end);
+                    if constexpr (kFieldPass)
+                        fields(begin, end - begin, points, forces);
+                    if (sole != nullptr) {
+                        if (update_block.template operator()<true>(begin, end) != 0)
+                            collide_near<T>(im.walls, h, a.state(), begin, end - begin,
+                                            start.view(), near.data(), U ? nullptr : a.inv_mass,
+                                            wall, impact_log<T>(im, part));
+                        continue;
+                    }
+                    update_block.template operator()<false>(begin, end);
                     if (walls_on)
                         walls<T>(im, a, h, begin, end, start.view(), wall, part);
                 }

@@ -255,6 +255,11 @@ struct BlockState {
         for (std::size_t k = 0; k < 6; ++k)
             std::memcpy(data.data() + k * N, from.a[k] + b, N * sizeof(T));
     }
+    /// Keeps one particle's state as the k-th of the block.
+    void set(std::size_t k, const Vec3<T>& x, const Vec3<T>& v) {
+        data[k] = x.x, data[N + k] = x.y, data[2 * N + k] = x.z;
+        data[3 * N + k] = v.x, data[4 * N + k] = v.y, data[5 * N + k] = v.z;
+    }
 };
 
 /// A reference to a callable of one particle index, called through one pointer; empty when
@@ -283,6 +288,18 @@ private:
 template <typename T>
 using WallMask = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
 constexpr std::size_t kWallSub = 128;
+
+/// The wall stage's test of a particle of the walls' radius against plane p, from x0 to x1:
+/// non-zero where it starts in contact (d(x0) below the contact distance) or ends behind the
+/// plane (d(x1) < moved, p's speed times the step: measured to where a moving plane is at the
+/// end).
+template <typename T>
+[[gnu::always_inline]] inline WallMask<T> near_plane(const Plane<T>& p, T moved, T distance,
+                                                     const Vec3<T>& x0, const Vec3<T>& x1) {
+    using Mask = WallMask<T>;
+    return Mask(signed_distance(p, x1) < moved) |
+           Mask(signed_distance(p, x0) < contact_distance(p, x0, distance));
+}
 
 /// The wall stage's test against the planes for the particles [first, first + len), len <=
 /// kWallSub, of `now` (indexed by slot) from their step-start state s0 (indexed from first):
@@ -319,12 +336,8 @@ template <typename T>
             return;
         }
         GUST_IVDEP
-        for (std::size_t k = 0; k < len; ++k) {
-            const Vec3<T> x1 = now.pos(first + k);
-            const Vec3<T> x0 = s0.pos(k);
-            near[k] |= Mask(signed_distance(p, x1) < moved) |
-                       Mask(signed_distance(p, x0) < contact_distance(p, x0, distance));
-        }
+        for (std::size_t k = 0; k < len; ++k)
+            near[k] |= near_plane(p, moved, distance, s0.pos(k), now.pos(first + k));
     });
     Mask any = 0;
     for (std::size_t k = 0; k < len; ++k)

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <vector>
 
@@ -34,13 +33,6 @@ std::vector<Event> run_collect(World<T>& world, int steps) {
         all.insert(all.end(), world.events().begin(), world.events().end());
     }
     return all;
-}
-
-bool same_event(const Event& a, const Event& b) {
-    return a.kind == b.kind && a.particle == b.particle && a.step == b.step &&
-           std::memcmp(&a.time, &b.time, sizeof a.time) == 0 && a.position == b.position &&
-           a.velocity == b.velocity && a.normal == b.normal && a.collider == b.collider &&
-           a.velocity_after == b.velocity_after && a.source == b.source;
 }
 
 }  // namespace

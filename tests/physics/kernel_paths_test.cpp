@@ -1,7 +1,8 @@
 // The fused kernels' special paths against the general ones: the constant-acceleration kernel
 // against each scheme's recurrence with a = g, the uniform-mass kernels against the
-// per-particle-mass ones, the in-kernel finiteness check, and the step split between threads
-// against one thread (bit for bit, whatever the count).
+// per-particle-mass ones, a lone plane tested in the update loop against the general walls, the
+// in-kernel finiteness check, and the step split between threads against one thread (bit for
+// bit, whatever the count).
 #include <cmath>
 #include <limits>
 
@@ -148,6 +149,45 @@ TEMPLATE_TEST_CASE("the uniform-mass kernels give the bits of the per-particle-m
                         p.vx[i] == q.vx[i + 1] && p.vy[i] == q.vy[i + 1] && p.vz[i] == q.vz[i + 1];
             }
             CHECK(same);
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("a lone plane tested in the update loop gives the bits of the general walls",
+                   "[kernel][walls]", float, double) {
+    const FpTrapGuard traps;
+    // A floor alone is tested in the kernels' update loop (Walls::sole_plane); with a second
+    // plane far below it, which no particle comes near, the general wall stage runs. The same
+    // particles must reach collide_near: the same states and the same impacts, with uniform
+    // masses and with a pinned particle resting on the floor.
+    for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+        for (const auto& [name, forces] : force_sets()) {
+            for (bool pinned : {false, true}) {
+                INFO(name_of(integ) << ", " << name << (pinned ? ", pinned" : ""));
+                WorldDesc lone = crowd(2000, integ);
+                lone.forces = forces;
+                lone.planes.resize(1);  // the floor
+                lone.settings.events.impact = true;
+                if (pinned) {
+                    lone.particles.push_back({{0.3, 0.0, 0.2}, {}, 1.0, 0.0, true});
+                    lone.settings.max_particles += 1;
+                }
+                WorldDesc general = lone;
+                general.planes.push_back(PlaneDesc{{0.0, -100.0, 0.0}, {0.0, 1.0, 0.0}, 0.5, 0.0});
+                World<TestType> a = World<TestType>::create(lone).value();
+                World<TestType> b = World<TestType>::create(general).value();
+                std::size_t impacts = 0;
+                for (int k = 0; k < 240; ++k) {
+                    REQUIRE(a.step() != StepStatus::NonFinite);
+                    REQUIRE(b.step() != StepStatus::NonFinite);
+                    REQUIRE(a.events().size() == b.events().size());
+                    for (std::size_t e = 0; e < a.events().size(); ++e)
+                        REQUIRE(same_event(a.events()[e], b.events()[e]));
+                    impacts += a.events().size();
+                }
+                CHECK(same_particles(a, b, a.particles().size()));
+                CHECK(impacts > 100);
+            }
         }
     }
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,14 @@ inline const std::vector<Integrator>& all_integrators() {
 
 inline std::string name_of(Integrator integrator) {
     return std::string(integrator_name(integrator));
+}
+
+/// Whether two events are the same, field for field, their times bit for bit.
+inline bool same_event(const Event& a, const Event& b) {
+    return a.kind == b.kind && a.particle == b.particle && a.step == b.step &&
+           std::memcmp(&a.time, &b.time, sizeof a.time) == 0 && a.position == b.position &&
+           a.velocity == b.velocity && a.normal == b.normal && a.collider == b.collider &&
+           a.velocity_after == b.velocity_after && a.source == b.source;
 }
 
 /// [collisions] with these settings.
