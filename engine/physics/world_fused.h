@@ -5,7 +5,7 @@
 // over the particles in blocks of kBlock (for_each_block): the block's update loop, which also
 // checks the values it writes for non-finite ones, then the block's walls from its step-start
 // state kept in a small stack buffer, while the block is in L1: walls and validation cost no
-// extra pass over memory.
+// extra pass over memory. Walls of one plane (a floor) are tested in the update loop itself.
 // The pass is split between the pool's threads by particle ranges; since no particle reads
 // another's state, the bits do not depend on the split. Three variants keep the memory
 // traffic to what the scene needs:
@@ -236,8 +236,11 @@ struct NoFieldPass {};
 /// The one pass of a kernel without springs, block by block, the blocks split between the
 /// pool's threads: x, v = update(i) for every particle (stored here and checked for finiteness
 /// while in registers), then the walls (on_wall(i) after a wall changed particle i, which is
-/// checked again). Returns true when every particle is finite, or when the world does not
-/// check (WorldSettings::check_finite false: the loop then has no check at all).
+/// checked again). Walls of one plane and nothing else (Walls::sole_plane) are tested in the
+/// update loop, which keeps the block's start state as it goes; collide_near then takes the
+/// particles the test let by, as collide_range would. Returns true when every particle is
+/// finite, or when the world does not check (WorldSettings::check_finite false: the loop then
+/// has no check at all).
 ///
 /// With a FieldPass `fields`, the block's points and position forces are evaluated first, and
 /// the update is update(i, point, f_pos) with particle i's; with NoFieldPass it is update(i).
