@@ -54,14 +54,10 @@ struct Walls {
     const Walls& widest() const {
         return sized.empty() || !(sized.back().radius > radius) ? *this : sized.back().walls;
     }
-    /// The one plane of walls that are a single plane (a floor, say) with no other collider
-    /// and no radii of their own, which the fused kernels test in their update loop; null for
-    /// any other walls.
+    /// The plane of walls that are one plane (a floor, say), with no collider and no radii of
+    /// their own, which the fused kernels test in their update loop; null for any other walls.
     const Plane<T>* sole_plane() const {
-        if (!sized.empty() || !colliders.only_faces() ||
-            planes.size() + colliders.faces.size() != 1)
-            return nullptr;
-        return planes.empty() ? &colliders.faces.front() : &planes.front();
+        return planes.size() == 1 && colliders.empty() && sized.empty() ? &planes.front() : nullptr;
     }
     /// fn(plane) for the world's planes, then the colliders' planes.
     template <typename Fn>

@@ -255,8 +255,9 @@ struct BlockState {
         for (std::size_t k = 0; k < 6; ++k)
             std::memcpy(data.data() + k * N, from.a[k] + b, N * sizeof(T));
     }
-    /// Keeps one particle's state as the k-th of the block.
-    void set(std::size_t k, const Vec3<T>& x, const Vec3<T>& v) {
+    /// Keeps one particle's state as the k-th of the block. Always inlined: the kernels call it
+    /// in their update loops, which must stay in their instruction set and vectorise.
+    [[gnu::always_inline]] void set(std::size_t k, const Vec3<T>& x, const Vec3<T>& v) {
         data[k] = x.x, data[N + k] = x.y, data[2 * N + k] = x.z;
         data[3 * N + k] = v.x, data[4 * N + k] = v.y, data[5 * N + k] = v.z;
     }
