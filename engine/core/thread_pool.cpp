@@ -2,11 +2,26 @@
 
 #include "engine/core/fp_env.h"
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace gust {
+
+namespace {
+
+/// A spin-wait hint to the core (x86 pause), so that spinning costs its sibling less.
+inline void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(unsigned threads) {
     for (unsigned t = 1; t < threads; ++t)
-        workers_.emplace_back([this, t] { work(t); });
+        workers_.emplace_back([this] { work(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -17,12 +32,26 @@ ThreadPool::~ThreadPool() {
         w.join();
 }
 
-void ThreadPool::run_parts(unsigned thread) {
-    for (unsigned p = thread; p < parts_; p += size())
+void ThreadPool::run_parts() {
+    std::uint64_t c = claims_.load(std::memory_order_acquire);
+    for (;;) {
+        const auto parts = unsigned(c >> 32), p = unsigned(c);
+        if (p >= parts)
+            return;
+        if (!claims_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel,
+                                           std::memory_order_acquire)) {
+            continue;
+        }
         call_(fn_, p);
+        if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == parts)
+            done_.notify_one();
+        c = claims_.load(std::memory_order_acquire);
+    }
 }
 
 void ThreadPool::run_erased(unsigned parts, Call call, void* fn) {
+    if (parts == 0)
+        return;
     if (workers_.empty()) {
         for (unsigned p = 0; p < parts; ++p)
             call(fn, p);
@@ -30,39 +59,38 @@ void ThreadPool::run_erased(unsigned parts, Call call, void* fn) {
     }
     call_ = call;
     fn_ = fn;
-    parts_ = parts;
-    pending_.store(unsigned(workers_.size()), std::memory_order_relaxed);
+    done_.store(0, std::memory_order_relaxed);
+    claims_.store(std::uint64_t{parts} << 32, std::memory_order_release);
     generation_.fetch_add(1, std::memory_order_release);
     generation_.notify_all();
-    run_parts(0);
-    // Wait for the workers: spin briefly (they finish at about the same time as the caller),
-    // then sleep on the counter.
+    run_parts();
+    // The parts the workers claimed: spin briefly (they finish at about the same time as the
+    // caller), then sleep on the counter.
     for (int spin = 0; spin < 4096; ++spin) {
-        if (pending_.load(std::memory_order_acquire) == 0)
+        if (done_.load(std::memory_order_acquire) == parts)
             return;
+        relax();
     }
-    for (unsigned left = pending_.load(std::memory_order_acquire); left != 0;
-         left = pending_.load(std::memory_order_acquire)) {
-        pending_.wait(left, std::memory_order_acquire);
+    for (unsigned d = done_.load(std::memory_order_acquire); d != parts;
+         d = done_.load(std::memory_order_acquire)) {
+        done_.wait(d, std::memory_order_acquire);
     }
 }
 
-void ThreadPool::work(unsigned thread) {
+void ThreadPool::work() {
     // The step's floating-point mode, on this thread too: flush denormals as the caller does
     // (World::step sets the same guard), so every thread rounds alike.
     DenormalFlushGuard flush;
-    std::uint64_t seen = 0;
+    std::uint32_t seen = 0;
     for (;;) {
         generation_.wait(seen, std::memory_order_acquire);
-        const std::uint64_t now = generation_.load(std::memory_order_acquire);
+        const std::uint32_t now = generation_.load(std::memory_order_acquire);
         if (now == seen)
             continue;  // spurious wake-up
         seen = now;
         if (stop_.load(std::memory_order_relaxed))
             return;
-        run_parts(thread);
-        if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1)
-            pending_.notify_one();
+        run_parts();
     }
 }
 

@@ -1,13 +1,17 @@
 // A fork-join pool for the step: run(parts, fn) calls fn(0) .. fn(parts - 1) on the pool's
 // threads (the caller is one of them) and returns when every call has returned.
 //
-// Part p always runs on thread p % size(), but nothing may depend on that: callers give each
-// part a disjoint slice of the work whose result does not depend on which thread computes it
-// (World splits particles into ranges and every particle's update reads only its own state), so
-// results are bit-identical for any thread count. The workers sleep on a futex between jobs
-// (std::atomic wait/notify), so an idle pool costs nothing; a job costs about 2 us back to back
-// and 14 us when the workers have gone to sleep (medians, 2-core VM; docs/physics.md), which is
-// why World only splits steps with enough particles to pay for it.
+// The threads claim the parts in order, each taking the next one when it is free, so nothing
+// may depend on which thread runs a part: callers give each part a disjoint slice of the work
+// whose result does not depend on which thread computes it (World splits particles into ranges
+// and every particle's update reads only its own state), so results are bit-identical for any
+// thread count. A worker that is late to a job (not yet woken, or its CPU taken from it) leaves
+// its part to whoever is free, the caller included, so a job never waits for a thread that has
+// not started. The workers sleep on a futex between jobs (std::atomic wait/notify on a 32-bit
+// word, so that a notify wakes this pool's workers and no other's), so an idle pool costs
+// nothing; a job costs about 2 us back to back and 14 us when the workers have gone to sleep
+// (medians, 2-core VM; docs/physics.md), which is why World only splits steps with enough
+// particles to pay for it.
 #pragma once
 
 #include <algorithm>
@@ -44,16 +48,18 @@ public:
 private:
     using Call = void (*)(void*, unsigned);
     void run_erased(unsigned parts, Call call, void* fn);
-    void work(unsigned thread);
-    void run_parts(unsigned thread);
+    void work();
+    void run_parts();
 
     std::vector<std::thread> workers_;
-    // The job, published by generation_ (release) and read by the workers (acquire).
+    // The job: call_ and fn_ are written before claims_ publishes it (release), and read by a
+    // thread only after it has claimed a part (acquire), so while that part runs they are the
+    // job's: the job cannot end, nor the next one be written, before its claimed parts are done.
     Call call_ = nullptr;
     void* fn_ = nullptr;
-    unsigned parts_ = 0;
-    std::atomic<std::uint64_t> generation_{0};  // +1 a job; the workers wait on it
-    std::atomic<unsigned> pending_{0};          // workers still running the current job
+    std::atomic<std::uint64_t> claims_{0};      // parts (high 32 bits), next part to claim (low 32)
+    std::atomic<unsigned> done_{0};             // parts of the job that have returned
+    std::atomic<std::uint32_t> generation_{0};  // +1 a job, after claims_; the workers wait on it
     std::atomic<bool> stop_{false};
 };
 

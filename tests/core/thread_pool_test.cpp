@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "engine/core/thread_pool.h"
@@ -20,6 +22,32 @@ TEST_CASE("a pool runs every part exactly once, job after job", "[core][threads]
                     REQUIRE(runs[p].load() == 1);
             }
         }
+    }
+}
+
+TEST_CASE("a pool's parts go to whichever thread is free", "[core][threads]") {
+    // Part 0 waits for the last part: whichever thread holds part 0, the other claims the rest.
+    // With parts dealt to threads in turn (p % size), the holder of part 0 would hold the last
+    // part too, and wait for it until the deadline.
+    ThreadPool pool(2);
+    for (int job = 0; job < 50; ++job) {
+        std::atomic<bool> last_done{false};
+        std::atomic<bool> waited_out{false};
+        pool.run(3, [&](unsigned p) {
+            if (p == 2) {
+                last_done = true;
+            } else if (p == 0) {
+                const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+                while (!last_done.load()) {
+                    if (std::chrono::steady_clock::now() > deadline) {
+                        waited_out = true;
+                        return;
+                    }
+                    std::this_thread::yield();
+                }
+            }
+        });
+        REQUIRE_FALSE(waited_out.load());
     }
 }
 
