@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "gust/vec3.h"
@@ -31,17 +32,28 @@ public:
         T rest;              // m
     };
     /// The sum split between threads (index_split, sum_split): the slots [0, slots) in runs,
-    /// one a part; a part's inner springs (both ends in its run) in spring order; its border
-    /// slots (a spring to another run's), each with all its springs in spring order (kEndB
-    /// set where the slot is the spring's b end).
+    /// one a part; a part's inner springs (both ends in its run) in spring order, as ranges of
+    /// consecutive springs [first, last); its border slots (a spring to another run's), each
+    /// with all its springs in spring order (kEndB set where the slot is the spring's b end).
     struct Split {
         static constexpr std::uint32_t kEndB = 0x80000000u;
+        struct Range {
+            std::uint32_t first, last;
+        };
         unsigned parts = 0;
         std::vector<std::uint32_t> slot_begin;            // parts + 1
-        std::vector<std::uint32_t> inner_begin, inner;    // parts + 1; springs
+        std::vector<std::uint32_t> inner_begin;           // parts + 1
+        std::vector<Range> inner;                         // of springs
         std::vector<std::uint32_t> border_begin, border;  // parts + 1; slots
         std::vector<std::uint32_t> ends_begin, ends;      // border + 1; springs | kEndB
-        std::vector<std::uint8_t> on_border;              // per slot
+
+        /// Part p's run of the n slots of the store, [first, last): the last part's runs to n.
+        std::pair<std::size_t, std::size_t> slots(unsigned p, std::size_t n) const {
+            const std::size_t first = std::min<std::size_t>(slot_begin[p], n);
+            const std::size_t last =
+                p + 1 == parts ? n : std::min<std::size_t>(slot_begin[p + 1], n);
+            return {first, last};
+        }
     };
 
     /// Appends a spring of stiffness k_s, damping k_d and rest length r. Its b end is never
@@ -119,15 +131,18 @@ public:
             return unsigned(std::upper_bound(sp.slot_begin.begin() + 1, sp.slot_begin.end(), slot) -
                             (sp.slot_begin.begin() + 1));
         };
-        sp.on_border.assign(slots, 0);
-        std::vector<std::vector<std::uint32_t>> inner(parts);
+        std::vector<std::uint8_t> on_border(slots, 0);
+        std::vector<std::vector<typename Split::Range>> inner(parts);
         for (std::size_t s = 0; s < size(); ++s) {
             const Spring& e = springs_[s];
             const unsigned pa = part_of(e.a), pb = part_of(e.b);
-            if (pa == pb)
-                inner[pa].push_back(std::uint32_t(s));
-            else
-                sp.on_border[e.a] = sp.on_border[e.b] = 1;
+            if (pa != pb) {
+                on_border[e.a] = on_border[e.b] = 1;
+            } else if (!inner[pa].empty() && inner[pa].back().last == s) {
+                ++inner[pa].back().last;
+            } else {
+                inner[pa].push_back({std::uint32_t(s), std::uint32_t(s + 1)});
+            }
         }
         sp.inner_begin.assign(1, 0);
         sp.border_begin.assign(1, 0);
@@ -135,7 +150,7 @@ public:
             sp.inner.insert(sp.inner.end(), inner[p].begin(), inner[p].end());
             sp.inner_begin.push_back(std::uint32_t(sp.inner.size()));
             for (std::uint32_t i = sp.slot_begin[p]; i < sp.slot_begin[p + 1]; ++i) {
-                if (sp.on_border[i])
+                if (on_border[i])
                     sp.border.push_back(i);
             }
             sp.border_begin.push_back(std::uint32_t(sp.border.size()));
@@ -147,7 +162,7 @@ public:
         sp.ends_begin.assign(sp.border.size() + 1, 0);
         for (const Spring& e : springs_) {
             for (const std::uint32_t end : {e.a, e.b}) {
-                if (sp.on_border[end])
+                if (on_border[end])
                     ++sp.ends_begin[place[end] + 1];
             }
         }
@@ -157,9 +172,9 @@ public:
         std::vector<std::uint32_t> next(sp.ends_begin.begin(), sp.ends_begin.end() - 1);
         for (std::size_t s = 0; s < size(); ++s) {
             const Spring& e = springs_[s];
-            if (sp.on_border[e.a])
+            if (on_border[e.a])
                 sp.ends[next[place[e.a]]++] = std::uint32_t(s);
-            if (sp.on_border[e.b])
+            if (on_border[e.b])
                 sp.ends[next[place[e.b]]++] = std::uint32_t(s) | Split::kEndB;
         }
     }
@@ -198,14 +213,74 @@ public:
     /// after every store.
     template <bool kSameSign = false, typename Of>
     void scatter(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
+        scatter_range<kSameSign>(of, 0, springs_.size(), fx, fy, fz);
+    }
+
+    /// The sums scatter<kSameSign>(of) adds into zeroed f, bit for bit, for the n slots of the
+    /// store, split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for
+    /// between threads: a part scatters its inner springs, in spring order, into its run of
+    /// slots (the additions of the scatter, in its order, into the slots off the border, whose
+    /// springs are all inner ones), then sums each border slot's springs afresh, in spring
+    /// order (the same additions again); the slots past every spring's get 0.
+    template <bool kSameSign = false, typename Of, typename RunParts>
+    void sum_split_of(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz,
+                      std::size_t n, RunParts&& run_parts) const {
+        const Split& sp = split_;
+        // Always inlined: into a lambda of the caller's that run_parts hands to the threads,
+        // the part takes the caller's instruction set (spring_forces, world_fused.h).
+        const auto part = [&](unsigned p) __attribute__((always_inline)) {
+            const Of term = of;  // (scatter: in registers across the stores)
+            const auto [first, last] = sp.slots(p, n);
+            std::fill(fx + first, fx + last, T(0));
+            std::fill(fy + first, fy + last, T(0));
+            std::fill(fz + first, fz + last, T(0));
+            // Both ends of an inner spring are in this part's run: what the scatter adds to
+            // a border slot is overwritten below, and no other part writes the run.
+            for (std::uint32_t k = sp.inner_begin[p]; k < sp.inner_begin[p + 1]; ++k)
+                scatter_range<kSameSign>(term, sp.inner[k].first, sp.inner[k].last, fx, fy, fz);
+            for (std::uint32_t k = sp.border_begin[p]; k < sp.border_begin[p + 1]; ++k) {
+                Vec3<T> sum{};
+                for (std::uint32_t e = sp.ends_begin[k]; e < sp.ends_begin[k + 1]; ++e) {
+                    Vec3<T> f;
+                    if (!term(sp.ends[e] & ~Split::kEndB, f))
+                        continue;
+                    if ((sp.ends[e] & Split::kEndB) && !kSameSign)
+                        sum = sum - f;
+                    else
+                        sum = sum + f;
+                }
+                const std::uint32_t i = sp.border[k];
+                fx[i] = sum.x, fy[i] = sum.y, fz[i] = sum.z;
+            }
+        };
+        run_parts(sp.parts, part);
+    }
+
+    /// Spring potential energy sum k_s (L - r)^2 / 2, J.
+    double potential(const T* px, const T* py, const T* pz) const {
+        double e = 0.0;
+        for (const Spring& s : springs_) {
+            const Vec3<double> dx{double(px[s.a]) - px[s.b], double(py[s.a]) - py[s.b],
+                                  double(pz[s.a]) - pz[s.b]};
+            const double stretch = length(dx) - double(s.rest);
+            e += 0.5 * double(s.stiffness) * stretch * stretch;
+        }
+        return e;
+    }
+
+private:
+    /// scatter over the springs [first, last).
+    template <bool kSameSign, typename Of>
+    __attribute__((always_inline)) void scatter_range(const Of& of, std::size_t first,
+                                                      std::size_t last, T* __restrict fx,
+                                                      T* __restrict fy, T* __restrict fz) const {
         const Of term = of;
         const Spring* const springs = data();
-        const std::size_t count = springs_.size();
-        if (count == 0)
+        if (first == last)
             return;
-        std::uint32_t held = springs[0].a;
+        std::uint32_t held = springs[first].a;
         Vec3<T> sum{fx[held], fy[held], fz[held]};
-        for (std::size_t s = 0; s < count; ++s) {
+        for (std::size_t s = first; s < last; ++s) {
             const std::uint32_t i = springs[s].a;
             const std::uint32_t j = springs[s].b;
             if (i != held) {
@@ -230,74 +305,6 @@ public:
         fx[held] = sum.x, fy[held] = sum.y, fz[held] = sum.z;
     }
 
-    /// The sums scatter<kSameSign>(of) adds into zeroed f, bit for bit, for the n slots of the
-    /// store, split into the parts of index_split, which run_parts(parts, fn) calls fn(p) for
-    /// between threads: a part scatters its inner springs, in spring order, into the slots of
-    /// its run that are not on the border (whose springs are all inner ones: the scatter's
-    /// additions in the scatter's order), then sums each border slot's springs, in spring
-    /// order (the same additions again); the slots past every spring's get 0.
-    template <bool kSameSign = false, typename Of, typename RunParts>
-    void sum_split_of(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz,
-                      std::size_t n, RunParts&& run_parts) const {
-        const Split& sp = split_;
-        const Spring* const springs = data();
-        // Always inlined: into a lambda of the caller's that run_parts hands to the threads,
-        // the part takes the caller's instruction set (spring_forces, world_fused.h).
-        const auto part = [&](unsigned p) __attribute__((always_inline)) {
-            const Of term = of;  // (scatter: in registers across the stores)
-            const std::size_t first = std::min<std::size_t>(sp.slot_begin[p], n);
-            const std::size_t last =
-                p + 1 == sp.parts ? n : std::min<std::size_t>(sp.slot_begin[p + 1], n);
-            std::fill(fx + first, fx + last, T(0));
-            std::fill(fy + first, fy + last, T(0));
-            std::fill(fz + first, fz + last, T(0));
-            const std::uint8_t* border = sp.on_border.data();
-            for (std::uint32_t k = sp.inner_begin[p]; k < sp.inner_begin[p + 1]; ++k) {
-                const std::uint32_t s = sp.inner[k];
-                Vec3<T> f;
-                if (!term(s, f))
-                    continue;
-                const std::uint32_t i = springs[s].a;
-                const std::uint32_t j = springs[s].b;
-                if (!border[i])
-                    fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
-                if (!border[j]) {
-                    if constexpr (kSameSign)
-                        fx[j] += f.x, fy[j] += f.y, fz[j] += f.z;
-                    else
-                        fx[j] -= f.x, fy[j] -= f.y, fz[j] -= f.z;
-                }
-            }
-            for (std::uint32_t k = sp.border_begin[p]; k < sp.border_begin[p + 1]; ++k) {
-                const std::uint32_t i = sp.border[k];
-                for (std::uint32_t e = sp.ends_begin[k]; e < sp.ends_begin[k + 1]; ++e) {
-                    const std::uint32_t s = sp.ends[e] & ~Split::kEndB;
-                    Vec3<T> f;
-                    if (!term(s, f))
-                        continue;
-                    if ((sp.ends[e] & Split::kEndB) && !kSameSign)
-                        fx[i] -= f.x, fy[i] -= f.y, fz[i] -= f.z;
-                    else
-                        fx[i] += f.x, fy[i] += f.y, fz[i] += f.z;
-                }
-            }
-        };
-        run_parts(sp.parts, part);
-    }
-
-    /// Spring potential energy sum k_s (L - r)^2 / 2, J.
-    double potential(const T* px, const T* py, const T* pz) const {
-        double e = 0.0;
-        for (const Spring& s : springs_) {
-            const Vec3<double> dx{double(px[s.a]) - px[s.b], double(py[s.a]) - py[s.b],
-                                  double(pz[s.a]) - pz[s.b]};
-            const double stretch = length(dx) - double(s.rest);
-            e += 0.5 * double(s.stiffness) * stretch * stretch;
-        }
-        return e;
-    }
-
-private:
     std::vector<Spring> springs_;
     std::vector<T> damping_;  // N s/m, one a spring
     bool damped_ = false;     // some k_d != 0

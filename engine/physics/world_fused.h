@@ -133,25 +133,58 @@ struct Moved {
     Moved(const Vec3<T>& p, const Vec3<T>& v) : x(p.x), y(p.y), z(p.z), vx(v.x), vy(v.y), vz(v.z) {}
 };
 
+/// A particle's velocity and acceleration at the end of a kick: scalars, as Moved.
+template <typename T>
+struct Kicked {
+    T vx, vy, vz, ax, ay, az;
+    Kicked(const Vec3<T>& v, const Vec3<T>& acc)
+        : vx(v.x), vy(v.y), vz(v.z), ax(acc.x), ay(acc.y), az(acc.z) {}
+    Vec3<T> vel() const { return {vx, vy, vz}; }
+    Vec3<T> acc() const { return {ax, ay, az}; }
+};
+
 template <typename T>
 ThreadPool* pool_for(const typename World<T>::Impl& im, std::size_t n) {
     return n >= kParallelMin ? im.pool.get() : nullptr;
 }
 
+/// fn(begin, end) over [0, n), split between the pool's threads (the multi-pass kernels).
+template <typename T, typename Fn>
+void for_ranges(const typename World<T>::Impl& im, std::size_t n, Fn&& fn) {
+    parallel_ranges(pool_for<T>(im, n), n, kBlock, fn);
+}
+
+/// spring_forces' stand-in for a pass that follows the sum: none.
+struct NoPass {
+    void operator()(std::size_t, std::size_t) const {}
+};
+
 /// Spring forces of the current positions and the given velocities, into (sx, sy, sz): on one
 /// thread scattered spring by spring, and split between threads with the same bits
-/// (SpringSet::sum_split).
-template <typename T>
+/// (SpringSet::sum_split). Then then(begin, end) over [0, n), split between the threads: a
+/// pass over the particles that reads the spring forces of its own range only, and writes
+/// nothing that the spring forces read. Split, each part runs it over its run of slots as
+/// soon as their sums are final, on its thread: one pool job less a step, and the forces read
+/// while in cache.
+template <typename T, typename Then = NoPass>
 void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const T* vx, const T* vy,
-                   const T* vz) {
+                   const T* vz, const Then& then = {}) {
+    constexpr bool kThen = !std::is_same_v<Then, NoPass>;
     const std::size_t n = s.count;
     ThreadPool* pool = pool_for<T>(im, n);
-    if (pool != nullptr && im.springs.split().parts == pool->size()) {
+    const typename SpringSet<T>::Split& split = im.springs.split();
+    if (pool != nullptr && split.parts == pool->size()) {
         im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
                              im.sy.data(), im.sz.data(), n, [&](unsigned parts, auto&& part) {
                                  // (a lambda of this unit's, with part inlined: the sum in
                                  // the kernel's instruction set, not the baseline's)
-                                 pool->run(parts, [&](unsigned p) { part(p); });
+                                 pool->run(parts, [&](unsigned p) {
+                                     part(p);
+                                     if constexpr (kThen) {
+                                         const auto [first, last] = split.slots(p, n);
+                                         then(first, last);
+                                     }
+                                 });
                              });
         return;
     }
@@ -160,6 +193,8 @@ void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const
     std::fill_n(im.sz.data(), n, T(0));
     im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
                           im.sy.data(), im.sz.data());
+    if constexpr (kThen)
+        for_ranges<T>(im, n, then);
 }
 
 template <typename T>
@@ -331,12 +366,6 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
     else
         pass.template operator()<false>();
     return finite.load(std::memory_order_relaxed);
-}
-
-/// fn(begin, end) over [0, n), split between the pool's threads (the multi-pass kernels).
-template <typename T, typename Fn>
-void for_ranges(const typename World<T>::Impl& im, std::size_t n, Fn&& fn) {
-    parallel_ranges(pool_for<T>(im, n), n, kBlock, fn);
 }
 
 /// for_each_block for a kernel whose update(i, p, f_pos) takes particle i's point p = point(i),
@@ -670,36 +699,49 @@ bool verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         }
         check.add(seen);
     });
-    auto second_half = [&](std::size_t i) {
+    // Captured by value, the arrays in registers across the stores; a Kicked, not a pair of
+    // Vec3, so that the loops vectorise (Moved). The spring forces are read through sx, sy, sz.
+    const T* const sx = im.sx.data();
+    const T* const sy = im.sy.data();
+    const T* const sz = im.sz.data();
+    const auto second_half = [=](std::size_t i) {
         const T inv_m = a.inv_mass[i];
         const T m = a.mass[i];
         const T q = M ? a.charge[i] : T(0);
-        const Vec3<T> fp = spring_at<T>(im, i) + position_force<G, F>(fs, a.pos(i), m);
+        const Vec3<T> fp = Vec3<T>{sx[i], sy[i], sz[i]} + position_force<G, F>(fs, a.pos(i), m);
         const T c = linear_damping<D, F>(fs, m);
         const Vec3<T> v1 = implicit_half_kick<D, M, F>(half_h, inv_m, c, q, fs.magnetic,
                                                        a.vel(i) + (half_h * inv_m) * fp);
-        return std::pair{v1, add_linear<D, M, F>(fp, c, v1, q, fs.magnetic) * inv_m};
+        return Kicked<T>(v1, add_linear<D, M, F>(fp, c, v1, q, fs.magnetic) * inv_m);
     };
-    spring_forces<T>(im, s, a.vx, a.vy, a.vz);
-    if (im.springs.damped()) {
-        for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                const Vec3<T> v1 = second_half(i).first;
-                im.hx[i] = v1.x, im.hy[i] = v1.y, im.hz[i] = v1.z;
-            }
-        });
-        spring_forces<T>(im, s, im.hx.data(), im.hy.data(), im.hz.data());
-    }
-    for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
+    // Each pass after a spring sum writes velocities or v1', which the sum does not read
+    // (it reads positions, and v* or v1'), so it runs in the sum's parts (spring_forces).
+    const auto kick = [&](std::size_t b, std::size_t e) {
         typename FiniteCheck<T>::Bits seen = 0;
+        GUST_IVDEP
         for (std::size_t i = b; i < e; ++i) {
-            const auto [v1, acc] = second_half(i);
-            a.set_vel(i, v1);
-            a.set_force(i, acc);
-            seen |= special(v1);
+            const Kicked<T> k = second_half(i);
+            a.set_vel(i, k.vel());
+            a.set_force(i, k.acc());
+            seen |= special(k.vel());
         }
         check.add(seen);
-    });
+    };
+    if (im.springs.damped()) {
+        T* const hx = im.hx.data();
+        T* const hy = im.hy.data();
+        T* const hz = im.hz.data();
+        spring_forces<T>(im, s, a.vx, a.vy, a.vz, [&](std::size_t b, std::size_t e) {
+            GUST_IVDEP
+            for (std::size_t i = b; i < e; ++i) {
+                const Kicked<T> k = second_half(i);
+                hx[i] = k.vx, hy[i] = k.vy, hz[i] = k.vz;
+            }
+        });
+        spring_forces<T>(im, s, hx, hy, hz, kick);
+    } else {
+        spring_forces<T>(im, s, a.vx, a.vy, a.vz, kick);
+    }
     if (im.walls.any()) {
         walls_after_passes(im, a, n, h, [&](std::size_t i) {
             const T q = M ? a.charge[i] : T(0);
