@@ -714,8 +714,9 @@ bool verlet_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
                                                        a.vel(i) + (half_h * inv_m) * fp);
         return Kicked<T>(v1, add_linear<D, M, F>(fp, c, v1, q, fs.magnetic) * inv_m);
     };
-    // Each pass after a spring sum writes velocities or v1', which the sum does not read
-    // (it reads positions, and v* or v1'), so it runs in the sum's parts (spring_forces).
+    // Each pass after a spring sum writes what that sum does not read, so it runs in the
+    // sum's parts (spring_forces): the first of damped springs writes v1' where its sum read
+    // v*, the last writes v1 and a where its sum read v1' (damped) or no velocity.
     const auto kick = [&](std::size_t b, std::size_t e) {
         typename FiniteCheck<T>::Bits seen = 0;
         GUST_IVDEP
