@@ -10,9 +10,9 @@
 // not started. The workers sleep on a futex between jobs (std::atomic wait/notify on a 32-bit
 // word, so that a notify wakes this pool's workers and no other's), so an idle pool costs
 // nothing. An empty job costs about 1.2 us back to back and 2 us when the workers have gone to
-// sleep (the caller runs its parts before they are up); a woken worker starts 5-54 us after
-// the job is posted (medians, 2-core VM; docs/physics.md), which is why World only splits
-// steps with enough particles to pay for it.
+// sleep (the caller runs its parts before they are up); a woken worker started 5-54 us after
+// the job was posted (medians, 2-core VM, timed with the pool before the parts were claimed;
+// docs/physics.md), which is why World only splits steps with enough particles to pay for it.
 #pragma once
 
 #include <algorithm>
