@@ -2,8 +2,11 @@
 // refused. That every one gives the same bits is the determinism suite's, run under each
 // (tests/determinism/CMakeLists.txt).
 #include <cstdint>
+#include <set>
 #include <string>
+#include <vector>
 
+#include "gust/aligned_vector.h"
 #include "gust/isa.h"
 #include "tests/physics/physics_test_support.h"
 #include "tests/support/skip.h"
@@ -76,6 +79,29 @@ TEST_CASE("every particle array starts on a 64-byte boundary, for the widest vec
         CHECK(aligned(a));
     CHECK(aligned(s.id.data()));
     CHECK(kArrayAlignment == 64);
+}
+
+TEST_CASE("large arrays start at different offsets in their pages", "[isa]") {
+    // Arrays at one offset in their pages share the low 12 bits of their i-th elements' address:
+    // a loop that streams them stalls on 4K aliasing (aligned_vector.h). Blocks beyond glibc's
+    // largest mmap threshold (32 MiB) are always fresh mappings, at one offset in their pages:
+    // each array must still start at an offset of its own. reserve() maps them untouched.
+    std::vector<AlignedVector<float>> arrays(16);
+    std::set<std::uintptr_t> mapped;
+    for (AlignedVector<float>& a : arrays) {
+        a.reserve((std::size_t{40} << 20) / sizeof(float));
+        CHECK(reinterpret_cast<std::uintptr_t>(a.data()) % kArrayAlignment == 0);
+        mapped.insert(reinterpret_cast<std::uintptr_t>(a.data()) % 4096);
+    }
+    CHECK(mapped.size() == arrays.size());
+
+    // Every byte of a staggered array is its own: write them all, grow it, free it (the
+    // sanitizer build checks the bounds).
+    AlignedVector<std::uint8_t> big(detail::kStaggerBytes, 1);
+    big.resize(3 * detail::kStaggerBytes, 2);
+    CHECK(big.front() == 1);
+    CHECK(big.back() == 2);
+    CHECK(reinterpret_cast<std::uintptr_t>(big.data()) % kArrayAlignment == 0);
 }
 
 }  // namespace gust::test

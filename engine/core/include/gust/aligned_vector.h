@@ -3,9 +3,20 @@
 // starts 16 bytes into a line (where glibc's malloc puts a large block) spans two lines every
 // time, and a streaming loop in AVX-512 then runs at half speed (docs/benchmarks.md,
 // "Instruction sets").
+//
+// A large array also starts at its own offset within a page, a different one for each of 64
+// in turn. A large block from glibc's malloc is a fresh mapping, so every particle array would
+// start at the same offset in its page: the i-th elements of x, v and f then share their
+// address's low 12 bits, which the core compares to tell whether a load reads an earlier
+// store (4K aliasing), and a loop that streams them stalls on loads that read nothing it
+// stored. The tornado's step at 1M particles took 1.15x as long (docs/benchmarks.md, "Arrays
+// a page apart"). jemalloc staggers its large allocations likewise (opt.cache_oblivious).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <vector>
@@ -13,6 +24,47 @@
 namespace gust {
 
 inline constexpr std::size_t kArrayAlignment = 64;
+
+namespace detail {
+
+inline constexpr std::size_t kPageBytes = 4096;
+/// Arrays of at least this many bytes are staggered: glibc's malloc maps blocks this large
+/// (its default mmap threshold) a page at a time. The page it costs is under 1/32 of them.
+inline constexpr std::size_t kStaggerBytes = std::size_t{128} << 10;
+
+/// The offset in its page of the next large array: 39 cache lines on from the last, modulo a
+/// page (39 is odd, so 64 arrays in a row take the page's 64 lines, each once, spread apart).
+inline std::size_t next_page_offset() {
+    static std::atomic<std::size_t> arrays{0};
+    return arrays.fetch_add(1, std::memory_order_relaxed) * 39 % 64 * kArrayAlignment;
+}
+
+/// bytes at a 64-byte boundary, at the offset next_page_offset() in a page when bytes is
+/// kStaggerBytes or more; the block's own address is kept in the pointer before them.
+inline void* allocate_array(std::size_t bytes) {
+    constexpr std::align_val_t kAlign{kArrayAlignment};
+    if (bytes < kStaggerBytes)
+        return ::operator new(bytes, kAlign);
+    if (bytes > std::numeric_limits<std::size_t>::max() - kPageBytes - kArrayAlignment)
+        throw std::bad_array_new_length();
+    auto* block =
+        static_cast<std::byte*>(::operator new(bytes + kPageBytes + kArrayAlignment, kAlign));
+    const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(block) + kArrayAlignment;
+    std::byte* array = block + kArrayAlignment + (next_page_offset() - first) % kPageBytes;
+    std::memcpy(array - sizeof(block), &block, sizeof(block));
+    return array;
+}
+
+inline void deallocate_array(void* array, std::size_t bytes) noexcept {
+    constexpr std::align_val_t kAlign{kArrayAlignment};
+    if (bytes >= kStaggerBytes)
+        std::memcpy(&array, static_cast<std::byte*>(array) - sizeof(array), sizeof(array));
+    // The unsized form: Clang before 19 leaves the sized deallocation functions undeclared
+    // unless -fsized-deallocation is given.
+    ::operator delete(array, kAlign);
+}
+
+}  // namespace detail
 
 template <typename T>
 struct CacheAlignedAllocator {
@@ -25,13 +77,9 @@ struct CacheAlignedAllocator {
     T* allocate(std::size_t n) {
         if (n > std::numeric_limits<std::size_t>::max() / sizeof(T))
             throw std::bad_array_new_length();
-        return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kArrayAlignment}));
+        return static_cast<T*>(detail::allocate_array(n * sizeof(T)));
     }
-    // The unsized form: Clang before 19 leaves the sized deallocation functions undeclared
-    // unless -fsized-deallocation is given.
-    void deallocate(T* p, std::size_t) noexcept {
-        ::operator delete (p, std::align_val_t{kArrayAlignment});
-    }
+    void deallocate(T* p, std::size_t n) noexcept { detail::deallocate_array(p, n * sizeof(T)); }
 
     template <typename U>
     bool operator==(const CacheAlignedAllocator<U>&) const noexcept {
