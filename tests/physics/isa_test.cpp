@@ -1,8 +1,8 @@
 // The instruction sets of the kernels (gust/isa.h): what GUST_ISA may ask for, and what is
 // refused. That every one gives the same bits is the determinism suite's, run under each
 // (tests/determinism/CMakeLists.txt).
+#include <algorithm>
 #include <cstdint>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -83,17 +83,25 @@ TEST_CASE("every particle array starts on a 64-byte boundary, for the widest vec
 
 TEST_CASE("large arrays start at different offsets in their pages", "[isa]") {
     // Arrays at one offset in their pages share the low 12 bits of their i-th elements' address:
-    // a loop that streams them stalls on 4K aliasing (aligned_vector.h). Blocks beyond glibc's
-    // largest mmap threshold (32 MiB) are always fresh mappings, at one offset in their pages:
-    // each array must still start at an offset of its own. reserve() maps them untouched.
+    // a loop that streams them fills one L1 set and sees false store-to-load matches
+    // (aligned_vector.h). Blocks beyond glibc's largest mmap threshold (32 MiB) are always fresh
+    // mappings, at one offset in their pages: any 8 arrays in a row must still start 512 bytes
+    // apart or more in their pages. reserve() maps them untouched.
     std::vector<AlignedVector<float>> arrays(16);
-    std::set<std::uintptr_t> mapped;
+    std::vector<std::size_t> offsets;
     for (AlignedVector<float>& a : arrays) {
         a.reserve((std::size_t{40} << 20) / sizeof(float));
-        CHECK(reinterpret_cast<std::uintptr_t>(a.data()) % kArrayAlignment == 0);
-        mapped.insert(reinterpret_cast<std::uintptr_t>(a.data()) % 4096);
+        const auto address = reinterpret_cast<std::uintptr_t>(a.data());
+        CHECK(address % kArrayAlignment == 0);
+        offsets.push_back(address % 4096);
     }
-    CHECK(mapped.size() == arrays.size());
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+        for (std::size_t j = i + 1; j < std::min(offsets.size(), i + 8); ++j) {
+            const std::size_t gap = (offsets[j] - offsets[i]) % 4096;
+            CAPTURE(i, j, offsets[i], offsets[j]);
+            CHECK(std::min(gap, 4096 - gap) >= 512);
+        }
+    }
 
     // Every byte of a staggered array is its own: write them all, grow it, free it (the
     // sanitizer build checks the bounds).

@@ -4,13 +4,14 @@
 // time, and a streaming loop in AVX-512 then runs at half speed (docs/benchmarks.md,
 // "Instruction sets").
 //
-// A large array also starts at its own offset within a page, a different one for each of 64
-// in turn. A large block from glibc's malloc is a fresh mapping, so every particle array would
-// start at the same offset in its page: the i-th elements of x, v and f then share their
-// address's low 12 bits, which the core compares to tell whether a load reads an earlier
-// store (4K aliasing), and a loop that streams them stalls on loads that read nothing it
-// stored. The tornado's step at 1M particles took 1.15x as long (docs/benchmarks.md, "Arrays
-// a page apart"). jemalloc staggers its large allocations likewise (opt.cache_oblivious).
+// A large array also starts at an offset within a page of its own, one of eight in turn. A large
+// block from glibc's malloc is a fresh mapping, so every particle array would start at the same
+// offset in its page: the i-th elements of x, v and f then share their address's low 12 bits, so
+// they fall in one set of the L1 cache (whose set is those bits' upper six) and the core's check of
+// a load against earlier stores, by those bits, sees false matches (4K aliasing). The tornado's
+// step at 1M particles took 1.12x as long under AVX-512 (docs/benchmarks.md, "Arrays a page apart",
+// with what it costs elsewhere). jemalloc staggers its large allocations likewise
+// (opt.cache_oblivious).
 #pragma once
 
 #include <atomic>
@@ -32,11 +33,13 @@ inline constexpr std::size_t kPageBytes = 4096;
 /// (its default mmap threshold) a page at a time. The page it costs is under 1/32 of them.
 inline constexpr std::size_t kStaggerBytes = std::size_t{128} << 10;
 
-/// The offset in its page of the next large array: 39 cache lines on from the last, modulo a
-/// page (39 is odd, so 64 arrays in a row take the page's 64 lines, each once, spread apart).
+/// Large arrays start at one of a page's eighths, each 5/8 of a page on from the last one's
+/// (0, 5, 2, 7, 4, 1, 6, 3 eighths): any 8 in a row start 512 bytes apart or more, and of
+/// ten in a row (a world's hot arrays) an L1 set holds the i-th elements of two at most. (A step of
+/// 39 cache lines, which visits all 64 but puts some arrays 192 bytes apart, was no faster.)
 inline std::size_t next_page_offset() {
     static std::atomic<std::size_t> arrays{0};
-    return arrays.fetch_add(1, std::memory_order_relaxed) * 39 % 64 * kArrayAlignment;
+    return arrays.fetch_add(1, std::memory_order_relaxed) * 5 % 8 * (kPageBytes / 8);
 }
 
 /// bytes at a 64-byte boundary, at the offset next_page_offset() in a page when bytes is
