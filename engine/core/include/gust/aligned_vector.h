@@ -9,7 +9,7 @@
 // offset in its page: the i-th elements of x, v and f then share their address's low 12 bits, so
 // they fall in one set of the L1 cache (whose set is those bits' upper six) and the core's check of
 // a load against earlier stores, by those bits, sees false matches (4K aliasing). The tornado's
-// step at 1M particles took 1.12x as long under AVX-512 (docs/benchmarks.md, "Arrays a page apart",
+// step at 1M particles took 1.15x as long under AVX-512 (docs/benchmarks.md, "Arrays a page apart",
 // with what it costs elsewhere). jemalloc staggers its large allocations likewise
 // (opt.cache_oblivious).
 #pragma once
