@@ -30,7 +30,8 @@ namespace detail {
 
 inline constexpr std::size_t kPageBytes = 4096;
 /// Arrays of at least this many bytes are staggered: glibc's malloc maps blocks this large
-/// (its default mmap threshold) a page at a time. The page it costs is under 1/32 of them.
+/// (its default mmap threshold) a page at a time. Each costs a page and a cache line more,
+/// 3.2% of the smallest.
 inline constexpr std::size_t kStaggerBytes = std::size_t{128} << 10;
 
 /// Large arrays start at one of a page's eighths, each 5/8 of a page on from the last one's
