@@ -30,8 +30,8 @@ namespace detail {
 
 inline constexpr std::size_t kPageBytes = 4096;
 /// Arrays of at least this many bytes are staggered: glibc's malloc maps blocks this large
-/// (its default mmap threshold) a page at a time. Each costs a page and a cache line more,
-/// 3.2% of the smallest.
+/// (its default mmap threshold) a page at a time. Each costs a page more, 3.1% of the
+/// smallest.
 inline constexpr std::size_t kStaggerBytes = std::size_t{128} << 10;
 
 /// Large arrays start at one of a page's eighths, each 5/8 of a page on from the last one's
@@ -44,15 +44,16 @@ inline std::size_t next_page_offset() {
 }
 
 /// bytes at a 64-byte boundary, at the offset next_page_offset() in a page when bytes is
-/// kStaggerBytes or more; the block's own address is kept in the pointer before them.
+/// kStaggerBytes or more; the block's own address is kept in the pointer before them. The
+/// array starts 64 to 4096 bytes into its block (both are 64-byte aligned), so a page more
+/// holds it.
 inline void* allocate_array(std::size_t bytes) {
     constexpr std::align_val_t kAlign{kArrayAlignment};
     if (bytes < kStaggerBytes)
         return ::operator new(bytes, kAlign);
-    if (bytes > std::numeric_limits<std::size_t>::max() - kPageBytes - kArrayAlignment)
+    if (bytes > std::numeric_limits<std::size_t>::max() - kPageBytes)
         throw std::bad_array_new_length();
-    auto* block =
-        static_cast<std::byte*>(::operator new(bytes + kPageBytes + kArrayAlignment, kAlign));
+    auto* block = static_cast<std::byte*>(::operator new(bytes + kPageBytes, kAlign));
     const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(block) + kArrayAlignment;
     std::byte* array = block + kArrayAlignment + (next_page_offset() - first) % kPageBytes;
     std::memcpy(array - sizeof(block), &block, sizeof(block));
