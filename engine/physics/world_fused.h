@@ -212,7 +212,7 @@ struct BlockVectors {
 };
 
 /// A kernel with fields (F) evaluates position_force<G, F> over each block first, at the point
-/// point(i) of each particle, force by force: a field's loop over the block has the field's
+/// point(a, i) of each particle, force by force: a field's loop over the block has the field's
 /// parameters invariant and calls no library function (positive_pow, not std::pow), so it
 /// vectorises; called inside the particle update, position_force loops over the world's
 /// fields for each particle and keeps the update scalar. Each particle's sum is added in
@@ -220,16 +220,15 @@ struct BlockVectors {
 template <typename T, bool G, bool U, typename Point>
 struct FieldPass {
     ForceView<T> fs;
-    Arrays<T, U> a;
     Point point;
 
-    void operator()(std::size_t begin, std::size_t len, BlockVectors<T>& p,
-                    BlockVectors<T>& f) const {
-        const Arrays<T, U> arrays = a;
+    /// arrays by value: a copy of its own, whose constants stay in registers.
+    void operator()(const Arrays<T, U> arrays, std::size_t begin, std::size_t len,
+                    BlockVectors<T>& p, BlockVectors<T>& f) const {
         const Point at = point;
         GUST_IVDEP
         for (std::size_t k = 0; k < len; ++k) {
-            p.set(k, at(begin + k));
+            p.set(k, at(arrays, begin + k));
             f.set(k, G ? Vec3<T>{} + arrays.m(begin + k) * fs.gravity : Vec3<T>{});
         }
         for (const Field<T>& field : fs.fields) {
@@ -261,15 +260,15 @@ struct FieldPass {
 };
 
 template <typename T, bool G, bool U, typename Point>
-FieldPass<T, G, U, Point> field_pass(const ForceView<T>& fs, const Arrays<T, U>& a, Point point) {
-    return {fs, a, point};
+FieldPass<T, G, U, Point> field_pass(const ForceView<T>& fs, Point point) {
+    return {fs, point};
 }
 
-/// for_each_block's stand-in for a FieldPass in the kernels without fields: update(i) alone.
+/// for_each_block's stand-in for a FieldPass in the kernels without fields: update(a, i) alone.
 struct NoFieldPass {};
 
 /// The one pass of a kernel without springs, block by block, the blocks split between the
-/// pool's threads: x, v = update(i) for every particle (stored here and checked for finiteness
+/// pool's threads: x, v = update(a, i) for every particle (stored here and checked for finiteness
 /// while in registers), then the walls (on_wall(i) after a wall changed particle i, which is
 /// checked again). Walls of one plane and nothing else (Walls::sole_plane) are tested in the
 /// update loop, which keeps the block's start state as it goes; collide_near then takes the
@@ -278,11 +277,19 @@ struct NoFieldPass {};
 /// has no check at all).
 ///
 /// With a FieldPass `fields`, the block's points and position forces are evaluated first, and
-/// the update is update(i, point, f_pos) with particle i's; with NoFieldPass it is update(i).
+/// the update is update(a, i, point, f_pos) with particle i's; with NoFieldPass it is
+/// update(a, i).
 ///
-/// update and on_wall should capture by value (Arrays, ForceView, scalars): they are copied
-/// into locals here, so the compiler keeps their constants in registers instead of reloading
-/// them after every store to a particle array that might, for all it knows, overwrite them.
+/// a is the loop's own copy of `arrays`, and the update and the FieldPass read the particles
+/// through it, not through a copy of their own: the compiler cannot know two copies' restrict
+/// pointers equal, so with a copy in each lambda it loaded every array twice and spilled the
+/// pointers it had no register for (the fountain's update loop under AVX-512: 21 loads of the
+/// particle arrays where 6 do, and 17 stack accesses, of 121 instructions; now 6 and 12 of
+/// 116, and the step at 1M particles 0.70 ns against 0.80-0.92).
+///
+/// update and on_wall should capture by value (ForceView, scalars): they are copied into
+/// locals here, so the compiler keeps their constants in registers instead of reloading them
+/// after every store to a particle array that might, for all it knows, overwrite them.
 template <typename T, bool U, typename Fields, typename Update, typename OnWall>
 bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& arrays, std::size_t n,
                     T h, const Fields& fields, const Update& update, const OnWall& on_wall) {
@@ -313,21 +320,27 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                 const auto update_block = [&]<bool OnePlane>(std::size_t begin, std::size_t end)
                     __attribute__((always_inline)) {
                     WallMask<T> any = 0;
+                    // The loop's arrays: a copy whose address, unlike a's (the walls take
+                    // it), never escapes, so that their m0 and inv_m0 stay in registers
+                    // and what the update computes from them is hoisted out of the loop.
+                    const Arrays<T, U> b = a;
                     // The arrays never alias: lets GCC vectorise despite the struct of
                     // pointers.
                     GUST_IVDEP
                     for (std::size_t i = begin; i < end; ++i) {
-                        [[maybe_unused]] const Vec3<T> x0 = a.pos(i);
-                        if constexpr (OnePlane)
-                            start.set(i - begin, x0, a.vel(i));
+                        [[maybe_unused]] const Vec3<T> x0 = b.pos(i), v0 = b.vel(i);
                         const Moved<T> m = [&] {
                             if constexpr (kFieldPass)
-                                return up(i, points.at(i - begin), forces.at(i - begin));
+                                return up(b, i, points.at(i - begin), forces.at(i - begin));
                             else
-                                return up(i);
+                                return up(b, i);
                         }();
-                        a.x[i] = m.x, a.y[i] = m.y, a.z[i] = m.z;
-                        a.vx[i] = m.vx, a.vy[i] = m.vy, a.vz[i] = m.vz;
+                        // Stored after the update has read the particle: a store to start
+                        // before it would make the compiler load the particle again.
+                        if constexpr (OnePlane)
+                            start.set(i - begin, x0, v0);
+                        b.x[i] = m.x, b.y[i] = m.y, b.z[i] = m.z;
+                        b.vx[i] = m.vx, b.vy[i] = m.vy, b.vz[i] = m.vz;
                         if constexpr (OnePlane) {
                             near[i - begin] =
                                 near_plane(plane, moved, distance, x0, {m.x, m.y, m.z});
@@ -345,7 +358,7 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     if (walls_on && sole == nullptr)
                         start.keep(a.state(), begin, end);
                     if constexpr (kFieldPass)
-                        fields(begin, end - begin, points, forces);
+                        fields(a, begin, end - begin, points, forces);
                     if (sole != nullptr) {
                         if (update_block.template operator()<true>(begin, end) != 0)
                             collide_near<T>(im.walls, h, a.state(), begin, end - begin,
@@ -368,21 +381,21 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
     return finite.load(std::memory_order_relaxed);
 }
 
-/// for_each_block for a kernel whose update(i, p, f_pos) takes particle i's point p = point(i),
-/// computed once, and position_force at it: with fields through a FieldPass; without,
-/// position_force is m g (or 0), which the update computes.
+/// for_each_block for a kernel whose update(a, i, p, f_pos) takes particle i's point
+/// p = point(a, i), computed once, and position_force at it: with fields through a FieldPass;
+/// without, position_force is m g (or 0), which the update computes.
 template <typename T, bool G, bool F, bool U, typename Point, typename Update, typename OnWall>
 bool for_each_block_at(const typename World<T>::Impl& im, const Arrays<T, U>& a, std::size_t n, T h,
                        const ForceView<T>& fs, const Point& point, const Update& update,
                        const OnWall& on_wall) {
     if constexpr (F) {
-        return for_each_block<T>(im, a, n, h, field_pass<T, G>(fs, a, point), update, on_wall);
+        return for_each_block<T>(im, a, n, h, field_pass<T, G, U>(fs, point), update, on_wall);
     } else {
         return for_each_block<T>(
             im, a, n, h, NoFieldPass{},
-            [=](std::size_t i) {
-                const Vec3<T> p = point(i);
-                return update(i, p, position_force<G, F>(fs, p, a.m(i)));
+            [=](const Arrays<T, U>& a, std::size_t i) {
+                const Vec3<T> p = point(a, i);
+                return update(a, i, p, position_force<G, F>(fs, p, a.m(i)));
             },
             on_wall);
     }
@@ -398,8 +411,8 @@ bool symplectic_euler(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, U> a = arrays_of<T, U>(im, s);
     const ForceView<T> fs = im.forces.view();
     return for_each_block_at<T, G, F>(
-        im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i); },
-        [=](std::size_t i, const Vec3<T>& x0, const Vec3<T>& fp) {
+        im, a, s.count, h, fs, [](const Arrays<T, U>& a, std::size_t i) { return a.pos(i); },
+        [=](const Arrays<T, U>& a, std::size_t i, const Vec3<T>& x0, const Vec3<T>& fp) {
             const Vec3<T> v = a.vel(i);
             const T q = M ? a.charge[i] : T(0);
             const Vec3<T> f = total_force_at<D, M, F>(fs, fp, v, a.m(i), q, Vec3<T>{});
@@ -452,7 +465,7 @@ bool verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
     // v* of particle i (a Vec3, not a pair with x1: GCC would not vectorise the loop).
-    const auto kick = [=](std::size_t i) {
+    const auto kick = [=](const Arrays<T, U>& a, std::size_t i) {
         Vec3<T> a0;
         if constexpr (kCached) {
             a0 = a.force(i);
@@ -466,12 +479,13 @@ bool verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         return a.vel(i) + half_h * a0;
     };
     return for_each_block_at<T, G, F>(
-        im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i) + h * kick(i); },
-        [=](std::size_t i, const Vec3<T>& x1, const Vec3<T>& fp) {
+        im, a, s.count, h, fs,
+        [=](const Arrays<T, U>& a, std::size_t i) { return a.pos(i) + h * kick(a, i); },
+        [=](const Arrays<T, U>& a, std::size_t i, const Vec3<T>& x1, const Vec3<T>& fp) {
             const T inv_m = a.inv_m(i);
             const T q = M ? a.charge[i] : T(0);
             const T c = linear_damping<D, F>(fs, a.m(i));
-            const Vec3<T> v_half = kick(i);
+            const Vec3<T> v_half = kick(a, i);
             const Vec3<T> v1 = implicit_half_kick<D, M, F>(half_h, inv_m, c, q, fs.magnetic,
                                                            v_half + (half_h * inv_m) * fp);
             if constexpr (kCached)
@@ -532,12 +546,11 @@ inline Vec3<T> rotate_magnetic(const Vec3<T>& v, T inv_m, T q, const Vec3<T>& fi
 /// Boris's two kicks around the rotation; D and F give the linear damping.
 template <typename T, bool D, bool M, bool F, bool U>
 struct BorisKicks {
-    Arrays<T, U> a;
     ForceView<T> fs;
     T h, half_h;
 
     /// v+ from v0: the first half-kick without the magnetic term, then the rotation.
-    Vec3<T> first(std::size_t i, const Vec3<T>& fp, T c) const {
+    Vec3<T> first(const Arrays<T, U>& a, std::size_t i, const Vec3<T>& fp, T c) const {
         const T q = M ? a.charge[i] : T(0);
         const Vec3<T> v = a.vel(i);
         const Vec3<T> v_minus =
@@ -547,7 +560,8 @@ struct BorisKicks {
         return v_minus;
     }
     /// v1 from v+: the second half-kick, implicit in the damping.
-    Vec3<T> second(std::size_t i, const Vec3<T>& v_plus, const Vec3<T>& fp, T c) const {
+    Vec3<T> second(const Arrays<T, U>& a, std::size_t i, const Vec3<T>& v_plus, const Vec3<T>& fp,
+                   T c) const {
         return implicit_half_kick<D, false, F>(half_h, a.inv_m(i), c, T(0), fs.magnetic,
                                                v_plus + (half_h * a.inv_m(i)) * fp);
     }
@@ -558,13 +572,14 @@ bool boris(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const Arrays<T, U> a = arrays_of<T, U>(im, s);
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
-    const BorisKicks<T, D, M, F, U> kick{a, fs, h, half_h};
+    const BorisKicks<T, D, M, F, U> kick{fs, h, half_h};
     return for_each_block_at<T, G, F>(
-        im, a, s.count, h, fs, [=](std::size_t i) { return a.pos(i) + half_h * a.vel(i); },
-        [=](std::size_t i, const Vec3<T>& x_half, const Vec3<T>& fp) {
+        im, a, s.count, h, fs,
+        [=](const Arrays<T, U>& a, std::size_t i) { return a.pos(i) + half_h * a.vel(i); },
+        [=](const Arrays<T, U>& a, std::size_t i, const Vec3<T>& x_half, const Vec3<T>& fp) {
             const T c = linear_damping<D, F>(fs, a.m(i));
-            const Vec3<T> v_plus = kick.first(i, fp, c);
-            const Vec3<T> v1 = kick.second(i, v_plus, fp, c);
+            const Vec3<T> v_plus = kick.first(a, i, fp, c);
+            const Vec3<T> v1 = kick.second(a, i, v_plus, fp, c);
             return Moved<T>(x_half + half_h * v1, v1);
         },
         kNoRefresh);
@@ -590,7 +605,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
         case Integrator::SymplecticEuler:
             return for_each_block<T>(
                 im, a, s.count, h, NoFieldPass{},
-                [=](std::size_t i) {
+                [=](const Arrays<T, true>& a, std::size_t i) {
                     const Vec3<T> v1 = a.vel(i) + hg;
                     return Moved<T>(a.pos(i) + h * v1, v1);
                 },
@@ -598,7 +613,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
         case Integrator::Verlet:
             return for_each_block<T>(
                 im, a, s.count, h, NoFieldPass{},
-                [=](std::size_t i) {
+                [=](const Arrays<T, true>& a, std::size_t i) {
                     const Vec3<T> v_half = a.vel(i) + half_hg;
                     return Moved<T>(a.pos(i) + h * v_half, v_half + half_hg);
                 },
@@ -606,7 +621,7 @@ bool constant_acceleration(typename World<T>::Impl& im, ParticleStore<T>& s, Int
         default:  // Boris
             return for_each_block<T>(
                 im, a, s.count, h, NoFieldPass{},
-                [=](std::size_t i) {
+                [=](const Arrays<T, true>& a, std::size_t i) {
                     const Vec3<T> x_half = a.pos(i) + half_h * a.vel(i);
                     const Vec3<T> v1 = (a.vel(i) + half_hg) + half_hg;
                     return Moved<T>(x_half + half_h * v1, v1);
@@ -763,7 +778,7 @@ bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
     const std::size_t n = s.count;
     const ForceView<T> fs = im.forces.view();
     const T half_h = h / T(2);
-    const BorisKicks<T, D, M, F, false> kick{a, fs, h, half_h};
+    const BorisKicks<T, D, M, F, false> kick{fs, h, half_h};
     if (im.walls.any())
         save_start(im, a, n);
     for_ranges<T>(im, n, [&](std::size_t b, std::size_t e) {
@@ -777,7 +792,7 @@ bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             const T m = a.mass[i];
             const Vec3<T> fp = spring_at<T>(im, i) + position_force<G, F>(fs, a.pos(i), m);
             const T c = linear_damping<D, F>(fs, m);
-            const Vec3<T> v_plus = kick.first(i, fp, c);
+            const Vec3<T> v_plus = kick.first(a, i, fp, c);
             a.set_vel(i, v_plus);
             if (im.springs.damped()) {
                 const Vec3<T> pred =
@@ -796,7 +811,7 @@ bool boris_springs(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
             const T m = a.mass[i];
             const Vec3<T> fp = spring_at<T>(im, i) + position_force<G, F>(fs, a.pos(i), m);
             const T c = linear_damping<D, F>(fs, m);
-            const Vec3<T> v1 = kick.second(i, a.vel(i), fp, c);
+            const Vec3<T> v1 = kick.second(a, i, a.vel(i), fp, c);
             const Vec3<T> x1 = a.pos(i) + half_h * v1;
             a.set_vel(i, v1);
             a.set_pos(i, x1);
