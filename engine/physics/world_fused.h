@@ -226,10 +226,12 @@ struct FieldPass {
     void operator()(const Arrays<T, U> arrays, std::size_t begin, std::size_t len,
                     BlockVectors<T>& p, BlockVectors<T>& f) const {
         const Point at = point;
+        // (a local: read through this, it was reloaded after every store to p and f)
+        const Vec3<T> gravity = fs.gravity;
         GUST_IVDEP
         for (std::size_t k = 0; k < len; ++k) {
             p.set(k, at(arrays, begin + k));
-            f.set(k, G ? Vec3<T>{} + arrays.m(begin + k) * fs.gravity : Vec3<T>{});
+            f.set(k, G ? Vec3<T>{} + arrays.m(begin + k) * gravity : Vec3<T>{});
         }
         for (const Field<T>& field : fs.fields) {
             const Field<T> fl = field;
