@@ -282,12 +282,13 @@ struct NoFieldPass {};
 /// the update is update(a, i, point, f_pos) with particle i's; with NoFieldPass it is
 /// update(a, i).
 ///
-/// a is the loop's own copy of `arrays`, and the update and the FieldPass read the particles
-/// through it, not through a copy of their own: the compiler cannot know two copies' restrict
-/// pointers equal, so with a copy in each lambda it loaded every array twice and spilled the
-/// pointers it had no register for (the fountain's update loop under AVX-512: 21 loads of the
-/// particle arrays where 6 do, and 17 stack accesses, of 121 instructions; now 6 and 12 of
-/// 116, and the step at 1M particles 0.70 ns against 0.80-0.92).
+/// The update and the FieldPass read the particles through the arrays given as their first
+/// argument, copies of `arrays` that this function makes for its loops, not through a copy of
+/// their own: the compiler cannot know two copies' restrict pointers equal, so with a copy in
+/// each lambda it loaded every array twice and spilled the pointers it had no register for (the
+/// fountain's update loop under AVX-512: 21 loads of the particle arrays where 6 do, and 17 stack
+/// accesses, of 121 instructions; now 6 and 12 of 116, and the step at 1M particles 0.70 ns against
+/// 0.80-0.92).
 ///
 /// update and on_wall should capture by value (ForceView, scalars): they are copied into
 /// locals here, so the compiler keeps their constants in registers instead of reloading them
