@@ -287,8 +287,8 @@ struct NoFieldPass {};
 /// their own: the compiler cannot know two copies' restrict pointers equal, so with a copy in
 /// each lambda it loaded every array twice and spilled the pointers it had no register for (the
 /// fountain's update loop under AVX-512: 21 loads of the particle arrays where 6 do, and 17 stack
-/// accesses, of 121 instructions; now 6 and 12 of 116, and the step at 1M particles 0.70 ns against
-/// 0.80-0.92).
+/// accesses, of 121 instructions; now 6 and 12 of 116, and the step at 1M particles 0.71 ns against
+/// 0.89, the medians; docs/benchmarks.md, "One copy of the arrays in the update loop").
 ///
 /// update and on_wall should capture by value (ForceView, scalars): they are copied into
 /// locals here, so the compiler keeps their constants in registers instead of reloading them
