@@ -16,7 +16,7 @@ namespace gust::detail {
     }                                                                              \
     namespace generic::ns {                                                        \
     template <Integrator I, typename T>                                            \
-    void step_scheme(typename World<T>::Impl& im, ParticleStore<T>& s, T h);       \
+    bool step_scheme(typename World<T>::Impl& im, ParticleStore<T>& s, T h);       \
     }
 GUST_FOR_EACH_KERNEL_ISA(GUST_DECLARE_KERNELS)
 #undef GUST_DECLARE_KERNELS

@@ -459,7 +459,7 @@ bool World<T>::integrate() {
         case Integrator::Euler:
         case Integrator::Midpoint:
         case Integrator::Rk4:
-            detail::integrate_generic(*this, im, store_, plan_.integrator, t);
+            checked = detail::integrate_generic(*this, im, store_, plan_.integrator, t);
             break;
         case Integrator::ImplicitEuler:
             detail::integrate_implicit<T>(im, store_, settings_, t);

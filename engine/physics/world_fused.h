@@ -99,16 +99,6 @@ void walls(const typename World<T>::Impl& im, const Arrays<T, U>& a, T h, std::s
                      impact_log<T>(im, part));
 }
 
-/// special_bits (world_impl.h) of a vector's components, and of a particle's state.
-template <typename T>
-inline auto special(const Vec3<T>& v) {
-    return special_bits(v.x) | special_bits(v.y) | special_bits(v.z);
-}
-template <typename T>
-inline auto special(const Vec3<T>& x, const Vec3<T>& v) {
-    return special(x) | special(v);
-}
-
 /// The finiteness check of the kernels in passes (with springs): each range ors the
 /// special_bits of the positions and velocities it stored, in the pass where they are final
 /// (and a wall's changes, after), and adds the or here; the step is finite when none saw an

@@ -188,6 +188,16 @@ inline bool none_special(Bits acc) {
     return (acc >> (8 * sizeof(Bits) - 1)) == 0;
 }
 
+/// special_bits of a vector's components, and of a particle's state.
+template <typename T>
+inline auto special(const Vec3<T>& v) {
+    return special_bits(v.x) | special_bits(v.y) | special_bits(v.z);
+}
+template <typename T>
+inline auto special(const Vec3<T>& x, const Vec3<T>& v) {
+    return special(x) | special(v);
+}
+
 /// True when no element of p[0, n) is infinite or NaN.
 template <typename T>
 bool all_finite(const T* p, std::size_t n) {
@@ -395,9 +405,10 @@ StateView<T> start_view(typename World<T>::Impl& im) {
 template <typename T>
 bool integrate_fused(World<T>& world, typename World<T>::Impl& impl, ParticleStore<T>& store,
                      Integrator integrator, double t);
-/// Explicit Euler, midpoint and RK4 over the solver interface (world_generic.cpp).
+/// Explicit Euler, midpoint and RK4 over the solver interface (world_generic.cpp). Returns true
+/// when every particle is finite after the step, as integrate_fused does.
 template <typename T>
-void integrate_generic(World<T>& world, typename World<T>::Impl& impl, ParticleStore<T>& store,
+bool integrate_generic(World<T>& world, typename World<T>::Impl& impl, ParticleStore<T>& store,
                        Integrator integrator, double t);
 /// Baraff-Witkin implicit Euler (world_implicit.cpp).
 template <typename T>

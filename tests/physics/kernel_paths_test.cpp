@@ -272,8 +272,8 @@ TEST_CASE("the kernels without springs find a non-finite state as they write it"
     // is split between threads) at x = 3.4e38 m flies at 3e38 m/s; its first step overflows
     // its position (the float maximum is 3.403e38).
     for (const auto& [name, forces] : force_sets()) {
-        for (Integrator integ :
-             {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris}) {
+        for (Integrator integ : {Integrator::SymplecticEuler, Integrator::Verlet, Integrator::Boris,
+                                 Integrator::Euler, Integrator::Midpoint, Integrator::Rk4}) {
             for (unsigned threads : {1u, 2u}) {
                 INFO(name << ", " << name_of(integ) << ", " << threads << " threads");
                 WorldDesc d = crowd(20000, integ);
@@ -303,26 +303,36 @@ TEST_CASE("the kernels with springs find a non-finite state as they write it",
     // finite would have World::step skip its own Validate pass, and the step would pass. Verlet
     // finishes the positions in its first pass and the velocities in its last: at 3.395e38 m/s
     // under an acceleration of 3e38 m/s^2 the half-kicked velocity and the position stay finite,
-    // and the velocity overflows in the second half-kick.
+    // and the velocity overflows in the second half-kick. Euler, midpoint and RK4 check the
+    // state their last stage writes, and with walls (their stage after the step) each particle
+    // a wall changed.
     struct Case {
         Integrator integrator;
         const char* quantity;
         Vec3d x, v;
         double acceleration;
+        bool walls = false;
     };
     const Vec3d far{3.4e38, 0.5, 0.0}, fast{3e38, 0.0, 0.0};
     for (const Case& c :
          {Case{Integrator::SymplecticEuler, "position.x", far, fast, 0.0},
           Case{Integrator::Verlet, "position.x", far, fast, 0.0},
           Case{Integrator::Boris, "position.x", far, fast, 0.0},
-          Case{Integrator::Verlet, "velocity.x", {0.5, 0.5, 0.0}, {3.395e38, 0.0, 0.0}, 3e38}}) {
+          Case{Integrator::Verlet, "velocity.x", {0.5, 0.5, 0.0}, {3.395e38, 0.0, 0.0}, 3e38},
+          Case{Integrator::Euler, "position.x", far, fast, 0.0},
+          Case{Integrator::Midpoint, "position.x", far, fast, 0.0},
+          Case{Integrator::Rk4, "position.x", far, fast, 0.0},
+          Case{Integrator::Euler, "position.x", far, fast, 0.0, true},
+          Case{Integrator::Rk4, "position.x", far, fast, 0.0, true}}) {
         for (unsigned threads : {1u, 2u}) {
-            INFO(name_of(c.integrator) << ", " << c.quantity << ", " << threads << " threads");
+            INFO(name_of(c.integrator) << ", " << c.quantity << ", " << threads << " threads"
+                                       << (c.walls ? ", walls" : ""));
             WorldDesc d = crowd(20000, c.integrator);
             d.forces = {GravityDesc{}};
             if (c.acceleration != 0.0)
                 d.forces.push_back(GravityDesc{{c.acceleration, 0.0, 0.0}});
-            d.planes.clear();
+            if (!c.walls)
+                d.planes.clear();
             d.settings.threads = threads;
             d.settings.max_particles += 2;
             d.particles.push_back({c.x, c.v, 0.002, 0.0, false});
