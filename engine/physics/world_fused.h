@@ -192,21 +192,13 @@ Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
     return {im.sx[i], im.sy[i], im.sz[i]};
 }
 
-/// Three components of kBlock values: points or forces of a block's particles.
+/// A block's points or forces.
 template <typename T>
-struct BlockVectors {
-    std::array<T, kBlock> x, y, z;
-
-    Vec3<T> at(std::size_t k) const { return {x[k], y[k], z[k]}; }
-    void set(std::size_t k, const Vec3<T>& v) { x[k] = v.x, y[k] = v.y, z[k] = v.z; }
-};
+using BlockVectors = detail::BlockVectors<T, kBlock>;
 
 /// A kernel with fields (F) evaluates position_force<G, F> over each block first, at the point
-/// point(a, i) of each particle, force by force: a field's loop over the block has the field's
-/// parameters invariant and calls no library function (positive_pow, not std::pow), so it
-/// vectorises; called inside the particle update, position_force loops over the world's
-/// fields for each particle and keeps the update scalar. Each particle's sum is added in
-/// position_force's order (gravity, the fields, the turbulences, the attractors): the same bits.
+/// point(a, i) of each particle, force by force (add_field_forces, world_impl.h): the same bits
+/// as position_force, in loops that vectorise.
 template <typename T, bool G, bool U, typename Point>
 struct FieldPass {
     ForceView<T> fs;
@@ -223,31 +215,8 @@ struct FieldPass {
             p.set(k, at(arrays, begin + k));
             f.set(k, G ? Vec3<T>{} + arrays.m(begin + k) * gravity : Vec3<T>{});
         }
-        for (const Field<T>& field : fs.fields) {
-            const Field<T> fl = field;
-            with_field_shape(fl, [&]<bool Funnel, bool Upright>() {
-                GUST_IVDEP
-                for (std::size_t k = 0; k < len; ++k) {
-                    const T mc = arrays.m(begin + k) * fl.coupling;
-                    f.set(k, f.at(k) + mc * field_velocity_as<Funnel, Upright>(fl, p.at(k)));
-                }
-            });
-        }
-        for (const Turbulence<T>& t : fs.turbulence) {
-            for (std::size_t k = 0; k < len; ++k) {
-                const T mc = arrays.m(begin + k) * t.coupling;
-                f.set(k, f.at(k) + mc * turbulence_velocity(t, p.at(k)));
-            }
-        }
-        for (const Attractor<T>& at_c : fs.attractors) {
-            const Attractor<T> c = at_c;
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> d = c.center - p.at(k);
-                const T s = dot(d, d) + c.softening2;
-                f.set(k, f.at(k) + (arrays.m(begin + k) * c.strength / (s * std::sqrt(s))) * d);
-            }
-        }
+        add_field_forces(
+            fs, len, [&](std::size_t k) { return arrays.m(begin + k); }, p, f);
     }
 };
 

@@ -15,6 +15,11 @@
 // the loop spends on copying y in and out of the store, it does not:
 // - without springs every particle is independent, so each particle's stages run in registers
 //   in a single pass over the particles;
+// - without springs but with fields (tornadoes, vortices, turbulence, attractors), a stage is a
+//   loop over a block of kBlock particles: the block's position forces at the stage points are
+//   evaluated first, field by field (add_field_forces, world_impl.h), in loops that vectorise
+//   where position_force, called for each particle, loops over the fields and keeps the
+//   particle's loop scalar; the stage states and RK4's running sums wait in the block's buffers;
 // - with springs a stage needs every particle's stage position first, so there is one pass a
 //   stage: the springs accumulate into f from the stage state, then one loop computes each
 //   particle's f and k and writes its next stage state (in im.yt, in place) and, for RK4, the
@@ -65,14 +70,25 @@ inline Vec3<T> acceleration(const ForceSet<T>& fs, const Particle<T>& p, const V
     return {f.x * p.inv_m, f.y * p.inv_m, f.z * p.inv_m};
 }
 
-/// No springs: one pass, each particle's stages in registers. The spring force is +0, as
+/// acceleration() without springs, with the position forces f_pos = position_force<G, true>
+/// already evaluated (add_field_forces): total_force is total_force_at of them.
+template <bool D, bool M, typename T>
+inline Vec3<T> acceleration_at(const ForceSet<T>& fs, const Particle<T>& p, const Vec3<T>& f_pos,
+                               const Vec3<T>& v, Vec3<T>& f) {
+    f = total_force_at<D, M, true>(fs, f_pos, v, p.m, p.q, Vec3<T>{});
+    return {f.x * p.inv_m, f.y * p.inv_m, f.z * p.inv_m};
+}
+
+/// No springs and no fields: one pass, each particle's stages in registers. The spring force
+/// is +0, as
 /// derivative() clears f to +0 and no spring adds to it (0 + -0 = +0 matters). With walls the
 /// particles go in blocks of kBlock: the block's step-start state is kept in a stack buffer
 /// and the walls are applied to the block after its (vectorised) step, so the force loop
 /// stays branch-free and the walls cost no extra pass over memory. Returns true when every
 /// particle's y1 is finite.
-template <Integrator I, bool G, bool D, bool M, bool F, bool Walls, typename T>
+template <Integrator I, bool G, bool D, bool M, bool Walls, typename T>
 bool step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
+    constexpr bool F = false;
     const std::size_t n = s.count;
     const ForceSet<T>& fs = im.forces;
     const StateView<T> y = state_of(s);
@@ -126,6 +142,133 @@ bool step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
         if constexpr (Walls) {
             collide_range<T>(
                 im.walls, h, y, b, e, start.view(), inv_mass,
+                [&](std::size_t i) { bad_after_wall |= special(y.pos(i), y.vel(i)); },
+                im.impact_logs);
+        }
+    }
+    return none_special(bad | bad_after_wall);
+}
+
+/// No springs, with fields: block by block, a loop over the block a stage, each evaluating the
+/// position forces at the block's stage points (in `at`) first (add_field_forces). The stage
+/// velocities wait in `vs`, RK4's running sums of the k (v0 + 2 v2 + 2 v3, a1 + 2 a2 + 2 a3,
+/// summed in step_independent's order) in sum_v and sum_a: the same operations on the same
+/// values as step_independent, the same bits. Returns true when every particle's y1 is finite.
+template <Integrator I, bool G, bool D, bool M, bool Walls, typename T>
+bool step_fields(Impl<T>& im, ParticleStore<T>& s, T h) {
+    const std::size_t n = s.count;
+    const ForceSet<T>& fs = im.forces;
+    const StateView<T> y = state_of(s);
+    T* fx = s.fx.data();
+    T* fy = s.fy.data();
+    T* fz = s.fz.data();
+    const T* mass = s.mass.data();
+    const T* inv_mass = s.inv_mass.data();
+    const T* charge = M ? s.charge.data() : nullptr;
+    const Vec3<T> gravity = fs.gravity;
+    const T half = h / T(2);
+    const T sixth = h / T(6);
+    decltype(special_bits(T(0))) bad = 0, bad_after_wall = 0;
+    BlockVectors<T, kBlock> at, f_pos;
+    [[maybe_unused]] BlockVectors<T, kBlock> vs, sum_v, sum_a;
+    [[maybe_unused]] BlockState<T, Walls ? kBlock : 1> start;  // x0, v0 of the block
+    for (std::size_t b = 0; b < n; b += kBlock) {
+        const std::size_t len = std::min(kBlock, n - b);
+        const auto particle = [&](std::size_t i) {
+            return Particle<T>{mass[i], inv_mass[i], M ? charge[i] : T(0)};
+        };
+        // f_pos at the points in `at`, position_force's sum: m g (or +0), then each field.
+        const auto position_forces = [&] {
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k)
+                f_pos.set(k, G ? Vec3<T>{} + mass[b + k] * gravity : Vec3<T>{});
+            add_field_forces(
+                fs, len, [&](std::size_t k) { return mass[b + k]; }, at, f_pos);
+        };
+        // The last stage's y1 into the store, checked; its force into f.
+        const auto finish = [&](std::size_t k, const Vec3<T>& x0, const Vec3<T>& v0,
+                                const Vec3<T>& x1, const Vec3<T>& v1, const Vec3<T>& f) {
+            const std::size_t i = b + k;
+            if constexpr (Walls)
+                start.view().set(k, x0, v0);
+            y.set(i, x1, v1);
+            fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+            bad |= special(x1, v1);
+        };
+        GUST_IVDEP
+        for (std::size_t k = 0; k < len; ++k)
+            at.set(k, y.pos(b + k));
+        position_forces();
+        if constexpr (I == Integrator::Euler) {
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
+                Vec3<T> f;
+                const Vec3<T> a0 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v0, f);
+                finish(k, x0, v0, x0 + h * v0, v0 + h * a0, f);
+            }
+        } else if constexpr (I == Integrator::Midpoint) {
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
+                Vec3<T> f;
+                const Vec3<T> a0 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v0, f);
+                at.set(k, x0 + half * v0);
+                vs.set(k, v0 + half * a0);
+            }
+            position_forces();
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), vm = vs.at(k);
+                Vec3<T> f;
+                const Vec3<T> am = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), vm, f);
+                finish(k, x0, v0, x0 + h * vm, v0 + h * am, f);
+            }
+        } else {
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
+                Vec3<T> f;
+                const Vec3<T> a1 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v0, f);
+                sum_a.set(k, a1);
+                at.set(k, x0 + half * v0);
+                vs.set(k, v0 + half * a1);
+            }
+            position_forces();
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), v2 = vs.at(k);
+                Vec3<T> f;
+                const Vec3<T> a2 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v2, f);
+                sum_v.set(k, v0 + T(2) * v2);
+                sum_a.set(k, sum_a.at(k) + T(2) * a2);
+                at.set(k, x0 + half * v2);
+                vs.set(k, v0 + half * a2);
+            }
+            position_forces();
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), v3 = vs.at(k);
+                Vec3<T> f;
+                const Vec3<T> a3 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v3, f);
+                sum_v.set(k, sum_v.at(k) + T(2) * v3);
+                sum_a.set(k, sum_a.at(k) + T(2) * a3);
+                at.set(k, x0 + h * v3);
+                vs.set(k, v0 + h * a3);
+            }
+            position_forces();
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), v4 = vs.at(k);
+                Vec3<T> f;
+                const Vec3<T> a4 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v4, f);
+                finish(k, x0, v0, x0 + sixth * (sum_v.at(k) + v4), v0 + sixth * (sum_a.at(k) + a4),
+                       f);
+            }
+        }
+        if constexpr (Walls) {
+            collide_range<T>(
+                im.walls, h, y, b, b + len, start.view(), inv_mass,
                 [&](std::size_t i) { bad_after_wall |= special(y.pos(i), y.vel(i)); },
                 im.impact_logs);
         }
@@ -250,9 +393,12 @@ bool step_scheme(Impl<T>& im, ParticleStore<T>& s, T h) {
         if (springs) {
             finite = walls ? step_coupled<I, G, D, M, F, true>(im, s, h)
                            : step_coupled<I, G, D, M, F, false>(im, s, h);
+        } else if constexpr (F) {
+            finite = walls ? step_fields<I, G, D, M, true>(im, s, h)
+                           : step_fields<I, G, D, M, false>(im, s, h);
         } else {
-            finite = walls ? step_independent<I, G, D, M, F, true>(im, s, h)
-                           : step_independent<I, G, D, M, F, false>(im, s, h);
+            finite = walls ? step_independent<I, G, D, M, true>(im, s, h)
+                           : step_independent<I, G, D, M, false>(im, s, h);
         }
     });
     return finite;

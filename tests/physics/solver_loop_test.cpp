@@ -47,18 +47,19 @@ void solver_loop_step(World<T>& w, Integrator integrator, T h) {
     w.set_state(yt);
 }
 
-/// Particles on damped springs (two pinned), charged, under every per-particle force; no walls
-/// (the solver loop has none) and no emitters.
-WorldDesc everything(bool springs) {
+/// `count` particles on damped springs (two pinned), charged, under every per-particle force; no
+/// walls (the solver loop has none) and no emitters. With `fields_only`, the forces are fields
+/// alone (a tilted vortex, a tornado, turbulence): no gravity, drag or magnetic field.
+WorldDesc everything(bool springs, int count, bool fields_only) {
     WorldDesc d;
     d.settings.dt = 1.0 / 120.0;
-    for (int i = 0; i < 40; ++i) {
+    for (int i = 0; i < count; ++i) {
         const double t = 0.37 * i;
-        d.particles.push_back({{std::cos(t), 1.0 + 0.05 * i, std::sin(t)},
+        d.particles.push_back({{std::cos(t), 1.0 + 0.05 * (i % 40), std::sin(t)},
                                {0.3 * std::sin(2 * t), 0.1, -0.2 * std::cos(t)},
-                               0.5 + 0.05 * i,
+                               0.5 + 0.05 * (i % 40),
                                (i % 3 - 1) * 0.4,
-                               springs && (i == 0 || i == 39)});
+                               springs && (i == 0 || i == count - 1)});
         if (springs && i > 0)
             d.springs.push_back({std::uint32_t(i - 1), std::uint32_t(i), 30.0, 0.2, -1.0});
     }
@@ -71,6 +72,10 @@ WorldDesc everything(bool springs) {
     tornado.inflow = 0.5;
     d.forces = {GravityDesc{}, DragDesc{0.05}, MagneticDesc{{0.2, 0.0, 1.5}}, tornado,
                 AttractorDesc{{0.0, 1.0, 0.0}, 0.8, 0.2}};
+    if (fields_only) {
+        const VortexDesc tilted{{0.2, 0.0, -0.1}, {0.3, 1.0, 0.2}, 1.2, 1.0, 0.2, 0.8};
+        d.forces = {tilted, tornado, TurbulenceDesc{0.5, 1.0, 0.8, 0.0, 2}};
+    }
     return d;
 }
 
@@ -79,26 +84,30 @@ WorldDesc everything(bool springs) {
 TEMPLATE_TEST_CASE("euler, midpoint and rk4 are bitwise the solver loop over the interface",
                    "[recurrence][solver]", float, double) {
     const FpTrapGuard traps;
-    for (const bool springs : {false, true}) {
-        for (Integrator integ : {Integrator::Euler, Integrator::Midpoint, Integrator::Rk4}) {
-            INFO(name_of(integ) << (springs ? ", springs" : ", no springs"));
-            WorldDesc d = everything(springs);
-            d.settings.integrator = integ;
-            World<TestType> stepped = World<TestType>::create(d).value();
-            World<TestType> looped = World<TestType>::create(d).value();
-            const TestType h = TestType(d.settings.dt);
-            for (int k = 0; k < 300; ++k) {
-                REQUIRE(stepped.step() == StepStatus::Ok);
-                solver_loop_step(looped, integ, h);
-                const ParticleStore<TestType>& a = stepped.particles();
-                const ParticleStore<TestType>& b = looped.particles();
-                bool same = true;
-                for (std::size_t i = 0; i < a.size(); ++i) {
-                    same &= a.x[i] == b.x[i] && a.y[i] == b.y[i] && a.z[i] == b.z[i] &&
-                            a.vx[i] == b.vx[i] && a.vy[i] == b.vy[i] && a.vz[i] == b.vz[i];
+    // 40 particles: less than a block of the kernels with fields (128); 300: two and a part.
+    for (const auto& [count, fields_only] : {std::pair{40, false}, {300, false}, {300, true}}) {
+        for (const bool springs : {false, true}) {
+            for (Integrator integ : {Integrator::Euler, Integrator::Midpoint, Integrator::Rk4}) {
+                INFO(name_of(integ) << (springs ? ", springs" : ", no springs") << ", " << count
+                                    << (fields_only ? " particles, fields only" : " particles"));
+                WorldDesc d = everything(springs, count, fields_only);
+                d.settings.integrator = integ;
+                World<TestType> stepped = World<TestType>::create(d).value();
+                World<TestType> looped = World<TestType>::create(d).value();
+                const TestType h = TestType(d.settings.dt);
+                for (int k = 0; k < 300; ++k) {
+                    REQUIRE(stepped.step() == StepStatus::Ok);
+                    solver_loop_step(looped, integ, h);
+                    const ParticleStore<TestType>& a = stepped.particles();
+                    const ParticleStore<TestType>& b = looped.particles();
+                    bool same = true;
+                    for (std::size_t i = 0; i < a.size(); ++i) {
+                        same &= a.x[i] == b.x[i] && a.y[i] == b.y[i] && a.z[i] == b.z[i] &&
+                                a.vx[i] == b.vx[i] && a.vy[i] == b.vy[i] && a.vz[i] == b.vz[i];
+                    }
+                    INFO("step " << k + 1);
+                    REQUIRE(same);
                 }
-                INFO("step " << k + 1);
-                REQUIRE(same);
             }
         }
     }
