@@ -36,6 +36,8 @@
 
 #include "engine/physics/kernel_isa_begin.h"
 
+#include "engine/physics/field_forces.h"
+
 namespace gust::detail::fused::GUST_KERNEL_ISA {
 
 constexpr std::size_t kBlock = 128;
@@ -194,7 +196,8 @@ Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
 
 /// A block's points or forces.
 template <typename T>
-using BlockVectors = detail::BlockVectors<T, kBlock>;
+using BlockVectors = block::GUST_KERNEL_ISA::BlockVectors<T, kBlock>;
+using block::GUST_KERNEL_ISA::add_field_forces;
 
 /// A kernel with fields (F) evaluates position_force<G, F> over each block first, at the point
 /// point(a, i) of each particle, force by force (add_field_forces, world_impl.h): the same bits

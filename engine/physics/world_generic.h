@@ -45,13 +45,19 @@
 
 #include "engine/physics/kernel_isa_begin.h"
 
+#include "engine/physics/field_forces.h"
+
 namespace gust::detail::generic::GUST_KERNEL_ISA {
 
 template <typename T>
 using Impl = typename World<T>::Impl;
 
-/// Particles a block of the wall stage (step_independent), as in the fused kernels.
+/// Particles a block of the wall stage (step_independent) and of the kernels with fields
+/// (step_fields), as in the fused kernels.
 constexpr std::size_t kBlock = 128;
+
+using block::GUST_KERNEL_ISA::add_field_forces;
+using block::GUST_KERNEL_ISA::BlockVectors;
 
 /// The per-particle data every stage reads.
 template <typename T>
