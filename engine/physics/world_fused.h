@@ -200,7 +200,7 @@ using BlockVectors = block::GUST_KERNEL_ISA::BlockVectors<T, kBlock>;
 using block::GUST_KERNEL_ISA::add_field_forces;
 
 /// A kernel with fields (F) evaluates position_force<G, F> over each block first, at the point
-/// point(a, i) of each particle, force by force (add_field_forces, world_impl.h): the same bits
+/// point(a, i) of each particle, force by force (add_field_forces, field_forces.h): the same bits
 /// as position_force, in loops that vectorise.
 template <typename T, bool G, bool U, typename Point>
 struct FieldPass {

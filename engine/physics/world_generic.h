@@ -17,7 +17,7 @@
 //   in a single pass over the particles;
 // - without springs but with fields (tornadoes, vortices, turbulence, attractors), a stage is a
 //   loop over a block of kBlock particles: the block's position forces at the stage points are
-//   evaluated first, field by field (add_field_forces, world_impl.h), in loops that vectorise
+//   evaluated first, field by field (add_field_forces, field_forces.h), in loops that vectorise
 //   where position_force, called for each particle, loops over the fields and keeps the
 //   particle's loop scalar; the stage states and RK4's running sums wait in the block's buffers;
 // - with springs a stage needs every particle's stage position first, so there is one pass a
@@ -86,12 +86,11 @@ inline Vec3<T> acceleration_at(const ForceSet<T>& fs, const Particle<T>& p, cons
 }
 
 /// No springs and no fields: one pass, each particle's stages in registers. The spring force
-/// is +0, as
-/// derivative() clears f to +0 and no spring adds to it (0 + -0 = +0 matters). With walls the
-/// particles go in blocks of kBlock: the block's step-start state is kept in a stack buffer
-/// and the walls are applied to the block after its (vectorised) step, so the force loop
-/// stays branch-free and the walls cost no extra pass over memory. Returns true when every
-/// particle's y1 is finite.
+/// is +0, as derivative() clears f to +0 and no spring adds to it (0 + -0 = +0 matters). With walls
+/// the particles go in blocks of kBlock: the block's step-start state is kept in a stack buffer and
+/// the walls are applied to the block after its (vectorised) step, so the force loop stays
+/// branch-free and the walls cost no extra pass over memory. Returns true when every particle's y1
+/// is finite.
 template <Integrator I, bool G, bool D, bool M, bool Walls, typename T>
 bool step_independent(Impl<T>& im, ParticleStore<T>& s, T h) {
     constexpr bool F = false;
@@ -178,11 +177,11 @@ bool step_fields(Impl<T>& im, ParticleStore<T>& s, T h) {
     BlockVectors<T, kBlock> at, f_pos;
     [[maybe_unused]] BlockVectors<T, kBlock> vs, sum_v, sum_a;
     [[maybe_unused]] BlockState<T, Walls ? kBlock : 1> start;  // x0, v0 of the block
+    const auto particle = [&](std::size_t i) {
+        return Particle<T>{mass[i], inv_mass[i], M ? charge[i] : T(0)};
+    };
     for (std::size_t b = 0; b < n; b += kBlock) {
         const std::size_t len = std::min(kBlock, n - b);
-        const auto particle = [&](std::size_t i) {
-            return Particle<T>{mass[i], inv_mass[i], M ? charge[i] : T(0)};
-        };
         // f_pos at the points in `at`, position_force's sum: m g (or +0), then each field.
         const auto position_forces = [&] {
             GUST_IVDEP
@@ -201,76 +200,59 @@ bool step_fields(Impl<T>& im, ParticleStore<T>& s, T h) {
             fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
             bad |= special(x1, v1);
         };
+        // One stage: the position forces at `at`, then fn(k, x0, v0, v, a, f) for each particle
+        // of the block, with its stage velocity v (vs; v0 in the first stage), its dv/dt a at
+        // the stage state and the force f. Always inlined: without it swirl's Euler step took
+        // 1.6x as long (0.27 of odeint's time against 0.17).
+        const auto stage = [&]<bool First>(const auto& fn) __attribute__((always_inline)) {
+            position_forces();
+            GUST_IVDEP
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
+                const Vec3<T> v = First ? v0 : vs.at(k);
+                Vec3<T> f;
+                const Vec3<T> a = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v, f);
+                fn(k, x0, v0, v, a, f);
+            }
+        };
+        using V = const Vec3<T>&;
         GUST_IVDEP
         for (std::size_t k = 0; k < len; ++k)
             at.set(k, y.pos(b + k));
-        position_forces();
         if constexpr (I == Integrator::Euler) {
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
-                Vec3<T> f;
-                const Vec3<T> a0 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v0, f);
+            stage.template operator()<true>([&](std::size_t k, V x0, V v0, V, V a0, V f) {
                 finish(k, x0, v0, x0 + h * v0, v0 + h * a0, f);
-            }
+            });
         } else if constexpr (I == Integrator::Midpoint) {
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
-                Vec3<T> f;
-                const Vec3<T> a0 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v0, f);
+            stage.template operator()<true>([&](std::size_t k, V x0, V v0, V, V a0, V) {
                 at.set(k, x0 + half * v0);
                 vs.set(k, v0 + half * a0);
-            }
-            position_forces();
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), vm = vs.at(k);
-                Vec3<T> f;
-                const Vec3<T> am = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), vm, f);
+            });
+            stage.template operator()<false>([&](std::size_t k, V x0, V v0, V vm, V am, V f) {
                 finish(k, x0, v0, x0 + h * vm, v0 + h * am, f);
-            }
+            });
         } else {
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k);
-                Vec3<T> f;
-                const Vec3<T> a1 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v0, f);
+            stage.template operator()<true>([&](std::size_t k, V x0, V v0, V, V a1, V) {
                 sum_a.set(k, a1);
                 at.set(k, x0 + half * v0);
                 vs.set(k, v0 + half * a1);
-            }
-            position_forces();
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), v2 = vs.at(k);
-                Vec3<T> f;
-                const Vec3<T> a2 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v2, f);
+            });
+            stage.template operator()<false>([&](std::size_t k, V x0, V v0, V v2, V a2, V) {
                 sum_v.set(k, v0 + T(2) * v2);
                 sum_a.set(k, sum_a.at(k) + T(2) * a2);
                 at.set(k, x0 + half * v2);
                 vs.set(k, v0 + half * a2);
-            }
-            position_forces();
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), v3 = vs.at(k);
-                Vec3<T> f;
-                const Vec3<T> a3 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v3, f);
+            });
+            stage.template operator()<false>([&](std::size_t k, V x0, V v0, V v3, V a3, V) {
                 sum_v.set(k, sum_v.at(k) + T(2) * v3);
                 sum_a.set(k, sum_a.at(k) + T(2) * a3);
                 at.set(k, x0 + h * v3);
                 vs.set(k, v0 + h * a3);
-            }
-            position_forces();
-            GUST_IVDEP
-            for (std::size_t k = 0; k < len; ++k) {
-                const Vec3<T> x0 = y.pos(b + k), v0 = y.vel(b + k), v4 = vs.at(k);
-                Vec3<T> f;
-                const Vec3<T> a4 = acceleration_at<D, M>(fs, particle(b + k), f_pos.at(k), v4, f);
+            });
+            stage.template operator()<false>([&](std::size_t k, V x0, V v0, V v4, V a4, V f) {
                 finish(k, x0, v0, x0 + sixth * (sum_v.at(k) + v4), v0 + sixth * (sum_a.at(k) + a4),
                        f);
-            }
+            });
         }
         if constexpr (Walls) {
             collide_range<T>(
