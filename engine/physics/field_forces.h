@@ -22,6 +22,13 @@ struct BlockVectors {
     void set(std::size_t k, const Vec3<T>& v) { x[k] = v.x, y[k] = v.y, z[k] = v.z; }
 };
 
+/// The sum position_force (force_set.h) starts from, for a particle of mass m: +0 + m g with
+/// gravity (G), +0 without.
+template <bool G, typename T>
+inline Vec3<T> gravity_part(T m, const Vec3<T>& gravity) {
+    return G ? Vec3<T>{} + m * gravity : Vec3<T>{};
+}
+
 /// position_force<G, true> (force_set.h) of a block's particles, field by field: f[k] holds
 /// the gravity part of the particle of mass mass(k) at the point p[k] (m g, or +0 without
 /// gravity), and each field, turbulence and attractor is added over the block in turn, in

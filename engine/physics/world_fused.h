@@ -198,6 +198,7 @@ Vec3<T> spring_at(const typename World<T>::Impl& im, std::size_t i) {
 template <typename T>
 using BlockVectors = block::GUST_KERNEL_ISA::BlockVectors<T, kBlock>;
 using block::GUST_KERNEL_ISA::add_field_forces;
+using block::GUST_KERNEL_ISA::gravity_part;
 
 /// A kernel with fields (F) evaluates position_force<G, F> over each block first, at the point
 /// point(a, i) of each particle, force by force (add_field_forces, field_forces.h): the same bits
@@ -216,7 +217,7 @@ struct FieldPass {
         GUST_IVDEP
         for (std::size_t k = 0; k < len; ++k) {
             p.set(k, at(arrays, begin + k));
-            f.set(k, G ? Vec3<T>{} + arrays.m(begin + k) * gravity : Vec3<T>{});
+            f.set(k, gravity_part<G>(arrays.m(begin + k), gravity));
         }
         add_field_forces(
             fs, len, [&](std::size_t k) { return arrays.m(begin + k); }, p, f);

@@ -58,6 +58,7 @@ constexpr std::size_t kBlock = 128;
 
 using block::GUST_KERNEL_ISA::add_field_forces;
 using block::GUST_KERNEL_ISA::BlockVectors;
+using block::GUST_KERNEL_ISA::gravity_part;
 
 /// The per-particle data every stage reads.
 template <typename T>
@@ -186,7 +187,7 @@ bool step_fields(Impl<T>& im, ParticleStore<T>& s, T h) {
         const auto position_forces = [&] {
             GUST_IVDEP
             for (std::size_t k = 0; k < len; ++k)
-                f_pos.set(k, G ? Vec3<T>{} + mass[b + k] * gravity : Vec3<T>{});
+                f_pos.set(k, gravity_part<G>(mass[b + k], gravity));
             add_field_forces(
                 fs, len, [&](std::size_t k) { return mass[b + k]; }, at, f_pos);
         };

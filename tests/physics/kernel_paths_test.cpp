@@ -304,8 +304,9 @@ TEST_CASE("the kernels with springs find a non-finite state as they write it",
     // finishes the positions in its first pass and the velocities in its last: at 3.395e38 m/s
     // under an acceleration of 3e38 m/s^2 the half-kicked velocity and the position stay finite,
     // and the velocity overflows in the second half-kick. Euler, midpoint and RK4 check the
-    // state their last stage writes, and with walls (their stage after the step) each particle
-    // a wall changed.
+    // state their last stage writes, with walls on as well (their stage after the step; the
+    // wall here does not make the state non-finite, so their check again after a wall is not
+    // what this tests).
     struct Case {
         Integrator integrator;
         const char* quantity;
