@@ -232,11 +232,15 @@ FieldPass<T, G, U, Point> field_pass(const ForceView<T>& fs, Point point) {
 /// for_each_block's stand-in for a FieldPass in the kernels without fields: update(a, i) alone.
 struct NoFieldPass {};
 
+/// for_each_block's on_wall for a kernel that keeps nothing a wall's change makes stale.
+struct NoRefresh {};
+
 /// The one pass of a kernel without springs, block by block, the blocks split between the
 /// pool's threads: x, v = update(a, i) for every particle (stored here and checked for finiteness
-/// while in registers), then the walls (on_wall(i) after a wall changed particle i, which is
-/// checked again). Walls of one plane and nothing else (Walls::sole_plane) are tested in the
-/// update loop, which keeps the block's start state as it goes; collide_near then takes the
+/// while in registers), then the walls (each particle a wall changed is checked again), and
+/// after them on_wall(a, changed, count) with the slots of the block's particles a wall changed,
+/// unless on_wall is NoRefresh. Walls of one plane and nothing else (Walls::sole_plane) are tested
+/// in the update loop, which keeps the block's start state as it goes; collide_near then takes the
 /// particles the test let by, as collide_range would. Returns true when every particle is
 /// finite, or when the world does not check (WorldSettings::check_finite false: the loop then
 /// has no check at all).
@@ -260,6 +264,7 @@ template <typename T, bool U, typename Fields, typename Update, typename OnWall>
 bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& arrays, std::size_t n,
                     T h, const Fields& fields, const Update& update, const OnWall& on_wall) {
     constexpr bool kFieldPass = !std::is_same_v<Fields, NoFieldPass>;
+    constexpr bool kRefresh = !std::is_same_v<OnWall, NoRefresh>;
     const bool walls_on = im.walls.any();
     const Plane<T>* sole = im.walls.sole_plane();
     std::atomic<bool> finite{true};
@@ -269,10 +274,22 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                 const Arrays<T, U> a = arrays;
                 const Update up = update;
                 decltype(special_bits(T(0))) bad = 0, bad_after_wall = 0;
+                // The particles of the block that a wall changed, for on_wall (a wall changes
+                // a particle once a block).
+                [[maybe_unused]] std::array<std::size_t, kBlock> changed;
+                [[maybe_unused]] std::size_t n_changed = 0;
                 const auto wall = [&](std::size_t i) {
-                    on_wall(i);
+                    if constexpr (kRefresh)
+                        changed[n_changed++] = i;
                     if constexpr (Check)
                         bad_after_wall |= special(a.pos(i), a.vel(i));
+                };
+                const auto refresh = [&] {
+                    if constexpr (kRefresh) {
+                        if (n_changed != 0)
+                            on_wall(a, changed.data(), n_changed);
+                        n_changed = 0;
+                    }
                 };
                 BlockState<T, kBlock> start;
                 [[maybe_unused]] BlockVectors<T> points, forces;
@@ -326,15 +343,19 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     if constexpr (kFieldPass)
                         fields(a, begin, end - begin, points, forces);
                     if (sole != nullptr) {
-                        if (update_block.template operator()<true>(begin, end) != 0)
+                        if (update_block.template operator()<true>(begin, end) != 0) {
                             collide_near<T>(im.walls, h, a.state(), begin, end - begin,
                                             start.view(), near.data(), U ? nullptr : a.inv_mass,
                                             wall, impact_log<T>(im, part));
+                            refresh();
+                        }
                         continue;
                     }
                     update_block.template operator()<false>(begin, end);
-                    if (walls_on)
+                    if (walls_on) {
                         walls<T>(im, a, h, begin, end, start.view(), wall, part);
+                        refresh();
+                    }
                 }
                 if (!none_special(bad | bad_after_wall))
                     finite.store(false, std::memory_order_relaxed);
@@ -367,7 +388,7 @@ bool for_each_block_at(const typename World<T>::Impl& im, const Arrays<T, U>& a,
     }
 }
 
-constexpr auto kNoRefresh = [](std::size_t) {};
+constexpr NoRefresh kNoRefresh;
 
 // --- Symplectic Euler -------------------------------------------------------------------------
 // v1 = v0 + h a(x0, v0);  x1 = x0 + h v1.  First order; symplectic for conservative forces;
@@ -444,29 +465,48 @@ bool verlet(typename World<T>::Impl& im, ParticleStore<T>& s, T h) {
         }
         return a.vel(i) + half_h * a0;
     };
-    return for_each_block_at<T, G, F>(
-        im, a, s.count, h, fs,
-        [=](const Arrays<T, U>& a, std::size_t i) { return a.pos(i) + h * kick(a, i); },
-        [=](const Arrays<T, U>& a, std::size_t i, const Vec3<T>& x1, const Vec3<T>& fp) {
-            const T inv_m = a.inv_m(i);
-            const T q = M ? a.charge[i] : T(0);
-            const T c = linear_damping<D, F>(fs, a.m(i));
-            const Vec3<T> v_half = kick(a, i);
-            const Vec3<T> v1 = implicit_half_kick<D, M, F>(half_h, inv_m, c, q, fs.magnetic,
-                                                           v_half + (half_h * inv_m) * fp);
-            if constexpr (kCached)
-                a.set_force(i, add_linear<D, M, F>(fp, c, v1, q, fs.magnetic) * inv_m);
-            return Moved<T>(x1, v1);
-        },
-        [=](std::size_t i) {
-            // The acceleration at the state the wall left, for the next step's cache.
-            if constexpr (kCached) {
-                const T q = M ? a.charge[i] : T(0);
-                const Vec3<T> f =
-                    total_force<G, D, M, F>(fs, a.pos(i), a.vel(i), a.m(i), q, Vec3<T>{});
-                a.set_force(i, f * a.inv_m(i));
+    const auto point = [=](const Arrays<T, U>& a, std::size_t i) {
+        return a.pos(i) + h * kick(a, i);
+    };
+    const auto update = [=](const Arrays<T, U>& a, std::size_t i, const Vec3<T>& x1,
+                            const Vec3<T>& fp) {
+        const T inv_m = a.inv_m(i);
+        const T q = M ? a.charge[i] : T(0);
+        const T c = linear_damping<D, F>(fs, a.m(i));
+        const Vec3<T> v_half = kick(a, i);
+        const Vec3<T> v1 = implicit_half_kick<D, M, F>(half_h, inv_m, c, q, fs.magnetic,
+                                                       v_half + (half_h * inv_m) * fp);
+        if constexpr (kCached)
+            a.set_force(i, add_linear<D, M, F>(fp, c, v1, q, fs.magnetic) * inv_m);
+        return Moved<T>(x1, v1);
+    };
+    if constexpr (!kCached) {
+        return for_each_block_at<T, G, F>(im, a, s.count, h, fs, point, update, kNoRefresh);
+    } else {
+        // The acceleration at the state the walls left, for the next step's cache: total_force's,
+        // with its position forces evaluated field by field over the particles a wall changed
+        // (add_field_forces: position_force's bits, in loops that vectorise). Called for each
+        // particle, position_force took a third of the tornado's run once its dust lay on the
+        // floor (docs/benchmarks.md, "The tornado's dust on the floor").
+        const auto refresh = [=](const Arrays<T, U>& a, const std::size_t* changed,
+                                 std::size_t count) {
+            BlockVectors<T> p, f;
+            const auto mass = [&](std::size_t k) { return a.m(changed[k]); };
+            for (std::size_t k = 0; k < count; ++k) {
+                p.set(k, a.pos(changed[k]));
+                f.set(k, gravity_part<G>(mass(k), fs.gravity));
             }
-        });
+            add_field_forces(fs, count, mass, p, f);
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t i = changed[k];
+                const T q = M ? a.charge[i] : T(0);
+                const Vec3<T> fi =
+                    total_force_at<D, M, F>(fs, f.at(k), a.vel(i), a.m(i), q, Vec3<T>{});
+                a.set_force(i, fi * a.inv_m(i));
+            }
+        };
+        return for_each_block_at<T, G, F>(im, a, s.count, h, fs, point, update, refresh);
+    }
 }
 
 // --- Boris ------------------------------------------------------------------------------------

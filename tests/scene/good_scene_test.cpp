@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <numbers>
+#include <string>
 #include <variant>
 
 #include "gust/scene_loader.h"
@@ -371,8 +372,11 @@ TEST_CASE("an empty scene loads, with a warning", "[scene][warning]") {
     CHECK(w[0] == "scene.toml:1:1: warning: the scene has no [[particles]] and no [[emitters]]");
 }
 
-TEST_CASE("every demo scene in assets/scenes loads without errors or warnings", "[scene][demo]") {
-    const std::filesystem::path dir = GUST_SOURCE_DIR "/assets/scenes";
+namespace {
+
+/// Loads every .toml scene under dir (GUST_SOURCE_DIR-relative): no errors, no warnings.
+void check_scenes_load(const std::string& dir_name) {
+    const std::filesystem::path dir = GUST_SOURCE_DIR "/" + dir_name;
     std::vector<std::filesystem::path> files;
     if (std::filesystem::exists(dir)) {
         for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -382,7 +386,7 @@ TEST_CASE("every demo scene in assets/scenes loads without errors or warnings", 
     }
     std::sort(files.begin(), files.end());
     if (files.empty())
-        GUST_SKIP("no demo scenes under " << dir.string());
+        GUST_SKIP("no scenes under " << dir.string());
     for (const auto& file : files) {
         DYNAMIC_SECTION(file.filename().string()) {
             const auto result = load_scene(file.string());
@@ -394,4 +398,14 @@ TEST_CASE("every demo scene in assets/scenes loads without errors or warnings", 
             CHECK(result.scene->warnings.empty());
         }
     }
+}
+
+}  // namespace
+
+TEST_CASE("every demo scene in assets/scenes loads without errors or warnings", "[scene][demo]") {
+    check_scenes_load("assets/scenes");
+}
+
+TEST_CASE("every benchmark scene in bench/scenes loads without errors or warnings", "[scene]") {
+    check_scenes_load("bench/scenes");
 }
