@@ -229,6 +229,137 @@ FieldPass<T, G, U, Point> field_pass(const ForceView<T>& fs, Point point) {
     return {fs, point};
 }
 
+/// c ? a : b, component by component (a select the vectoriser takes, where it may not take
+/// one of a struct).
+template <typename T>
+[[gnu::always_inline]] inline Vec3<T> pick(bool c, const Vec3<T>& a, const Vec3<T>& b) {
+    return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
+
+/// What collide() (collision.h) does to a particle that rests on, or slides along, walls that
+/// are one plane p (Walls::sole_plane), with collide()'s operations, in a loop over a block
+/// that vectorises: the particles [first, first + len) of `now` from their step-start state s0
+/// (indexed from first) that near[k] lets by and the plane holds at the step's start (the
+/// contact of collide()'s stage 1: |d0| within the contact distance, |N.v0 - speed| < eps_v,
+/// pressed in by the step's mean acceleration), slide() under the friction bound, projected
+/// onto the plane, and, as collide()'s stage 2 then finds, ending on the plane or put back
+/// onto it. Each particle it took (none pinned, inv_mass[i] == 0, where Pinned says some may
+/// be) has its near[k] cleared and rested[k] set; the others it leaves as they were, to
+/// collide().
+///
+/// Every lane computes both arms of each of collide()'s branches, so a lane's inputs are
+/// replaced first by a state at rest on the plane wherever collide() would not compute that arm
+/// from them (a particle no test let by, one the plane does not hold, a slide's unused arm, a
+/// division's unused quotient): under the tests' floating-point traps (FpTrapGuard) no lane
+/// divides by zero or computes from values that collide() would not have computed from, which
+/// could overflow where collide() does not.
+template <typename T, bool Pinned>
+[[gnu::always_inline]] inline void rest_on_plane(const Plane<T>& p, const ContactTolerances<T>& tol,
+                                                 T h, const StateView<T>& now, std::size_t first,
+                                                 std::size_t len, const StateView<const T>& s0,
+                                                 WallMask<T>* near, WallMask<T>* rested,
+                                                 const T* inv_mass) {
+    using Mask = WallMask<T>;
+    const Plane<T> pl = p;
+    const Vec3<T> n = pl.normal;
+    const Vec3<T> at_rest = pl.point;
+    const T inv_h = T(1) / h;
+    const T distance = tol.distance, slow = tol.speed;
+    // The arrays in locals: through the views GCC loaded the pointers again in the loop, and
+    // would not vectorise it.
+    T* const nx = now.a[0];
+    T* const ny = now.a[1];
+    T* const nz = now.a[2];
+    T* const nvx = now.a[3];
+    T* const nvy = now.a[4];
+    T* const nvz = now.a[5];
+    const T* const sx = s0.a[0];
+    const T* const sy = s0.a[1];
+    const T* const sz = s0.a[2];
+    const T* const svx = s0.a[3];
+    const T* const svy = s0.a[4];
+    const T* const svz = s0.a[5];
+    GUST_IVDEP
+    for (std::size_t k = 0; k < len; ++k) {
+        const std::size_t i = first + k;
+        // (& of bools, not &&: no branch, no load under a condition, which GCC would not
+        // vectorise)
+        bool let_by = near[k] != 0;
+        if constexpr (Pinned)
+            let_by = let_by & (inv_mass[i] != T(0));
+        // Stage 1's test, on the particle's own state where a test let it by.
+        const Vec3<T> x0_in = pick(let_by, Vec3<T>{sx[k], sy[k], sz[k]}, at_rest);
+        const Vec3<T> v0_in = pick(let_by, Vec3<T>{svx[k], svy[k], svz[k]}, Vec3<T>{});
+        const Vec3<T> x_end{nx[i], ny[i], nz[i]};
+        const Vec3<T> v_end{nvx[i], nvy[i], nvz[i]};
+        const Vec3<T> v1_in = pick(let_by, v_end, Vec3<T>{});
+        const Vec3<T> a_in = (v1_in - v0_in) * inv_h;
+        const T d0_in = signed_distance(pl, x0_in, T(0));
+        const T an_in = dot(a_in, n);
+        const bool held = let_by & (std::abs(d0_in) < contact_distance(pl, x0_in, distance)) &
+                          (std::abs(dot(n, v0_in) - pl.speed) < slow) & (an_in < T(0));
+        // The hold, on the particle's state where the plane holds it (else at rest, pressed).
+        Vec3<T> x0 = pick(held, x0_in, at_rest);
+        Vec3<T> v0 = pick(held, v0_in, Vec3<T>{});
+        Vec3<T> a = pick(held, a_in, -n);
+        const T d0 = held ? d0_in : T(0);
+        const T an = held ? an_in : T(-1);
+        const T limit = T(0) + pl.friction * -an;
+        a -= an * n;
+        v0 -= dot(v0, n) * n;
+        x0 -= d0 * n;
+        x0 = project_onto(pl, x0, T(0));
+        // slide(h, x0, v0, a, limit, x1, v1), each arm on values it computes from.
+        const Vec3<T>& vt = v0;
+        const Vec3<T>& at = a;
+        const T speed = length(vt);
+        const bool still = speed == T(0);
+        // The divisions' guards are arithmetic, + one(c) and * one(c), not selects of the
+        // divisor: a division of a select's result GCC computes as a select of divisions
+        // (-fno-trapping-math), the guarded one included, which trapped.
+        const auto one = [](bool c) { return c ? T(1) : T(0); };
+        const Vec3<T> dir = vt * (T(1) / (speed + one(still)));
+        const Vec3<T> acc = at - limit * dir;
+        const T along = dot(acc, dir);
+        const bool stops = !still & (along < T(0)) & (speed + along * h <= T(0));
+        const T stop = (speed * one(stops)) / (std::abs(along) + one(!stops));  // speed / -along
+        const bool from_rest = still | stops;
+        // from_rest(p, remaining)
+        const Vec3<T> rest_point = pick(stops, x0 + stop * vt + (stop * stop / T(2)) * acc, x0);
+        const T remaining = stops ? h - stop : h;
+        const T pull = length(pick(from_rest, at, Vec3<T>{}));
+        const bool stays = pull <= limit;
+        const Vec3<T> pulled = at - ((limit * one(!stays)) / (pull + one(stays))) * at;
+        const Vec3<T> x_rest =
+            pick(stays, rest_point, rest_point + (remaining * remaining / T(2)) * pulled);
+        const Vec3<T> v_rest = pick(stays, Vec3<T>{}, remaining * pulled);
+        // The slide with kinetic friction.
+        const Vec3<T> x_slide = x0 + h * vt + (h * h / T(2)) * acc;
+        const Vec3<T> v_slide = vt + h * acc;
+        Vec3<T> x1 = pick(from_rest, x_rest, x_slide);
+        Vec3<T> v1 = pick(from_rest, v_rest, v_slide);
+        x1 = project_onto(pl, x1, T(0) + h);
+        v1 = pick(pl.speed != T(0), v1 + pl.speed * n, v1);
+        // Stage 2: on or above the plane at the end; within the contact band, slowly, put back
+        // onto it; else an impact, which collide() takes.
+        const T d_end = signed_distance(pl, x1, T(0) + h);
+        const T vn_end = dot(n, v1) - pl.speed;
+        const bool onto =
+            (d_end < T(0)) & (d_end > -contact_distance(pl, x1, distance)) & (vn_end > -slow);
+        // (d_end >= 0, not d_end < 0 false: a NaN end is collide()'s to handle)
+        const bool took = held & ((d_end >= T(0)) | onto);
+        x1 = pick(onto, x1 - d_end * n, x1);
+        v1 = pick(onto & (vn_end < T(0)), v1 - vn_end * n, v1);
+        // (stored whether taken or not, the same values where not: a store every lane
+        // vectorises where a masked one need not)
+        const Vec3<T> x = pick(took, x1, x_end), v = pick(took, v1, v_end);
+        nx[i] = x.x, ny[i] = x.y, nz[i] = x.z;
+        nvx[i] = v.x, nvy[i] = v.y, nvz[i] = v.z;
+        rested[k] = Mask(took);
+        near[k] = took ? Mask(0) : near[k];
+    }
+}
+
 /// for_each_block's stand-in for a FieldPass in the kernels without fields: update(a, i) alone.
 struct NoFieldPass {};
 
@@ -344,9 +475,21 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                         fields(a, begin, end - begin, points, forces);
                     if (sole != nullptr) {
                         if (update_block.template operator()<true>(begin, end) != 0) {
-                            collide_near<T>(im.walls, h, a.state(), begin, end - begin,
-                                            start.view(), near.data(), U ? nullptr : a.inv_mass,
-                                            wall, impact_log<T>(im, part));
+                            const std::size_t len = end - begin;
+                            std::array<WallMask<T>, kBlock> rested;
+                            rest_on_plane<T, !U>(plane, im.walls.tol, h, a.state(), begin, len,
+                                                 start.view(), near.data(), rested.data(),
+                                                 U ? nullptr : a.inv_mass);
+                            WallMask<T> left = 0;
+                            for (std::size_t k = 0; k < len; ++k) {
+                                if (rested[k] != 0)
+                                    wall(begin + k);
+                                left |= near[k];
+                            }
+                            if (left != 0)
+                                collide_near<T>(im.walls, h, a.state(), begin, len, start.view(),
+                                                near.data(), U ? nullptr : a.inv_mass, wall,
+                                                impact_log<T>(im, part));
                             refresh();
                         }
                         continue;

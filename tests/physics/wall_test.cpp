@@ -2,9 +2,11 @@
 // contact, Coulomb friction with a static stop, slopes and corners.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "engine/core/hash.h"
 #include "tests/physics/physics_test_support.h"
@@ -331,6 +333,116 @@ TEST_CASE("a corner holds a particle pushed into both walls, with friction from 
         CHECK(position_of(world, 0).z == Approx(exact).epsilon(1e-12));
         CHECK(std::abs(position_of(world, 0).x) <= 1e-12);
         CHECK(std::abs(position_of(world, 0).y) <= 1e-12);
+    }
+}
+
+namespace {
+
+/// Particles on and about a plane through `point` with normal `up`: resting, sliding at speeds
+/// that stop within a step, within the run or not at all, a hair above or below it within the
+/// contact distance, drifting off it slowly, falling onto it from heights; every seventh pinned
+/// when `pinned`, masses of their own unless `uniform`.
+WorldDesc floor_scene(Vec3d point, Vec3d up, bool uniform, bool pinned) {
+    WorldDesc d;
+    d.settings.dt = 1.0 / 240.0;
+    const Vec3d n = normalized(up);
+    const Vec3d t1 = normalized(cross(n, Vec3d{0.3, 0.1, 1.0}));
+    const Vec3d t2 = cross(n, t1);
+    for (int k = 0; k < 300; ++k) {
+        const double u = double(k % 17) - 8.0, w = double(k / 17) - 9.0;
+        const double angle = 0.7 * k;
+        const double speed = (k % 5) * 0.004 * (k % 11);  // 0 .. 0.16 m/s
+        Vec3d v = speed * (std::cos(angle) * t1 + std::sin(angle) * t2);
+        double height = 0.0;
+        switch (k % 6) {
+            case 1:
+                height = 3e-7 * double(k % 3 + 1);
+                break;  // within the contact distance
+            case 2:
+                height = -2e-7 * double(k % 3 + 1);
+                break;  // within it, behind the plane
+            case 3:
+                v = v + 4e-4 * double(k % 3 - 1) * n;
+                break;  // slowly towards or off it
+            case 4:
+                height = 0.05 + 0.01 * double(k % 7);
+                break;  // falls onto it
+            default:
+                break;
+        }
+        ParticleDesc p = particle_at(point + 0.1 * u * t1 + 0.1 * w * t2 + height * n, v,
+                                     uniform ? 1.0 : 0.5 + 0.01 * double(k % 13));
+        p.pinned = pinned && k % 7 == 3;
+        d.particles.push_back(p);
+    }
+    d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
+    d.forces.push_back(DragDesc{0.02});
+    return d;
+}
+
+template <typename T>
+std::vector<T> state_bits(const World<T>& world) {
+    std::vector<T> y(6 * world.size());
+    world.get_state(y);
+    return y;
+}
+
+}  // namespace
+
+TEST_CASE("a lone plane's resting and sliding contacts are collide()'s, bit for bit",
+          "[walls][contact]") {
+    // rest_on_plane (world_fused.h) takes the particles a lone plane holds in a vectorised loop
+    // of their own; with a second plane, far off and never touched, the walls are not one
+    // plane, and every particle goes through collide(): the two worlds must agree bitwise.
+    const FpTrapGuard traps;
+    const PlaneDesc floor_desc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.3, 0.5};
+    const PlaneDesc tilted{{0.5, -0.2, 0.3}, {0.08, 1.0, -0.05}, 0.2, 0.12};
+    const PlaneDesc far_off{{0.0, 1e4, 0.0}, {0.0, -1.0, 0.0}, 0.5, 0.0};
+    const auto run = [&]<typename T>(const PlaneDesc& plane, Integrator integrator, bool uniform,
+                                     bool fields) {
+        WorldDesc d = floor_scene(plane.point, plane.normal, uniform, !uniform);
+        d.settings.integrator = integrator;
+        if (fields) {
+            TornadoDesc tornado;
+            tornado.vortex.magnitude = 2.0;
+            tornado.vortex.core_radius = 0.4;
+            tornado.inflow = 1.5;
+            tornado.lift = 0.5;
+            d.forces.push_back(tornado);
+        }
+        World<T> lone = World<T>::create(d).value();
+        World<T> two = World<T>::create(d).value();
+        const PlaneId a = lone.add_plane(plane);
+        const PlaneId b = two.add_plane(plane);
+        two.add_plane(far_off);
+        std::size_t differ = 0;
+        for (int step = 0; step < 600; ++step) {
+            if (step == 300) {  // the plane rises along its normal: the particles ride on it
+                const Vec3d lift = 0.2 * normalized(plane.normal);
+                lone.set_plane(a, plane, lift);
+                two.set_plane(b, plane, lift);
+            }
+            REQUIRE(lone.step() == StepStatus::Ok);
+            REQUIRE(two.step() == StepStatus::Ok);
+            const std::vector<T> y1 = state_bits(lone), y2 = state_bits(two);
+            REQUIRE(y1.size() == y2.size());
+            differ += std::memcmp(y1.data(), y2.data(), y1.size() * sizeof(T)) != 0;
+        }
+        CHECK(differ == 0);
+    };
+    for (const Integrator integrator :
+         {Integrator::Verlet, Integrator::SymplecticEuler, Integrator::Boris}) {
+        for (const bool uniform : {true, false}) {
+            for (const bool fields : {false, true}) {
+                for (const PlaneDesc* plane : {&floor_desc, &tilted}) {
+                    INFO(name_of(integrator) << (uniform ? ", one mass" : ", masses and pins")
+                                             << (fields ? ", tornado" : "")
+                                             << (plane == &tilted ? ", tilted" : ", floor"));
+                    run.template operator()<float>(*plane, integrator, uniform, fields);
+                    run.template operator()<double>(*plane, integrator, uniform, fields);
+                }
+            }
+        }
     }
 }
 
