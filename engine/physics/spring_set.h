@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/physics/ivdep.h"
 #include "gust/vec3.h"
 
 namespace gust::detail {
@@ -56,6 +57,23 @@ public:
         }
     };
 
+    /// Springs [first, last) whose ends, the lower slot first, are lo + stride k and
+    /// hi + stride k for the k-th of them: with stride 1, hi - lo >= last - first; with
+    /// stride 2, hi = lo + 1 (pairs of neighbouring slots). No slot is an end twice in a run,
+    /// so its force loop loads and stores the ends as vectors (ForceTerm::run), with the bits
+    /// of the scatter, spring by spring: a spring's force is the same with its ends swapped,
+    /// and each slot gets one term of the run, in spring order among its other springs'.
+    /// Its stiffnesses and rest lengths are copied into arrays (the loop reads no record:
+    /// GCC vectorises loads from the 24-byte double record, but a third slower, measured).
+    struct Run {
+        std::uint32_t first, last;  // springs
+        std::uint32_t lo, hi;       // the first spring's ends, lo < hi
+        std::uint32_t stride;       // 1 or 2
+        std::uint32_t param;        // its first spring's place in the parameter arrays
+    };
+    /// Runs shorter than this are left to the scatter's spring-by-spring loop.
+    static constexpr std::size_t kMinRun = 4;
+
     /// Appends a spring of stiffness k_s, damping k_d and rest length r. Its b end is never
     /// its a end (World refuses such a spring): scatter holds the a end's sum in registers.
     void add(std::uint32_t a, std::uint32_t b, T stiffness, T damping, T rest) {
@@ -98,20 +116,150 @@ public:
         return true;
     }
 
-    /// fn(term) with term(s, f) = force<Damped>(s, p, v, f), Damped as the set is.
+    /// The spring forces as a term of scatter: term(s, f) = force<Damped>(s, p, v, f), and
+    /// run(), the same terms of a run's springs in a loop over vectors.
+    template <bool Damped>
+    struct ForceTerm {
+        /// scatter_range hands a run's springs to run_forces (a term's type may hide it with
+        /// one of its own: add_spring_forces, spring_sum.h).
+        static constexpr bool kVectorRuns = true;
+        const SpringSet* set;
+        const T *px, *py, *pz, *vx, *vy, *vz;
+
+        bool operator()(std::size_t s, Vec3<T>& f) const {
+            return set->template force<Damped>(s, px, py, pz, vx, vy, vz, f);
+        }
+
+        /// run<stride>.
+        __attribute__((always_inline)) void run_forces(const Run& r, std::size_t first,
+                                                       std::size_t last, T* __restrict fx,
+                                                       T* __restrict fy, T* __restrict fz) const {
+            if (r.stride == 2)
+                run<2>(r, first, last, fx, fy, fz);
+            else
+                run<1>(r, first, last, fx, fy, fz);
+        }
+
+        /// What scatter<false>(*this) adds into f for the springs [first, last) of run r, in
+        /// its instruction set: for each spring, f[lo] + F and f[hi] - F, F its force on lo,
+        /// and nothing for a spring of zero length. Its F is force()'s, operation by
+        /// operation; a lane of zero length gets F = c dx with c = 0, a zero added in place of
+        /// nothing, the same bits where f holds no -0 (its callers zero f, and sums from +0
+        /// are never -0). The division's guard is arithmetic: a select of the divisor was
+        /// compiled as a select of two divisions, which traps (rest_on_plane, world_fused.h).
+        template <int Stride>
+        __attribute__((always_inline)) void run(const Run& r, std::size_t first, std::size_t last,
+                                                T* __restrict fx, T* __restrict fy,
+                                                T* __restrict fz) const {
+            static_assert(Stride == 1 || Stride == 2);
+            const std::size_t k0 = first - r.first;
+            const std::size_t lo = r.lo + Stride * k0;
+            // The b ends: for pairs, one slot on (p[2 k + 1]: GCC loads and stores the two
+            // ends as one interleaved group); else their own pointers.
+            const std::size_t to_hi = Stride == 2 ? 1 : r.hi - r.lo;
+            const T* __restrict stiffness = set->run_stiffness_.data() + r.param + k0;
+            const T* __restrict rest = set->run_rest_.data() + r.param + k0;
+            const T* __restrict damping = set->damping_.data() + first;
+            // (restrict locals, one a line: GCC honours no restrict on struct members)
+            const T* __restrict ax = px + lo;
+            const T* __restrict ay = py + lo;
+            const T* __restrict az = pz + lo;
+            const T* __restrict bx = ax + to_hi;
+            const T* __restrict by = ay + to_hi;
+            const T* __restrict bz = az + to_hi;
+            // (undamped, v is not read and may be null)
+            const T* __restrict avx = Damped ? vx + lo : nullptr;
+            const T* __restrict avy = Damped ? vy + lo : nullptr;
+            const T* __restrict avz = Damped ? vz + lo : nullptr;
+            const T* __restrict bvx = Damped ? avx + to_hi : nullptr;
+            const T* __restrict bvy = Damped ? avy + to_hi : nullptr;
+            const T* __restrict bvz = Damped ? avz + to_hi : nullptr;
+            T* __restrict fax = fx + lo;
+            T* __restrict fay = fy + lo;
+            T* __restrict faz = fz + lo;
+            T* __restrict fbx = fax + to_hi;
+            T* __restrict fby = fay + to_hi;
+            T* __restrict fbz = faz + to_hi;
+            const auto one = [](bool c) { return c ? T(1) : T(0); };
+            const std::size_t count = last - first;
+            GUST_IVDEP
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t i = Stride * k;
+                const Vec3<T> dx{ax[i] - bx[i], ay[i] - by[i], az[i] - bz[i]};
+                const T len = length(dx);
+                const bool zero = len == T(0);
+                const T inv_len = T(1) / (len + one(zero));
+                T magnitude = stiffness[k] * (len - rest[k]);
+                if constexpr (Damped) {
+                    const Vec3<T> dv{avx[i] - bvx[i], avy[i] - bvy[i], avz[i] - bvz[i]};
+                    magnitude = magnitude + damping[k] * dot(dv, dx) * inv_len;
+                }
+                const T c = zero ? T(0) : -magnitude * inv_len;
+                const Vec3<T> f = c * dx;
+                fax[i] += f.x, fay[i] += f.y, faz[i] += f.z;
+                fbx[i] -= f.x, fby[i] -= f.y, fbz[i] -= f.z;
+            }
+        }
+    };
+
+    /// fn(term) with the ForceTerm of positions p and velocities v, Damped as the set is.
     template <typename Fn>
     void with_force_term(const T* px, const T* py, const T* pz, const T* vx, const T* vy,
                          const T* vz, Fn&& fn) const {
-        const auto term = [&]<bool Damped>() {
-            fn([this, px, py, pz, vx, vy, vz](std::size_t s, Vec3<T>& f) {
-                return force<Damped>(s, px, py, pz, vx, vy, vz, f);
-            });
-        };
         if (damped_)
-            term.template operator()<true>();
+            fn(ForceTerm<true>{this, px, py, pz, vx, vy, vz});
         else
-            term.template operator()<false>();
+            fn(ForceTerm<false>{this, px, py, pz, vx, vy, vz});
     }
+
+    /// Finds the runs (Run) of kMinRun springs or more, greedily in spring order. Run again
+    /// whenever the springs change; without it every spring goes through the scatter's loop.
+    void index_runs() {
+        runs_.clear();
+        run_stiffness_.clear();
+        run_rest_.clear();
+        const auto ends = [&](std::size_t s) {
+            const Spring& e = springs_[s];
+            return std::pair<std::uint64_t, std::uint64_t>{std::min(e.a, e.b), std::max(e.a, e.b)};
+        };
+        const std::size_t n = size();
+        std::size_t s = 0;
+        while (s < n) {
+            const auto [lo, hi] = ends(s);
+            std::uint64_t stride = 0;
+            if (s + 1 < n) {
+                const auto [lo1, hi1] = ends(s + 1);
+                if (hi == lo + 1 && lo1 == lo + 2 && hi1 == lo1 + 1)
+                    stride = 2;
+                else if (lo1 == lo + 1 && hi1 == hi + 1 && hi - lo >= 2)
+                    stride = 1;
+            }
+            std::size_t e = s + 1;
+            if (stride != 0) {
+                for (; e < n; ++e) {
+                    const std::uint64_t k = e - s;
+                    if (ends(e) != std::pair{lo + stride * k, hi + stride * k} ||
+                        (stride == 1 && k + 1 > hi - lo))
+                        break;
+                }
+            }
+            if (e - s < kMinRun || e > Split::kEndB) {
+                ++s;
+                continue;
+            }
+            runs_.push_back({std::uint32_t(s), std::uint32_t(e), std::uint32_t(lo),
+                             std::uint32_t(hi), std::uint32_t(stride),
+                             std::uint32_t(run_stiffness_.size())});
+            for (std::size_t k = s; k < e; ++k) {
+                run_stiffness_.push_back(springs_[k].stiffness);
+                run_rest_.push_back(springs_[k].rest);
+            }
+            s = e;
+        }
+    }
+
+    /// The runs index_runs found, in spring order.
+    const std::vector<Run>& runs() const { return runs_; }
 
     /// Splits the sum into `parts` runs of slots (parts < 2: no split). Run again whenever
     /// the springs change.
@@ -180,7 +328,9 @@ public:
     }
 
     /// Adds every spring's force into f, evaluated at positions p and velocities v
-    /// (arrays of the store, indexed by slot).
+    /// (arrays of the store, indexed by slot). f holds no -0 (its callers zero it: a run's
+    /// springs of zero length add zeros, ForceTerm::run). In the kernels' instruction set:
+    /// add_spring_forces (spring_sum.h).
     /// No array may alias another (restrict: the loads need not be repeated after each store).
     void accumulate(const T* __restrict px, const T* __restrict py, const T* __restrict pz,
                     const T* __restrict vx, const T* __restrict vy, const T* __restrict vz,
@@ -212,7 +362,8 @@ public:
     /// stores to f (as in for_each_block, world_fused.h); a capture by reference is reloaded
     /// after every store.
     template <bool kSameSign = false, typename Of>
-    void scatter(const Of& of, T* __restrict fx, T* __restrict fy, T* __restrict fz) const {
+    __attribute__((always_inline)) void scatter(const Of& of, T* __restrict fx, T* __restrict fy,
+                                                T* __restrict fz) const {
         scatter_range<kSameSign>(of, 0, springs_.size(), fx, fy, fz);
     }
 
@@ -269,12 +420,38 @@ public:
     }
 
 private:
-    /// scatter over the springs [first, last).
+    /// Whether Of is a ForceTerm (or one of its own types), whose runs have a loop of their own.
+    template <typename Of>
+    static constexpr bool kHasRuns = requires {
+        Of::kVectorRuns;
+    };
+
+    /// scatter over the springs [first, last): the parts in runs by ForceTerm::run, the rest
+    /// spring by spring (scatter_each).
     template <bool kSameSign, typename Of>
     __attribute__((always_inline)) void scatter_range(const Of& of, std::size_t first,
                                                       std::size_t last, T* __restrict fx,
                                                       T* __restrict fy, T* __restrict fz) const {
         const Of term = of;
+        if constexpr (kHasRuns<Of> && !kSameSign) {
+            auto r = std::upper_bound(runs_.begin(), runs_.end(), first,
+                                      [](std::size_t s, const Run& run) { return s < run.last; });
+            for (; r != runs_.end() && r->first < last; ++r) {
+                const std::size_t begin = std::max<std::size_t>(r->first, first);
+                const std::size_t end = std::min<std::size_t>(r->last, last);
+                scatter_each<kSameSign>(term, first, begin, fx, fy, fz);
+                term.run_forces(*r, begin, end, fx, fy, fz);
+                first = end;
+            }
+        }
+        scatter_each<kSameSign>(term, first, last, fx, fy, fz);
+    }
+
+    /// scatter over the springs [first, last), spring by spring.
+    template <bool kSameSign, typename Of>
+    __attribute__((always_inline)) void scatter_each(const Of& term, std::size_t first,
+                                                     std::size_t last, T* __restrict fx,
+                                                     T* __restrict fy, T* __restrict fz) const {
         const Spring* const springs = data();
         if (first == last)
             return;
@@ -309,6 +486,8 @@ private:
     std::vector<T> damping_;  // N s/m, one a spring
     bool damped_ = false;     // some k_d != 0
     Split split_;
+    std::vector<Run> runs_;
+    std::vector<T> run_stiffness_, run_rest_;  // of the springs in runs, run after run
 };
 
 /// One spring's block of the implicit Euler system A = M - h D - h^2 K at the step start

@@ -283,6 +283,7 @@ void World<T>::compile_springs() {
             rest = length(im.desc.particles[d.a].position - im.desc.particles[d.b].position);
         sp.add(*a, *b, T(d.stiffness), T(d.damping), T(rest));
     }
+    sp.index_runs();
     sp.index_split(im.pool ? im.pool->size() : 1);
     if (plan_.integrator == Integrator::ImplicitEuler)
         im.implicit.reserve(plan_.capacity, sp.size());

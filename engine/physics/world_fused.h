@@ -37,6 +37,7 @@
 #include "engine/physics/kernel_isa_begin.h"
 
 #include "engine/physics/field_forces.h"
+#include "engine/physics/spring_sum.h"
 
 namespace gust::detail::fused::GUST_KERNEL_ISA {
 
@@ -45,6 +46,9 @@ constexpr std::size_t kBlock = 128;
 /// docs/physics.md), the work of about this many particles in the cheapest kernel.
 constexpr std::size_t kParallelMin = 16384;
 static_assert(kBlock <= kWallSub, "a block's walls are tested as one sub-block");
+
+using block::GUST_KERNEL_ISA::add_spring_forces;
+using block::GUST_KERNEL_ISA::sum_spring_forces_split;
 
 /// The particle arrays of a kernel. Uniform: every particle has mass m0, and the mass arrays
 /// are not read.
@@ -166,25 +170,26 @@ void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const
     ThreadPool* pool = pool_for<T>(im, n);
     const typename SpringSet<T>::Split& split = im.springs.split();
     if (pool != nullptr && split.parts == pool->size()) {
-        im.springs.sum_split(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
-                             im.sy.data(), im.sz.data(), n, [&](unsigned parts, auto&& part) {
-                                 // (a lambda of this unit's, with part inlined: the sum in
-                                 // the kernel's instruction set, not the baseline's)
-                                 pool->run(parts, [&](unsigned p) {
-                                     part(p);
-                                     if constexpr (kThen) {
-                                         const auto [first, last] = split.slots(p, n);
-                                         then(first, last);
-                                     }
-                                 });
-                             });
+        sum_spring_forces_split(im.springs, s.x.data(), s.y.data(), s.z.data(), vx, vy, vz,
+                                im.sx.data(), im.sy.data(), im.sz.data(), n,
+                                [&](unsigned parts, auto&& part) {
+                                    // (a lambda of this unit's, with part inlined: the sum in
+                                    // the kernel's instruction set, not the baseline's)
+                                    pool->run(parts, [&](unsigned p) {
+                                        part(p);
+                                        if constexpr (kThen) {
+                                            const auto [first, last] = split.slots(p, n);
+                                            then(first, last);
+                                        }
+                                    });
+                                });
         return;
     }
     std::fill_n(im.sx.data(), n, T(0));
     std::fill_n(im.sy.data(), n, T(0));
     std::fill_n(im.sz.data(), n, T(0));
-    im.springs.accumulate(s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
-                          im.sy.data(), im.sz.data());
+    add_spring_forces(im.springs, s.x.data(), s.y.data(), s.z.data(), vx, vy, vz, im.sx.data(),
+                      im.sy.data(), im.sz.data());
     if constexpr (kThen)
         for_ranges<T>(im, n, then);
 }

@@ -46,6 +46,7 @@
 #include "engine/physics/kernel_isa_begin.h"
 
 #include "engine/physics/field_forces.h"
+#include "engine/physics/spring_sum.h"
 
 namespace gust::detail::generic::GUST_KERNEL_ISA {
 
@@ -57,6 +58,7 @@ using Impl = typename World<T>::Impl;
 constexpr std::size_t kBlock = 128;
 
 using block::GUST_KERNEL_ISA::add_field_forces;
+using block::GUST_KERNEL_ISA::add_spring_forces;
 using block::GUST_KERNEL_ISA::BlockVectors;
 using block::GUST_KERNEL_ISA::gravity_part;
 
@@ -285,7 +287,7 @@ void spring_stage(Impl<T>& im, ParticleStore<T>& s, const StateView<T>& st, Fn&&
         std::fill_n(fy, n, T(0));
         std::fill_n(fz, n, T(0));
     }
-    im.springs.accumulate(st.a[0], st.a[1], st.a[2], st.a[3], st.a[4], st.a[5], fx, fy, fz);
+    add_spring_forces(im.springs, st.a[0], st.a[1], st.a[2], st.a[3], st.a[4], st.a[5], fx, fy, fz);
     GUST_IVDEP
     for (std::size_t i = 0; i < n; ++i) {
         const Particle<T> p{mass[i], inv_mass[i], M ? charge[i] : T(0)};

@@ -16,21 +16,10 @@
 #include "engine/physics/force_set.h"
 #include "engine/physics/id_map.h"
 #include "engine/physics/implicit_solver.h"
+#include "engine/physics/ivdep.h"
 #include "engine/physics/particle_contacts.h"
 #include "engine/physics/spring_set.h"
 #include "gust/world.h"
-
-// On a loop over particles whose iterations each read and write only their own particle's
-// elements: GCC does not honour __restrict on struct members (Arrays<T> in world_fused.h) and
-// the generic path's stage arrays may be the store's own, so without it the compiler assumes
-// aliasing and keeps the loop scalar. Element-wise either way, so the results are the same bits.
-#if defined(__GNUC__) && !defined(__clang__)
-#define GUST_IVDEP _Pragma("GCC ivdep")
-#elif defined(__clang__)
-#define GUST_IVDEP _Pragma("clang loop vectorize(assume_safety)")
-#else
-#define GUST_IVDEP
-#endif
 
 namespace gust {
 

@@ -1,5 +1,6 @@
 // The force laws, read back through the solver interface's derivative (f/m), and one implicit
 // Euler step checked against a dense solve of Baraff and Witkin's linear system.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -293,6 +294,115 @@ TEMPLATE_TEST_CASE("a set of undamped springs skips the damping term with the sa
     for (auto* f : {&f0, &f1, &f2, &g0, &g1, &g2})
         f->resize(10);
     CHECK((f0 == g0 && f1 == g1 && f2 == g2));
+}
+
+TEMPLATE_TEST_CASE("the springs of a run sum to the bits of the scatter, spring by spring",
+                   "[forces][springs]", float, double) {
+    using T = TestType;
+    const FpTrapGuard traps;
+    // Runs of pairs (2k, 2k + 1) and of springs (k, k + 60), some ends swapped, some of zero
+    // length, of lengths about the vector widths, between springs no run takes: a chain, a
+    // run too short, springs at random. The sums with the runs found against those without
+    // (every spring through the scatter's loop), damped and undamped, whole and split.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> coord(-2.0, 2.0), positive(0.1, 50.0);
+    constexpr std::uint32_t kSlots = 400;
+    std::vector<T> p[3], v[3];
+    for (int c = 0; c < 3; ++c) {
+        for (std::uint32_t k = 0; k < kSlots; ++k) {
+            p[c].push_back(T(coord(rng)));
+            v[c].push_back(T(coord(rng)));
+        }
+    }
+    // Springs of zero length: in a run of pairs, and in a run at stride 1.
+    for (const auto& [a, b] : {std::pair{20u, 21u}, std::pair{130u, 131u}, std::pair{200u, 260u}}) {
+        for (int c = 0; c < 3; ++c)
+            p[c][b] = p[c][a];
+    }
+    struct S {
+        std::uint32_t a, b;
+    };
+    std::vector<S> ends;
+    std::vector<std::size_t> expected;  // the runs' lengths
+    const auto pairs = [&](std::uint32_t first, std::uint32_t count) {
+        for (std::uint32_t k = 0; k < count; ++k) {
+            const std::uint32_t a = first + 2 * k;
+            ends.push_back(k % 3 == 1 ? S{a + 1, a} : S{a, a + 1});
+        }
+        expected.push_back(count);
+    };
+    const auto shifted = [&](std::uint32_t first, std::uint32_t count) {
+        for (std::uint32_t k = 0; k < count; ++k)
+            ends.push_back(k % 4 == 3 ? S{first + k + 60, first + k}
+                                      : S{first + k, first + k + 60});
+        expected.push_back(count);
+    };
+    const auto apart = [&] { ends.push_back({3, 90}); };  // continues no run
+    pairs(0, 17);
+    apart();
+    pairs(40, 8);
+    apart();
+    pairs(60, 3);  // too short
+    expected.pop_back();
+    for (std::uint32_t k = 300; k < 310; ++k)  // a chain
+        ends.push_back({k, k + 1});
+    pairs(100, 37);
+    apart();
+    shifted(200, 60);
+    apart();
+    shifted(320, 16);
+    for (int k = 0; k < 12; ++k)
+        ends.push_back({std::uint32_t(rng() % kSlots), std::uint32_t(rng() % (kSlots - 1))});
+    pairs(180, 4);
+    for (const bool damped : {false, true}) {
+        INFO((damped ? "damped" : "undamped"));
+        detail::SpringSet<T> runs, each;
+        for (const S& e : ends) {
+            const std::uint32_t b = e.b == e.a ? e.b + 1 : e.b;
+            const T k = T(positive(rng)), rest = T(positive(rng) / 25.0);
+            const T kd = damped ? T(positive(rng) / 10.0) : T(0);
+            runs.add(e.a, b, k, kd, rest);
+            each.add(e.a, b, k, kd, rest);
+        }
+        runs.index_runs();
+        std::vector<std::size_t> found;
+        for (const auto& r : runs.runs())
+            found.push_back(r.last - r.first);
+        CHECK(found == expected);
+        // Undamped, the velocities are not read: null.
+        const T* vel[3] = {damped ? v[0].data() : nullptr, damped ? v[1].data() : nullptr,
+                           damped ? v[2].data() : nullptr};
+        const auto sum = [&](const detail::SpringSet<T>& set, bool split) {
+            std::vector<T> f[3];
+            for (auto& c : f)
+                c.assign(kSlots, T(0));
+            if (split) {
+                detail::SpringSet<T> parted = set;
+                parted.index_split(3);
+                parted.sum_split(p[0].data(), p[1].data(), p[2].data(), vel[0], vel[1], vel[2],
+                                 f[0].data(), f[1].data(), f[2].data(), kSlots,
+                                 [](unsigned parts, auto&& fn) {
+                                     for (unsigned k = 0; k < parts; ++k)
+                                         fn(k);
+                                 });
+            } else {
+                set.accumulate(p[0].data(), p[1].data(), p[2].data(), vel[0], vel[1], vel[2],
+                               f[0].data(), f[1].data(), f[2].data());
+            }
+            std::vector<T> all;
+            for (auto& c : f)
+                all.insert(all.end(), c.begin(), c.end());
+            return all;
+        };
+        const std::vector<T> reference = sum(each, false);
+        for (const bool split : {false, true}) {
+            INFO((split ? "split in 3" : "whole"));
+            const std::vector<T> got = sum(runs, split);
+            CHECK(std::memcmp(got.data(), reference.data(), got.size() * sizeof(T)) == 0);
+        }
+        // The runs were tried: a run's loop with a wrong sign would not give these bits.
+        CHECK(std::any_of(reference.begin(), reference.end(), [](T x) { return x != T(0); }));
+    }
 }
 
 namespace {

@@ -266,6 +266,64 @@ TEMPLATE_TEST_CASE("a cloth split between threads gives the bits of one thread",
     }
 }
 
+TEMPLATE_TEST_CASE("springs in runs give the bits of the same springs summed one by one",
+                   "[kernel][springs][threads]", float, double) {
+    const FpTrapGuard traps;
+    // 10 000 pairs (2k, 2k + 1) on springs, every third with its ends swapped, then 2 000
+    // springs (k, k + 5 000): runs (SpringSet::Run), whose forces each instruction set's
+    // kernels sum in vectors. The reference world has the same springs with an inert one
+    // (k_s = k_d = 0) after each, which breaks every run and adds +-0 to sums that are never
+    // -0: the same bits, every spring through the scatter's loop. 20 000 particles: on 2
+    // threads the fused kernels and implicit Euler split the sum.
+    constexpr std::uint32_t kPairs = 10000;
+    WorldDesc d;
+    d.settings.dt = 1.0 / 240.0;
+    const auto jitter = [](std::uint32_t k) { return 1e-5 * double(k * 7919 % 2001) - 1e-2; };
+    for (std::uint32_t k = 0; k < kPairs; ++k) {
+        const Vec3d centre{0.3 * double(k % 100), 1.0 + 0.3 * double(k / 100), 0.0};
+        const Vec3d half{0.2 + jitter(3 * k), jitter(3 * k + 1), jitter(3 * k + 2)};
+        d.particles.push_back({centre + half, {0.0, 0.5, 0.0}, 1.0, 0.1, false});
+        d.particles.push_back({centre - half, {0.0, -0.5, 0.1}, 3.0, -0.1, false});
+        const std::uint32_t a = 2 * k, b = 2 * k + 1;
+        const double rest = 0.3 + 0.01 * double(k % 7);
+        if (k % 3 == 1)
+            d.springs.push_back({b, a, 40.0, 0.2, rest});
+        else
+            d.springs.push_back({a, b, 40.0, 0.2, rest});
+    }
+    for (std::uint32_t k = 0; k < 2000; ++k)
+        d.springs.push_back({k, k + 5000, 10.0, 0.1, -1.0});
+    WorldDesc inert = d;
+    inert.springs.clear();
+    for (const SpringDesc& s : d.springs) {
+        inert.springs.push_back(s);
+        inert.springs.push_back({0, 2 * kPairs - 1, 0.0, 0.0, 1.0});
+    }
+    for (const auto& [name, forces] :
+         {std::pair{"gravity+drag", std::vector<ForceDesc>{GravityDesc{}, DragDesc{0.01}}},
+          std::pair{"gravity+drag+magnetic+tornado",
+                    std::vector<ForceDesc>{GravityDesc{}, DragDesc{0.01},
+                                           MagneticDesc{{0.0, 0.3, 2.0}}, tornado()}}}) {
+        for (Integrator integ : all_integrators()) {
+            INFO(name_of(integ) << ", " << name);
+            d.forces = inert.forces = forces;
+            d.settings.integrator = inert.settings.integrator = integ;
+            World<TestType> reference = World<TestType>::create(inert).value();
+            World<TestType> runs = World<TestType>::create(d).value();
+            d.settings.threads = 2;
+            World<TestType> split = World<TestType>::create(d).value();
+            d.settings.threads = 1;
+            for (int k = 0; k < 30; ++k) {
+                REQUIRE(reference.step() != StepStatus::NonFinite);
+                REQUIRE(runs.step() != StepStatus::NonFinite);
+                REQUIRE(split.step() != StepStatus::NonFinite);
+            }
+            CHECK(same_particles(runs, reference, runs.size()));
+            CHECK(same_particles(split, reference, runs.size()));
+        }
+    }
+}
+
 TEST_CASE("the kernels without springs find a non-finite state as they write it",
           "[diagnostics][kernel]") {
     // No FP traps: the state overflows on purpose. One particle among 20 000 (so that the step
