@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -218,6 +219,8 @@ public:
         runs_.clear();
         run_stiffness_.clear();
         run_rest_.clear();
+        if (size() > std::numeric_limits<std::uint32_t>::max())
+            return;  // (a Run's springs are 32-bit indices)
         const auto ends = [&](std::size_t s) {
             const Spring& e = springs_[s];
             return std::pair<std::uint64_t, std::uint64_t>{std::min(e.a, e.b), std::max(e.a, e.b)};
@@ -243,7 +246,7 @@ public:
                         break;
                 }
             }
-            if (e - s < kMinRun || e > Split::kEndB) {
+            if (e - s < kMinRun) {
                 ++s;
                 continue;
             }

@@ -29,7 +29,8 @@ template <typename T>
 
 /// The force loop over a run's springs (SpringSet::ForceTerm::run) in the kernels' instruction
 /// set, out of line: the split sum's parts are inlined into every kernel that sums springs,
-/// and these loops with them made a fused kernels' unit 17% longer to compile. (In
+/// and these loops with them made a fused kernels' unit 17% longer to compile (measured beside
+/// another build; docs/benchmarks.md, "Runs of springs in vectors"). (In
 /// add_spring_forces, one a unit, they are inlined: out of line they cost 8-10 ns a sum on the
 /// accuracy problems' 32 pairs, measured.)
 template <typename T, bool Damped>

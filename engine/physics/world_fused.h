@@ -156,12 +156,12 @@ struct NoPass {
 };
 
 /// Spring forces of the current positions and the given velocities, into (sx, sy, sz): on one
-/// thread scattered spring by spring, and split between threads with the same bits
-/// (SpringSet::sum_split). Then then(begin, end) over [0, n), split between the threads: a
-/// pass over the particles that reads the spring forces of its own range only, and writes
-/// nothing that the spring forces read. Split, each part runs it over its run of slots as
-/// soon as their sums are final, on its thread: one pool job less a step, and the forces read
-/// while in cache.
+/// thread scattered spring by spring (add_spring_forces), and split between threads with the
+/// same bits (sum_spring_forces_split: SpringSet::sum_split in the kernel's instruction set). Then
+/// then(begin, end) over [0, n), split between the threads: a pass over the particles that reads
+/// the spring forces of its own range only, and writes nothing that the spring forces read. Split,
+/// each part runs it over its run of slots as soon as their sums are final, on its thread: one pool
+/// job less a step, and the forces read while in cache.
 template <typename T, typename Then = NoPass>
 void spring_forces(typename World<T>::Impl& im, const ParticleStore<T>& s, const T* vx, const T* vy,
                    const T* vz, const Then& then = {}) {
