@@ -400,7 +400,7 @@ TEMPLATE_TEST_CASE("the springs of a run sum to the bits of the scatter, spring 
             const std::vector<T> got = sum(runs, split);
             CHECK(std::memcmp(got.data(), reference.data(), got.size() * sizeof(T)) == 0);
         }
-        // The runs were tried: a run's loop with a wrong sign would not give these bits.
+        // The sums are not all zero: a comparison of zeros could not fail.
         CHECK(std::any_of(reference.begin(), reference.end(), [](T x) { return x != T(0); }));
     }
 }
