@@ -365,6 +365,61 @@ template <typename T, bool Pinned>
     }
 }
 
+/// A block's particles that a lone plane's test let by (near[k] != 0), as their slots k in order:
+/// how many, into slot. Branch-free, so that its cost is the block's length, not its
+/// mispredictions.
+template <typename T>
+[[gnu::always_inline]] inline std::size_t near_slots(const WallMask<T>* near, std::size_t len,
+                                                     std::array<std::uint32_t, kBlock>& slot) {
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < len; ++k) {
+        slot[count] = std::uint32_t(k);
+        count += near[k] != 0 ? 1 : 0;
+    }
+    return count;
+}
+
+/// rest_on_plane for block [first, first + len), whose particles near[] lets by are the `count`
+/// slots of `slot`. Where they are few (at most len / kSparseRest), it runs on copies of theirs,
+/// gathered in slot order and put back after: a block with one particle at the floor then pays
+/// for one vector of rest_on_plane, not for the block's every lane (the bench's fountain at 1M,
+/// 60 steps in, 4% of it at the floor: 6.6 ns a particle-step before, 4.2 after;
+/// docs/benchmarks.md, "A few particles at the floor"). Each lane of rest_on_plane computes from
+/// its own particle alone, so the bits are the same on either path. rested[k] is set for the
+/// slots only.
+constexpr std::size_t kSparseRest = 4;
+template <typename T, bool Pinned>
+[[gnu::always_inline]] inline void rest_on_plane_slots(
+    const Plane<T>& p, const ContactTolerances<T>& tol, T h, const StateView<T>& now,
+    std::size_t first, std::size_t len, const StateView<const T>& s0, WallMask<T>* near,
+    WallMask<T>* rested, const T* inv_mass, const std::array<std::uint32_t, kBlock>& slot,
+    std::size_t count) {
+    if (count * kSparseRest > len) {
+        rest_on_plane<T, Pinned>(p, tol, h, now, first, len, s0, near, rested, inv_mass);
+        return;
+    }
+    BlockState<T, kBlock> got_now, got_start;
+    const StateView<T> cn = got_now.view(), cs = got_start.view();
+    std::array<WallMask<T>, kBlock> got_near, got_rested;
+    [[maybe_unused]] std::array<T, kBlock> got_inv_mass;
+    for (std::size_t c = 0; c < count; ++c) {
+        const std::size_t k = slot[c];
+        cn.set(c, now.pos(first + k), now.vel(first + k));
+        cs.set(c, s0.pos(k), s0.vel(k));
+        got_near[c] = near[k];
+        if constexpr (Pinned)
+            got_inv_mass[c] = inv_mass[first + k];
+    }
+    rest_on_plane<T, Pinned>(p, tol, h, cn, 0, count, cs, got_near.data(), got_rested.data(),
+                             Pinned ? got_inv_mass.data() : nullptr);
+    for (std::size_t c = 0; c < count; ++c) {
+        const std::size_t k = slot[c];
+        now.set(first + k, cn.pos(c), cn.vel(c));
+        near[k] = got_near[c];
+        rested[k] = got_rested[c];
+    }
+}
+
 /// for_each_block's stand-in for a FieldPass in the kernels without fields: update(a, i) alone.
 struct NoFieldPass {};
 
@@ -481,12 +536,15 @@ bool for_each_block(const typename World<T>::Impl& im, const Arrays<T, U>& array
                     if (sole != nullptr) {
                         if (update_block.template operator()<true>(begin, end) != 0) {
                             const std::size_t len = end - begin;
+                            std::array<std::uint32_t, kBlock> slot;
+                            const std::size_t count = near_slots<T>(near.data(), len, slot);
                             std::array<WallMask<T>, kBlock> rested;
-                            rest_on_plane<T, !U>(plane, im.walls.tol, h, a.state(), begin, len,
-                                                 start.view(), near.data(), rested.data(),
-                                                 U ? nullptr : a.inv_mass);
+                            rest_on_plane_slots<T, !U>(
+                                plane, im.walls.tol, h, a.state(), begin, len, start.view(),
+                                near.data(), rested.data(), U ? nullptr : a.inv_mass, slot, count);
                             WallMask<T> left = 0;
-                            for (std::size_t k = 0; k < len; ++k) {
+                            for (std::size_t c = 0; c < count; ++c) {
+                                const std::size_t k = slot[c];
                                 if (rested[k] != 0)
                                     wall(begin + k);
                                 left |= near[k];

@@ -374,6 +374,14 @@ WorldDesc floor_scene(Vec3d point, Vec3d up, bool uniform, bool pinned) {
                                      uniform ? 1.0 : 0.5 + 0.01 * double(k % 13));
         p.pinned = pinned && k % 7 == 3;
         d.particles.push_back(p);
+        // From the 150th on, each followed by 7 far above the plane (never near it), so that
+        // the later blocks hold few particles at the plane: rest_on_plane_slots then works on
+        // copies of them, where the first blocks, all at the plane, go through it whole.
+        for (int j = 0; k >= 150 && j < 7; ++j) {
+            d.particles.push_back(
+                particle_at(point + 0.1 * u * t1 + 0.1 * w * t2 + (100.0 + double(j)) * n, v,
+                            uniform ? 1.0 : 0.7 + 0.05 * double(j)));
+        }
     }
     d.forces.push_back(GravityDesc{{0.0, -kG, 0.0}});
     d.forces.push_back(DragDesc{0.02});
@@ -392,8 +400,10 @@ std::vector<T> state_bits(const World<T>& world) {
 TEST_CASE("a lone plane's resting and sliding contacts are collide()'s, bit for bit",
           "[walls][contact]") {
     // rest_on_plane (world_fused.h) takes the particles a lone plane holds in a vectorised loop
-    // of their own; with a second plane, far off and never touched, the walls are not one
-    // plane, and every particle goes through collide(): the two worlds must agree bitwise.
+    // of their own, over the whole block or, where the block has few at the plane, over copies
+    // of those (rest_on_plane_slots); with a second plane, far off and never touched, the walls
+    // are not one plane, and every particle goes through collide(): the two worlds must agree
+    // bitwise.
     const FpTrapGuard traps;
     const PlaneDesc floor_desc{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, 0.3, 0.5};
     const PlaneDesc tilted{{0.5, -0.2, 0.3}, {0.08, 1.0, -0.05}, 0.2, 0.12};
