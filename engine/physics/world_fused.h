@@ -387,36 +387,46 @@ template <typename T>
 /// docs/benchmarks.md, "A few particles at the floor"). Each lane of rest_on_plane computes from
 /// its own particle alone, so the bits are the same on either path. rested[k] is set for the
 /// slots only.
+///
+/// Out of line, once per precision and mass model in each kernel unit (in its instruction set),
+/// not inlined into every kernel: with rest_on_plane inlined into each caller, twice, the Verlet
+/// float AVX-512 unit took 52.9 s to compile (39.8 s before the copies); out of line it takes
+/// 33.3 s, and the fountain's steps at the floor cost 1-3% more.
 constexpr std::size_t kSparseRest = 4;
 template <typename T, bool Pinned>
-[[gnu::always_inline]] inline void rest_on_plane_slots(
-    const Plane<T>& p, const ContactTolerances<T>& tol, T h, const StateView<T>& now,
-    std::size_t first, std::size_t len, const StateView<const T>& s0, WallMask<T>* near,
-    WallMask<T>* rested, const T* inv_mass, const std::array<std::uint32_t, kBlock>& slot,
-    std::size_t count) {
-    if (count * kSparseRest > len) {
-        rest_on_plane<T, Pinned>(p, tol, h, now, first, len, s0, near, rested, inv_mass);
-        return;
-    }
+[[gnu::noinline]] void rest_on_plane_slots(const Plane<T>& p, const ContactTolerances<T>& tol, T h,
+                                           const StateView<T>& now, std::size_t first,
+                                           std::size_t len, const StateView<const T>& s0,
+                                           WallMask<T>* near, WallMask<T>* rested,
+                                           const T* inv_mass,
+                                           const std::array<std::uint32_t, kBlock>& slot,
+                                           std::size_t count) {
+    const bool copies = count * kSparseRest <= len;
     BlockState<T, kBlock> got_now, got_start;
-    const StateView<T> cn = got_now.view(), cs = got_start.view();
     std::array<WallMask<T>, kBlock> got_near, got_rested;
     [[maybe_unused]] std::array<T, kBlock> got_inv_mass;
-    for (std::size_t c = 0; c < count; ++c) {
-        const std::size_t k = slot[c];
-        cn.set(c, now.pos(first + k), now.vel(first + k));
-        cs.set(c, s0.pos(k), s0.vel(k));
-        got_near[c] = near[k];
-        if constexpr (Pinned)
-            got_inv_mass[c] = inv_mass[first + k];
+    const StateView<T> cn = got_now.view(), cs = got_start.view();
+    if (copies) {
+        for (std::size_t c = 0; c < count; ++c) {
+            const std::size_t k = slot[c];
+            cn.set(c, now.pos(first + k), now.vel(first + k));
+            cs.set(c, s0.pos(k), s0.vel(k));
+            got_near[c] = near[k];
+            if constexpr (Pinned)
+                got_inv_mass[c] = inv_mass[first + k];
+        }
     }
-    rest_on_plane<T, Pinned>(p, tol, h, cn, 0, count, cs, got_near.data(), got_rested.data(),
-                             Pinned ? got_inv_mass.data() : nullptr);
-    for (std::size_t c = 0; c < count; ++c) {
-        const std::size_t k = slot[c];
-        now.set(first + k, cn.pos(c), cn.vel(c));
-        near[k] = got_near[c];
-        rested[k] = got_rested[c];
+    rest_on_plane<T, Pinned>(p, tol, h, copies ? cn : now, copies ? 0 : first, copies ? count : len,
+                             copies ? StateView<const T>(cs) : s0, copies ? got_near.data() : near,
+                             copies ? got_rested.data() : rested,
+                             copies && Pinned ? got_inv_mass.data() : inv_mass);
+    if (copies) {
+        for (std::size_t c = 0; c < count; ++c) {
+            const std::size_t k = slot[c];
+            now.set(first + k, cn.pos(c), cn.vel(c));
+            near[k] = got_near[c];
+            rested[k] = got_rested[c];
+        }
     }
 }
 

@@ -4,8 +4,9 @@
 // parameters it was instantiated with every one of them, collide() and its colliders with it,
 // which was most of each kernel unit's code (3.5 MB) and compile time (77 s of a fused unit's).
 // What every particle pays, the test against the planes (near_planes), stays inlined in the
-// kernels, in their instruction set, and so does what a particle resting on a lone plane pays
-// (rest_on_plane, world_fused.h), which is not rare once a scene's dust lies on its floor.
+// kernels, in their instruction set, and what a particle resting on a lone plane pays
+// (rest_on_plane_slots, world_fused.h), which is not rare once a scene's dust lies on its floor,
+// is compiled in their instruction set too, once per kernel unit and precision.
 #include <limits>
 
 #include "engine/physics/world_impl.h"
