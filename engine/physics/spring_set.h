@@ -124,7 +124,6 @@ public:
         /// scatter_range hands a run's springs to run_forces (a term's type may hide it with
         /// one of its own: add_spring_forces, spring_sum.h).
         static constexpr bool kVectorRuns = true;
-        static constexpr bool kDamped = Damped;
         const SpringSet* set;
         const T *px, *py, *pz, *vx, *vy, *vz;
 

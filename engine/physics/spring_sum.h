@@ -19,8 +19,12 @@ template <typename T>
                                          const T* __restrict vx, const T* __restrict vy,
                                          const T* __restrict vz, T* __restrict fx, T* __restrict fy,
                                          T* __restrict fz) {
-    sp.with_force_term(px, py, pz, vx, vy, vz,
-                       [&](const auto& term) { sp.scatter(term, fx, fy, fz); });
+    using Set = SpringSet<T>;
+    if (sp.damped())
+        sp.scatter(typename Set::template ForceTerm<true>{&sp, px, py, pz, vx, vy, vz}, fx, fy, fz);
+    else
+        sp.scatter(typename Set::template ForceTerm<false>{&sp, px, py, pz, vx, vy, vz}, fx, fy,
+                   fz);
 }
 
 /// The force loop over a run's springs (SpringSet::ForceTerm::run) in the kernels' instruction
@@ -53,10 +57,12 @@ inline void sum_spring_forces_split(const SpringSet<T>& sp, const T* __restrict 
                                     const T* __restrict vx, const T* __restrict vy,
                                     const T* __restrict vz, T* __restrict fx, T* __restrict fy,
                                     T* __restrict fz, std::size_t n, RunParts&& run_parts) {
-    sp.with_force_term(px, py, pz, vx, vy, vz, [&](const auto& term) {
-        constexpr bool kDamped = std::remove_cvref_t<decltype(term)>::kDamped;
-        sp.sum_split_of(SplitForceTerm<T, kDamped>{term}, fx, fy, fz, n, run_parts);
-    });
+    if (sp.damped())
+        sp.sum_split_of(SplitForceTerm<T, true>{{&sp, px, py, pz, vx, vy, vz}}, fx, fy, fz, n,
+                        run_parts);
+    else
+        sp.sum_split_of(SplitForceTerm<T, false>{{&sp, px, py, pz, vx, vy, vz}}, fx, fy, fz, n,
+                        run_parts);
 }
 
 }  // namespace gust::detail::block::GUST_KERNEL_ISA
