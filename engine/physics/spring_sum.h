@@ -19,6 +19,8 @@ template <typename T>
                                          const T* __restrict vx, const T* __restrict vy,
                                          const T* __restrict vz, T* __restrict fx, T* __restrict fy,
                                          T* __restrict fz) {
+    // Its own dispatch on damped(), not with_force_term's: through that lambda GCC gave this
+    // function 4% more instructions, and Verlet on the 32 pairs ran 4-7% slower (2026-12-25).
     using Set = SpringSet<T>;
     if (sp.damped())
         sp.scatter(typename Set::template ForceTerm<true>{&sp, px, py, pz, vx, vy, vz}, fx, fy, fz);
